@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(Prehensile VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  message(FATAL_ERROR "Build in a separate directory: cmake -S . -B build")
+endif()
+
+option(PREHENSILE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PREHENSILE_BUILD_BENCH "Build the benchmarks" ON)
+option(PREHENSILE_WERROR "Treat warnings as errors" OFF)
+option(PREHENSILE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(PREHENSILE_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(PREHENSILE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt 2.7 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(fcl 0.7 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Where the shipped data (hands, objects, problems) lives; the CLI falls back to it.
+set(PREHENSILE_DATA_DIR "${CMAKE_SOURCE_DIR}")
+
+add_subdirectory(core)
+add_subdirectory(app)
+
+if(PREHENSILE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PREHENSILE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

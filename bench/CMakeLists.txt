@@ -1,0 +1,1 @@
+# Benchmarks: timed commands that print their figures (see README, "Benchmarks").

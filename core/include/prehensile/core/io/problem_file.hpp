@@ -1,0 +1,30 @@
+#pragma once
+// The problem file (JSON, "prehensile-problem/1"): one grasp synthesis problem. The format is
+// documented in docs/problem-format.md. The GUI writes the same file the command line reads.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "prehensile/core/optim/grasp_problem.hpp"
+
+namespace prehensile {
+
+/// Where relative hand and object paths in a problem file are looked up: first beside the
+/// problem file, then in each of these folders in order (the data folder of the install).
+struct ProblemSearchPaths {
+  std::vector<std::filesystem::path> data_dirs;
+};
+
+/// Reads a problem file. @throws std::runtime_error naming the file and the field
+/// (as a JSON pointer such as /contacts/1/region) and what was expected.
+GraspProblem readProblemFile(const std::filesystem::path& path,
+                             const ProblemSearchPaths& search = {});
+/// Parses a problem from JSON text; `origin` names it in error messages and resolves relative
+/// paths.
+GraspProblem parseProblem(const std::string& json_text, const std::filesystem::path& origin,
+                          const ProblemSearchPaths& search = {});
+/// Writes the problem back as JSON text (the inverse of parseProblem).
+std::string serializeProblem(const GraspProblem& problem);
+
+}  // namespace prehensile

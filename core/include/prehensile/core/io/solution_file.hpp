@@ -1,0 +1,36 @@
+#pragma once
+// The solution file ("prehensile-solution/1"), whose fields are fixed by
+// shared/spec/solution-format.md: add fields freely, never rename or drop one.
+
+#include <filesystem>
+#include <string>
+
+#include "prehensile/core/optim/grasp_problem.hpp"
+#include "prehensile/core/optim/grasp_solution.hpp"
+
+namespace prehensile {
+
+/// The solution document as JSON text. `repository_root`: hand.description is written
+/// relative to it when the URDF lies below it, absolute otherwise.
+std::string serializeSolution(const GraspProblem& problem, const SynthesisResult& result,
+                              const std::filesystem::path& repository_root = {});
+
+/// Writes text to `path` atomically (a temporary file beside it, then rename), so that a crash
+/// never leaves a half-written file. @throws std::runtime_error naming the path.
+void writeFileAtomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace prehensile
+
+namespace prehensile {
+
+/// A solution file read back: the hand (from the sidecar the file names in hand.sidecar, or
+/// the URDF's sidecar found beside it), the object, the problem settings and the solutions.
+struct SolutionDocument {
+  GraspProblem problem;     ///< Hand, object, contacts and limits as the file states them.
+  SynthesisResult result;   ///< Solutions as written (vectors decoded; y left empty).
+};
+
+/// Reads a solution file. @throws std::runtime_error naming the file and the field.
+SolutionDocument readSolutionFile(const std::filesystem::path& path);
+
+}  // namespace prehensile

@@ -1,0 +1,99 @@
+#pragma once
+// The immutable description of a hand: links, joints, couplings, fingers and
+// fingertip contacts. Per-evaluation buffers live in HandState (forward_kinematics.hpp),
+// so one HandModel can be shared read-only by many solver threads.
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace prehensile {
+
+/// A collision or visual shape attached to a link, in the link's frame.
+struct LinkShape {
+  enum class Kind { kBox, kCylinder, kSphere, kCapsule, kMesh };
+  Kind kind = Kind::kBox;
+  /// Box: full extents (x, y, z). Cylinder and capsule: (radius, length, 0), axis along the
+  /// shape frame's z, centred on its origin. Sphere: (radius, 0, 0).
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  std::filesystem::path mesh_path;  ///< Absolute path, for Kind::kMesh.
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< Shape pose in the link frame.
+};
+
+struct Link {
+  std::string name;
+  int parent_joint = -1;  ///< Joint whose child this link is; -1 for the root (the palm).
+  std::vector<LinkShape> collisions;
+  std::vector<LinkShape> visuals;
+};
+
+enum class JointType { kRevolute, kFixed };
+
+/// A joint between two links. Its value is q_joint = multiplier * q[dof] + offset; an
+/// independent joint has multiplier 1 and offset 0, a URDF <mimic> joint points at the
+/// dof of the joint it follows.
+struct Joint {
+  std::string name;
+  JointType type = JointType::kFixed;
+  int parent_link = -1;
+  int child_link = -1;
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< Joint frame in parent link frame.
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();         ///< Unit axis in the joint frame.
+  int dof = -1;  ///< Independent dof that drives it; -1 for a fixed joint.
+  double multiplier = 1.0;
+  double offset = 0.0;
+  double lower = 0.0;  ///< rad; limits of the joint itself (mimic joints included).
+  double upper = 0.0;
+};
+
+/// The contact point and outward normal on a fingertip, in the tip link's frame
+/// (the paper's fixed contact point x_c).
+struct FingertipContact {
+  Eigen::Vector3d p_T = Eigen::Vector3d::Zero();
+  Eigen::Vector3d n_T = Eigen::Vector3d::UnitX();  ///< Unit outward normal.
+};
+
+/// One finger: a chain of joints from the palm to the tip link.
+struct Finger {
+  std::string name;
+  std::vector<int> joints;  ///< Every joint of the chain, palm to tip (fixed ones included).
+  std::vector<int> links;   ///< Child link of each joint in `joints`, in the same order.
+  std::vector<int> dofs;    ///< Independent dofs that move this finger, ascending.
+  int tip_link = -1;
+  FingertipContact contact;
+};
+
+/// Immutable hand description, loaded from a URDF plus its sidecar file.
+///
+/// Invariants: links[0] is the palm (root); joints are ordered so that a joint's parent link
+/// is the palm or the child of an earlier joint; every dof index is < dofCount().
+struct HandModel {
+  std::string name;
+  std::filesystem::path urdf_path;     ///< As given in the sidecar, resolved to absolute.
+  std::filesystem::path sidecar_path;  ///< Absolute.
+  std::string length_unit = "m";
+  bool planar = false;  ///< Planar hands move in the palm's x-y plane, joint axes along z.
+  std::vector<Link> links;
+  std::vector<Joint> joints;
+  std::vector<std::string> dof_names;  ///< Names of the independent joints, in dof order.
+  Eigen::VectorXd dof_lower, dof_upper;  ///< rad
+  Eigen::VectorXd default_joint_stiffness;  ///< torque per rad, in dof order
+  Eigen::VectorXd default_torque_min, default_torque_max;  ///< in dof order
+  std::vector<Finger> fingers;
+
+  int dofCount() const { return static_cast<int>(dof_names.size()); }
+  int fingerCount() const { return static_cast<int>(fingers.size()); }
+  /// Index of the link or joint with that name, or -1.
+  int findLink(const std::string& link_name) const;
+  int findJoint(const std::string& joint_name) const;
+  int findFinger(const std::string& finger_name) const;
+};
+
+/// Loads a hand from its sidecar file (JSON, format "prehensile-hand/1"), which names the
+/// URDF beside it. See docs/hand-format.md.
+/// @throws std::runtime_error naming the file and the field that is wrong or missing.
+HandModel loadHand(const std::filesystem::path& sidecar_path);
+
+}  // namespace prehensile

@@ -1,0 +1,73 @@
+#pragma once
+// What a solve returns: decoded grasps (the three hand configurations, palm pose, contacts,
+// forces) and the statistics of the multi-start search.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace prehensile {
+
+/// One contact of a solved grasp. Every vector is in the world (object) frame unless the
+/// name says otherwise.
+struct SolvedContact {
+  int finger = -1;
+  int link = -1;                      ///< Tip link index in the hand.
+  Eigen::Vector3d p_T = Eigen::Vector3d::Zero();  ///< Contact point in the tip frame.
+  Eigen::Vector3d n_T = Eigen::Vector3d::Zero();  ///< Outward fingertip normal, tip frame.
+  Eigen::Vector2d gamma = Eigen::Vector2d::Zero();
+  int gamma_size = 0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< s(gamma)
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< Object outward normal at s(gamma).
+  Eigen::Vector3d point_touching = Eigen::Vector3d::Zero();
+  Eigen::Vector3d point_grasping = Eigen::Vector3d::Zero();
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< On the object.
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  ///< About point_grasping.
+};
+
+/// Which constraint group is most violated, and by how much (in the group's unit).
+struct ConstraintViolation {
+  std::string group;  ///< e.g. "reachability (1)", "torque min (16)"
+  double value = 0.0;
+  std::string detail;  ///< e.g. "joint f1_j2: |tau| = 0.80 < 1"
+};
+
+struct GraspSolution {
+  bool feasible = false;
+  double energy = 0.0;         ///< (19)
+  double max_violation = 0.0;  ///< Largest violation, in the constraint's own unit.
+  std::vector<ConstraintViolation> violations;  ///< Groups with violation > tolerance.
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  ///< Palm pose T_H.
+  Eigen::VectorXd q_touching, q_grasping, q_reference;
+  Eigen::VectorXd torques;     ///< K_q (q_r - q_g)
+  double clearance = 0.0;      ///< FCL, at touching, fingertip contact excluded.
+  double clearance_grasping = 0.0;  ///< Same at grasping.
+  std::vector<SolvedContact> contacts;
+  int iterations = 0;
+  double solve_time_ms = 0.0;
+  int start_index = -1;
+  Eigen::VectorXd y;           ///< The optimiser's variables (for re-evaluation).
+};
+
+struct SynthesisStats {
+  int starts = 0;
+  int feasible = 0;
+  int distinct = 0;
+  double wall_time_ms = 0.0;
+  int threads = 1;
+  unsigned long long seed = 0;
+  bool cancelled = false;
+};
+
+/// The outcome of a multi-start synthesis: feasible grasps first, ranked by energy;
+/// when nothing is feasible, the best infeasible attempt and its diagnosis.
+struct SynthesisResult {
+  std::vector<GraspSolution> solutions;
+  SynthesisStats stats;
+  /// When no start was feasible: the attempt with the smallest max violation.
+  bool has_best_infeasible = false;
+  GraspSolution best_infeasible;
+};
+
+}  // namespace prehensile
