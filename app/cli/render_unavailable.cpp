@@ -1,0 +1,14 @@
+// Used when the build has no renderer (configured without OSMesa).
+#include <cstdio>
+
+#include "commands.hpp"
+
+namespace prehensile::cli {
+
+int runRender(const std::vector<std::string>&) {
+  std::fputs("prehensile-cli render: this build has no renderer (OSMesa was not found)\n",
+             stderr);
+  return 2;
+}
+
+}  // namespace prehensile::cli

@@ -1,0 +1,340 @@
+// `prehensile-cli solve`: read a problem, run the multi-start synthesis with progress on the
+// terminal, write the solution file, print a summary. Ctrl-C stops the search and keeps
+// what was found.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "data_paths.hpp"
+#include "prehensile/core/io/problem_file.hpp"
+#include "prehensile/core/io/solution_file.hpp"
+#include "prehensile/core/optim/grasp_synthesis.hpp"
+
+namespace prehensile::cli {
+namespace {
+
+std::atomic<bool> g_cancel{false};
+
+extern "C" void onInterrupt(int) { g_cancel.store(true); }
+
+const char* kSolveHelp =
+    "usage: prehensile-cli solve (PROBLEM.json | --example 1|1-paper|2) [options]\n"
+    "\n"
+    "  --out SOL.json       write the solution file (prehensile-solution/1)\n"
+    "  --starts N           number of starts (default: the problem file's)\n"
+    "  --threads T          worker threads (default: all cores)\n"
+    "  --seed S             random seed (default: the problem file's)\n"
+    "  --method M           slsqp (default) or auglag\n"
+    "  --no-staged          plain random starts, no staged initialisation\n"
+    "  --max-seconds X      time budget per start\n"
+    "  --render PNG         also draw the best grasp (needs the renderer)\n"
+    "  --quiet              no progress display\n"
+    "\n"
+    "exit status: 0 a feasible grasp was found, 1 none was found (the file then holds the\n"
+    "best attempt and the violated constraints), 2 bad input.\n";
+
+struct SolveArgs {
+  std::string problem;
+  std::string example;
+  std::string out;
+  std::string render;
+  std::optional<int> starts, threads;
+  std::optional<unsigned long long> seed;
+  std::optional<std::string> method;
+  std::optional<double> max_seconds;
+  bool staged = true;
+  bool quiet = false;
+};
+
+int usageError(const std::string& message) {
+  std::fprintf(stderr, "prehensile-cli solve: %s\n(see prehensile-cli help solve)\n",
+               message.c_str());
+  return 2;
+}
+
+template <typename T>
+bool parseNumber(const std::string& text, T& value) {
+  try {
+    std::size_t used = 0;
+    if constexpr (std::is_same_v<T, int>) {
+      value = std::stoi(text, &used);
+    } else if constexpr (std::is_same_v<T, double>) {
+      value = std::stod(text, &used);
+    } else {
+      value = std::stoull(text, &used);
+    }
+    return used == text.size();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+class ProgressDisplay {
+ public:
+  explicit ProgressDisplay(bool quiet) : enabled_(!quiet), tty_(isatty(STDERR_FILENO)) {}
+  void update(const SynthesisProgress& p) {
+    if (!enabled_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    const bool last = p.starts_done == p.starts_total;
+    if (!tty_) {
+      // Plain lines for logs: every tenth of the run.
+      const int step = std::max(1, p.starts_total / 10);
+      if (p.starts_done % step != 0 && !last) return;
+    } else if (!last && now - last_draw_ < std::chrono::milliseconds(50)) {
+      return;
+    }
+    last_draw_ = now;
+    const int width = 30;
+    const int filled = p.starts_total ? width * p.starts_done / p.starts_total : width;
+    std::string bar(filled, '#');
+    bar.append(width - filled, '.');
+    char best[32] = "-";
+    if (!std::isnan(p.best_energy)) std::snprintf(best, sizeof best, "%.6g", p.best_energy);
+    std::fprintf(stderr, "%s[%s] %d/%d starts, %d feasible, best energy %s%s",
+                 tty_ ? "\r" : "", bar.c_str(), p.starts_done, p.starts_total, p.feasible, best,
+                 tty_ ? "   " : "\n");
+    if (tty_ && last) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  bool tty_;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point last_draw_{};
+};
+
+}  // namespace
+
+int runSolve(const std::vector<std::string>& args) {
+  SolveArgs a;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    auto value = [&](const char* name) -> std::optional<std::string> {
+      if (i + 1 >= args.size()) return std::nullopt;
+      (void)name;
+      return args[++i];
+    };
+    if (arg == "--help" || arg == "-h") {
+      std::fputs(kSolveHelp, stdout);
+      return 0;
+    } else if (arg == "--quiet" || arg == "-q") {
+      a.quiet = true;
+    } else if (arg == "--no-staged") {
+      a.staged = false;
+    } else if (arg == "--out" || arg == "--example" || arg == "--render" || arg == "--method" ||
+               arg == "--starts" || arg == "--threads" || arg == "--seed" ||
+               arg == "--max-seconds") {
+      const auto v = value(arg.c_str());
+      if (!v) return usageError(arg + " needs a value");
+      if (arg == "--out") a.out = *v;
+      if (arg == "--example") a.example = *v;
+      if (arg == "--render") a.render = *v;
+      if (arg == "--method") a.method = *v;
+      if (arg == "--starts") {
+        int n = 0;
+        if (!parseNumber(*v, n) || n < 1 || n > 1000000)
+          return usageError("--starts expects a whole number from 1 to 1000000, got '" + *v +
+                            "'");
+        a.starts = n;
+      }
+      if (arg == "--threads") {
+        int n = 0;
+        if (!parseNumber(*v, n) || n < 0 || n > 1024)
+          return usageError("--threads expects a whole number from 0 to 1024, got '" + *v + "'");
+        a.threads = n;
+      }
+      if (arg == "--seed") {
+        unsigned long long s = 0;
+        if (!parseNumber(*v, s)) return usageError("--seed expects a whole number, got '" + *v + "'");
+        a.seed = s;
+      }
+      if (arg == "--max-seconds") {
+        double s = 0;
+        if (!parseNumber(*v, s) || !(s > 0))
+          return usageError("--max-seconds expects a positive number, got '" + *v + "'");
+        a.max_seconds = s;
+      }
+    } else if (!arg.empty() && arg[0] == '-') {
+      return usageError("unknown option '" + arg + "'");
+    } else if (a.problem.empty()) {
+      a.problem = arg;
+    } else {
+      return usageError("more than one problem file given ('" + a.problem + "', '" + arg + "')");
+    }
+  }
+  if (a.problem.empty() == a.example.empty())
+    return usageError("give either a problem file or --example 1|1-paper|2");
+
+  const std::vector<std::filesystem::path> dirs = dataDirs();
+  std::filesystem::path problem_path = a.problem;
+  if (!a.example.empty()) {
+    const char* file = a.example == "1"         ? "example1.json"
+                       : a.example == "1-paper" ? "example1_paper.json"
+                       : a.example == "2"       ? "example2.json"
+                                                : nullptr;
+    if (!file) return usageError("--example expects 1, 1-paper or 2, got '" + a.example + "'");
+    problem_path.clear();
+    for (const auto& d : dirs) {
+      const auto candidate = d / "resources" / "problems" / file;
+      if (std::filesystem::exists(candidate)) {
+        problem_path = candidate;
+        break;
+      }
+    }
+    if (problem_path.empty()) {
+      std::fprintf(stderr, "prehensile-cli solve: built-in example %s not found in the data "
+                           "folders (set PREHENSILE_DATA)\n", file);
+      return 2;
+    }
+  }
+
+  GraspProblem problem;
+  try {
+    problem = readProblemFile(problem_path, ProblemSearchPaths{dirs});
+    if (a.starts) problem.solver.starts = *a.starts;
+    if (a.threads) problem.solver.threads = *a.threads;
+    if (a.seed) problem.solver.seed = *a.seed;
+    if (a.max_seconds) problem.solver.max_seconds_per_start = *a.max_seconds;
+    if (!a.staged) problem.solver.staged_initialisation = false;
+    if (a.method) {
+      if (*a.method == "slsqp") {
+        problem.solver.method = OptimizerMethod::kSlsqp;
+      } else if (*a.method == "auglag") {
+        problem.solver.method = OptimizerMethod::kAuglag;
+      } else {
+        return usageError("--method expects slsqp or auglag, got '" + *a.method + "'");
+      }
+    }
+    validate(problem);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "prehensile-cli solve: %s\n", e.what());
+    return 2;
+  }
+  if (!a.out.empty()) {
+    const auto parent = std::filesystem::absolute(a.out).parent_path();
+    if (!std::filesystem::is_directory(parent)) {
+      std::fprintf(stderr, "prehensile-cli solve: --out %s: folder %s does not exist\n",
+                   a.out.c_str(), parent.string().c_str());
+      return 2;
+    }
+  }
+
+  std::signal(SIGINT, onInterrupt);
+  std::signal(SIGTERM, onInterrupt);
+  ProgressDisplay display(a.quiet);
+  SynthesisOptions options;
+  options.cancel = &g_cancel;
+  options.progress = [&](const SynthesisProgress& p) { display.update(p); };
+  if (!a.quiet)
+    std::fprintf(stderr, "solving %s: %s, %d starts\n", problem_path.string().c_str(),
+                 problem.name.c_str(), problem.solver.starts);
+
+  SynthesisResult result;
+  try {
+    result = synthesizeGrasps(problem, options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nprehensile-cli solve: %s\n", e.what());
+    return 2;
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  if (!a.out.empty()) {
+    try {
+      writeFileAtomically(a.out, serializeSolution(problem, result, dirs.back()));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "prehensile-cli solve: %s\n", e.what());
+      return 2;
+    }
+  }
+
+  const SynthesisStats& s = result.stats;
+  std::printf("problem        %s\n", problem.name.c_str());
+  std::printf("starts         %d%s\n", s.starts, s.cancelled ? " (cancelled)" : "");
+  std::printf("feasible       %d (%.0f %%)\n", s.feasible,
+              s.starts ? 100.0 * s.feasible / s.starts : 0.0);
+  std::printf("distinct       %d\n", s.distinct);
+  if (!result.solutions.empty()) {
+    const GraspSolution& best = result.solutions.front();
+    std::printf("best energy    %.6g N %s\n", best.energy, problem.hand->length_unit.c_str());
+    std::printf("clearance      %.4g %s\n", best.clearance, problem.hand->length_unit.c_str());
+  } else {
+    std::printf("best energy    - (no feasible grasp)\n");
+  }
+  std::printf("wall time      %.1f ms on %d threads\n", s.wall_time_ms, s.threads);
+  if (!a.out.empty()) std::printf("solution file  %s\n", a.out.c_str());
+
+  if (result.solutions.empty()) {
+    std::printf("\nno feasible grasp found. ");
+    if (result.has_best_infeasible) {
+      const GraspSolution& b = result.best_infeasible;
+      std::printf("Closest attempt (start %d) still violates:\n", b.start_index);
+      for (const ConstraintViolation& v : b.violations)
+        std::printf("  %-26s by %.4g  (%s)\n", v.group.c_str(), v.value, v.detail.c_str());
+      if (b.torques.size()) {
+        double smallest = INFINITY;
+        for (int k = 0; k < b.torques.size(); ++k)
+          smallest = std::min(smallest, std::abs(b.torques(k)));
+        std::printf("  smallest joint torque reached: %.4g (torque_min %.4g)\n", smallest,
+                    problem.torque_min.minCoeff());
+      }
+    } else {
+      std::printf("\n");
+    }
+    return 1;
+  }
+  if (!a.render.empty()) {
+    if (a.out.empty()) {
+      std::fprintf(stderr, "prehensile-cli solve: --render needs --out (it draws that file)\n");
+      return 2;
+    }
+    return runRender({a.out, "--out", a.render});
+  }
+  return 0;
+}
+
+int runHands(const std::vector<std::string>& args) {
+  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+    std::puts("usage: prehensile-cli hands\n\nLists the hands found in the data folders.");
+    return 0;
+  }
+  int found = 0;
+  std::printf("%-22s %-8s %-8s %s\n", "id", "fingers", "dofs", "source");
+  for (const auto& dir : dataDirs()) {
+    const auto hands = dir / "hands";
+    if (!std::filesystem::is_directory(hands)) continue;
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(hands)) {
+      const std::string name = entry.path().filename().string();
+      if (name.size() > 10 && name.ends_with(".hand.json")) files.push_back(entry.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& file : files) {
+      try {
+        const HandModel hand = loadHand(file);
+        std::printf("%-22s %-8d %-8d %s\n", hand.name.c_str(), hand.fingerCount(),
+                    hand.dofCount(), file.string().c_str());
+        ++found;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "skipped %s: %s\n", file.string().c_str(), e.what());
+      }
+    }
+  }
+  return found ? 0 : 1;
+}
+
+}  // namespace prehensile::cli

@@ -1,0 +1,58 @@
+#pragma once
+// Multi-start grasp synthesis: seeded starts on a thread pool, each a staged initialisation
+// followed by the full kinestatic optimisation; feasible results de-duplicated and ranked
+// by energy (19).
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+
+#include "prehensile/core/optim/grasp_problem.hpp"
+#include "prehensile/core/optim/grasp_solution.hpp"
+#include "prehensile/core/optim/kinestatic_problem.hpp"
+
+namespace prehensile {
+
+/// Reported after every finished start (from a worker thread; keep it short).
+struct SynthesisProgress {
+  int starts_done = 0;
+  int starts_total = 0;
+  int feasible = 0;
+  double best_energy = 0.0;  ///< Of the feasible grasps so far; NaN when none.
+  const GraspSolution* latest_best = nullptr;  ///< Valid during the call only.
+};
+
+struct SynthesisOptions {
+  std::function<void(const SynthesisProgress&)> progress;
+  const std::atomic<bool>* cancel = nullptr;
+  bool compute_clearance = true;  ///< FCL post-check of every kept grasp.
+};
+
+/// The outcome of one start (for tests and benchmarks).
+struct StartOutcome {
+  GraspSolution solution;
+  int evaluations = 0;
+  double time_ms = 0.0;
+  bool cancelled = false;
+};
+
+/// Runs one start: initial guess from the start's own seeded RNG, staged if the settings say
+/// so, then the full problem. Deterministic for a given (problem, settings.seed, index).
+StartOutcome runStart(KinestaticProblem& formulation, int index);
+
+/// Runs problem.solver.starts starts on problem.solver.threads threads (0: all cores).
+/// Results do not depend on the thread count.
+/// @throws std::invalid_argument when the problem is invalid.
+SynthesisResult synthesizeGrasps(const GraspProblem& problem,
+                                 const SynthesisOptions& options = {});
+
+/// The RNG seed of start `index` for a run seeded with `seed` (splitmix64).
+std::uint64_t startSeed(std::uint64_t seed, int index);
+
+/// Whether two feasible solutions are the same grasp (configurations and palm pose close).
+bool sameGrasp(const GraspSolution& a, const GraspSolution& b, double length_scale);
+
+}  // namespace prehensile

@@ -1,0 +1,119 @@
+#pragma once
+// The kinestatic grasp synthesis problem of the paper as a smooth nonlinear program:
+// unknowns y = (q_r, q_g, q_t, T_H, gamma), equalities (1), (2), (9), (13), inequalities
+// (2, branch), (3), (10), (15), (16), bounds (4), (14), objective (19). Every function comes
+// with its analytic gradient. Rows are scaled by the problem's length, force and torque
+// scales so that one tolerance fits all; violations are reported back in their own units.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "prehensile/core/optim/grasp_problem.hpp"
+#include "prehensile/core/optim/grasp_solution.hpp"
+
+namespace prehensile {
+
+/// Where each block of unknowns sits in y.
+struct VariableLayout {
+  int dofs = 0;          ///< m
+  int q_reference = 0;   ///< offset of q_r
+  int q_grasping = 0;    ///< offset of q_g
+  int q_touching = 0;    ///< offset of q_t
+  int palm = 0;          ///< offset of the palm pose: (x, y, theta) planar, (t, r) spatial
+  int palm_size = 0;     ///< 3 planar, 6 spatial
+  int gamma = 0;         ///< offset of the surface parameters
+  std::vector<int> gamma_offset;  ///< per contact, into y
+  std::vector<int> gamma_size;    ///< per contact
+  int size = 0;
+};
+
+/// Scales that make rows dimensionless: length (object size), force, torque.
+struct ProblemScales {
+  double length = 1.0;
+  double force = 1.0;
+  double torque = 1.0;
+  double energy = 1.0;
+};
+
+/// Which constraint a row belongs to (for diagnosis).
+enum class ConstraintGroup {
+  kReachability,     // (1)
+  kAlignment,        // (2)
+  kPenetration,      // (3)
+  kObjectBalance,    // (9)
+  kFrictionCone,     // (10)
+  kHandBalance,      // (13)
+  kTorqueMax,        // (15)
+  kTorqueMin,        // (16)
+  kJointLimits,      // (4), (14): bounds, reported by violations()
+  kSurfaceRegion,    // gamma inside its region: bounds
+};
+std::string toString(ConstraintGroup group);
+
+/// Description of one constraint row.
+struct ConstraintRow {
+  ConstraintGroup group;
+  double scale = 1.0;  ///< row value in own unit = scaled value * scale
+  std::string unit;
+  std::string detail;  ///< e.g. "contact thumb, x"
+  /// Depends on the touching configuration, palm pose and gamma only (the kinematic stage).
+  bool touching_only = false;
+};
+
+/// The nonlinear program. Evaluation keeps buffers, so an instance serves one thread;
+/// make one per thread from the same GraspProblem (construction is cheap).
+class KinestaticProblem {
+ public:
+  explicit KinestaticProblem(std::shared_ptr<const GraspProblem> problem);
+  ~KinestaticProblem();
+  KinestaticProblem(const KinestaticProblem&) = delete;
+  KinestaticProblem& operator=(const KinestaticProblem&) = delete;
+  KinestaticProblem(KinestaticProblem&&) noexcept;
+  KinestaticProblem& operator=(KinestaticProblem&&) noexcept;
+
+  const GraspProblem& problem() const;
+  const VariableLayout& layout() const;
+  const ProblemScales& scales() const;
+  int variableCount() const;
+  int equalityCount() const;
+  int inequalityCount() const;
+  const std::vector<ConstraintRow>& equalityRows() const;
+  const std::vector<ConstraintRow>& inequalityRows() const;
+
+  const Eigen::VectorXd& lowerBounds() const;
+  const Eigen::VectorXd& upperBounds() const;
+
+  /// The palm rotation is R_H = R_base * exp([r]) with r in y: the base rotation is chosen per
+  /// start (near the start's guess) so that r stays small and away from the exp map's cut.
+  /// Spatial hands only.
+  void setPalmBaseRotation(const Eigen::Matrix3d& R_base);
+  const Eigen::Matrix3d& palmBaseRotation() const;
+  /// The palm pose T_H encoded in y.
+  Eigen::Isometry3d palmPose(const Eigen::VectorXd& y) const;
+  /// Writes a palm pose into y (rotation relative to the base rotation).
+  void setPalmPose(const Eigen::Isometry3d& X_WP, Eigen::VectorXd& y) const;
+
+  /// Scaled objective (19) and its gradient (if grad != nullptr).
+  double objective(const Eigen::VectorXd& y, Eigen::VectorXd* grad);
+  /// Scaled equality residuals c(y) = 0 and their Jacobian (rows x variables), if jac.
+  void equalities(const Eigen::VectorXd& y, Eigen::VectorXd& c, Eigen::MatrixXd* jac);
+  /// Scaled inequality residuals c(y) <= 0 and their Jacobian, if jac.
+  void inequalities(const Eigen::VectorXd& y, Eigen::VectorXd& c, Eigen::MatrixXd* jac);
+
+  /// Largest scaled violation of any constraint or bound (0 when feasible).
+  double maxScaledViolation(const Eigen::VectorXd& y);
+  /// Every violated group (scaled violation > tolerance), worst first, in own units.
+  std::vector<ConstraintViolation> violations(const Eigen::VectorXd& y, double tolerance);
+  /// Decodes y into a solution: configurations, palm pose, contacts, forces, torques, energy,
+  /// feasibility (against problem().solver.feasibility_tolerance). Clearance is left at 0.
+  GraspSolution decode(const Eigen::VectorXd& y);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace prehensile

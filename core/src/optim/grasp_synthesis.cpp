@@ -1,0 +1,734 @@
+#include "prehensile/core/optim/grasp_synthesis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include "prehensile/core/clearance/clearance.hpp"
+#include "prehensile/core/kinematics/forward_kinematics.hpp"
+#include "prehensile/core/optim/optimizer.hpp"
+
+namespace prehensile {
+
+using Eigen::Matrix3d;
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+std::uint64_t startSeed(std::uint64_t seed, int index) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(index + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+namespace {
+
+/// The full kinestatic problem as a SmoothProgram.
+class FullProgram final : public SmoothProgram {
+ public:
+  explicit FullProgram(KinestaticProblem& p) : p_(p) {}
+  int variableCount() const override { return p_.variableCount(); }
+  int equalityCount() const override { return p_.equalityCount(); }
+  int inequalityCount() const override { return p_.inequalityCount(); }
+  const VectorXd& lowerBounds() const override { return p_.lowerBounds(); }
+  const VectorXd& upperBounds() const override { return p_.upperBounds(); }
+  double objective(const VectorXd& y, VectorXd* g) override { return p_.objective(y, g); }
+  void equalities(const VectorXd& y, VectorXd& c, MatrixXd* j) override {
+    p_.equalities(y, c, j);
+  }
+  void inequalities(const VectorXd& y, VectorXd& c, MatrixXd* j) override {
+    p_.inequalities(y, c, j);
+  }
+
+ private:
+  KinestaticProblem& p_;
+};
+
+/// Stage 1 of the initialisation: the touching configuration, palm and contact points
+/// alone, under reachability (1), alignment (2) and the touching part of (3), with contact
+/// points chosen so that pure normal forces of relative magnitudes lambda (also unknown)
+/// balance the object. Friction is left to the full problem.
+class KinematicStage final : public SmoothProgram {
+ public:
+  KinematicStage(KinestaticProblem& p, const VectorXd& y_template) : p_(p), y_(y_template) {
+    const VariableLayout& L = p_.layout();
+    m_ = L.dofs;
+    nc_ = static_cast<int>(L.gamma_offset.size());
+    for (int k = 0; k < m_; ++k) cols_.push_back(L.q_touching + k);
+    for (int k = L.palm; k < L.size; ++k) cols_.push_back(k);  // palm and gamma
+    nz_ = static_cast<int>(cols_.size()) + nc_;
+    for (int r = 0; r < p_.equalityCount(); ++r)
+      if (p_.equalityRows()[r].touching_only) eq_rows_.push_back(r);
+    for (int r = 0; r < p_.inequalityCount(); ++r)
+      if (p_.inequalityRows()[r].touching_only) in_rows_.push_back(r);
+    lb_.resize(nz_);
+    ub_.resize(nz_);
+    for (std::size_t i = 0; i < cols_.size(); ++i) {
+      lb_(i) = p_.lowerBounds()(cols_[i]);
+      ub_(i) = p_.upperBounds()(cols_[i]);
+    }
+    lb_.tail(nc_).setConstant(0.25);
+    ub_.tail(nc_).setConstant(1.0);
+  }
+
+  VectorXd toZ(const VectorXd& y) const {
+    VectorXd z(nz_);
+    for (std::size_t i = 0; i < cols_.size(); ++i) z(i) = y(cols_[i]);
+    z.tail(nc_).setConstant(0.6);
+    return z;
+  }
+  const VectorXd& toY(const VectorXd& z) {
+    for (std::size_t i = 0; i < cols_.size(); ++i) y_(cols_[i]) = z(i);
+    const VariableLayout& L = p_.layout();
+    y_.segment(L.q_grasping, m_) = y_.segment(L.q_touching, m_);
+    y_.segment(L.q_reference, m_) = y_.segment(L.q_touching, m_);
+    return y_;
+  }
+  VectorXd lambdas(const VectorXd& z) const { return z.tail(nc_); }
+
+  int variableCount() const override { return nz_; }
+  int equalityCount() const override { return static_cast<int>(eq_rows_.size()); }
+  int inequalityCount() const override { return static_cast<int>(in_rows_.size()); }
+  const VectorXd& lowerBounds() const override { return lb_; }
+  const VectorXd& upperBounds() const override { return ub_; }
+
+  double objective(const VectorXd& z, VectorXd* grad) override {
+    // Normal-force balance: |sum l_c n_c|^2 + |sum l_c s_c x n_c|^2 / L^2.
+    const GraspProblem& P = p_.problem();
+    const VariableLayout& L = p_.layout();
+    const double len = p_.scales().length;
+    Vector3d F = Vector3d::Zero(), M = Vector3d::Zero();
+    std::vector<SurfacePoint> sp(nc_);
+    for (int c = 0; c < nc_; ++c) {
+      Eigen::Vector2d g = Eigen::Vector2d::Zero();
+      for (int a = 0; a < L.gamma_size[c]; ++a) g(a) = z(zGamma(c) + a);
+      sp[c] = P.object->evaluate(P.contacts[c].patch, g);
+      const double l = z(nz_ - nc_ + c);
+      F += l * sp[c].n;
+      M += l * sp[c].p.cross(sp[c].n) / len;
+    }
+    if (grad) {
+      grad->setZero(nz_);
+      for (int c = 0; c < nc_; ++c) {
+        const double l = z(nz_ - nc_ + c);
+        (*grad)(nz_ - nc_ + c) = 2 * F.dot(sp[c].n) + 2 * M.dot(sp[c].p.cross(sp[c].n) / len);
+        for (int a = 0; a < L.gamma_size[c]; ++a) {
+          const Vector3d dn = sp[c].dn.col(a), dp = sp[c].dp.col(a);
+          (*grad)(zGamma(c) + a) =
+              2 * F.dot(l * dn) + 2 * M.dot(l * (dp.cross(sp[c].n) + sp[c].p.cross(dn)) / len);
+        }
+      }
+    }
+    return F.squaredNorm() + M.squaredNorm();
+  }
+
+  void equalities(const VectorXd& z, VectorXd& c, MatrixXd* jac) override {
+    p_.equalities(toY(z), full_c_, jac ? &full_j_ : nullptr);
+    extract(eq_rows_, c, jac);
+  }
+  void inequalities(const VectorXd& z, VectorXd& c, MatrixXd* jac) override {
+    p_.inequalities(toY(z), full_c_, jac ? &full_j_ : nullptr);
+    extract(in_rows_, c, jac);
+  }
+
+ private:
+  int zGamma(int c) const {
+    const VariableLayout& L = p_.layout();
+    return m_ + (L.gamma_offset[c] - L.palm);
+  }
+  void extract(const std::vector<int>& rows, VectorXd& c, MatrixXd* jac) const {
+    c.resize(rows.size());
+    for (std::size_t r = 0; r < rows.size(); ++r) c(r) = full_c_(rows[r]);
+    if (!jac) return;
+    jac->setZero(rows.size(), nz_);
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      for (std::size_t i = 0; i < cols_.size(); ++i) (*jac)(r, i) = full_j_(rows[r], cols_[i]);
+  }
+
+  KinestaticProblem& p_;
+  VectorXd y_;
+  int m_ = 0, nc_ = 0, nz_ = 0;
+  std::vector<int> cols_;
+  std::vector<int> eq_rows_, in_rows_;
+  VectorXd lb_, ub_;
+  VectorXd full_c_;
+  MatrixXd full_j_;
+};
+
+/// Stage 1a: Levenberg-Marquardt on the kinematic stage's constraints as least squares
+/// (equalities, and inequalities as hinges max(0, c)), bounds by projection. Brings a random
+/// guess onto the object before SLSQP sees the constraints, the way the paper introduces
+/// them one at a time. Returns the final residual norm.
+double leastSquaresProjection(SmoothProgram& stage, VectorXd& z, int max_iterations,
+                              int& evaluations) {
+  VectorXd ce, ci;
+  MatrixXd Je, Ji;
+  auto residual = [&](const VectorXd& x, VectorXd& r, MatrixXd* J) {
+    stage.equalities(x, ce, J ? &Je : nullptr);
+    stage.inequalities(x, ci, J ? &Ji : nullptr);
+    ++evaluations;
+    r.resize(ce.size() + ci.size());
+    r.head(ce.size()) = ce;
+    for (int i = 0; i < ci.size(); ++i) r(ce.size() + i) = std::max(0.0, ci(i));
+    if (J) {
+      J->resize(r.size(), x.size());
+      J->topRows(ce.size()) = Je;
+      for (int i = 0; i < ci.size(); ++i)
+        J->row(ce.size() + i) = ci(i) > 0 ? Eigen::RowVectorXd(Ji.row(i))
+                                          : Eigen::RowVectorXd::Zero(x.size());
+    }
+  };
+  const VectorXd& lb = stage.lowerBounds();
+  const VectorXd& ub = stage.upperBounds();
+  VectorXd r, r_new;
+  MatrixXd J;
+  residual(z, r, &J);
+  double cost = r.squaredNorm();
+  double mu = 1e-3;
+  for (int it = 0; it < max_iterations && cost > 1e-20; ++it) {
+    const MatrixXd H = J.transpose() * J;
+    const VectorXd g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 8 && !improved; ++tries) {
+      MatrixXd A = H;
+      A.diagonal() += mu * (H.diagonal().array() + 1e-6).matrix();
+      const VectorXd step = -A.ldlt().solve(g);
+      const VectorXd z_new = (z + step).cwiseMax(lb).cwiseMin(ub);
+      residual(z_new, r_new, nullptr);
+      const double c_new = r_new.squaredNorm();
+      if (c_new < cost) {
+        z = z_new;
+        cost = c_new;
+        mu = std::max(mu / 3, 1e-9);
+        improved = true;
+      } else {
+        mu *= 4;
+      }
+    }
+    if (!improved) break;
+    residual(z, r, &J);
+  }
+  return std::sqrt(cost);
+}
+
+/// A number in [lo, hi] biased towards the middle (triangular), as the paper's guesses are.
+double middleBiased(std::mt19937_64& rng, double lo, double hi) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  return lo + (hi - lo) * 0.5 * (u(rng) + u(rng));
+}
+
+Matrix3d randomRotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  q.normalize();
+  return q.toRotationMatrix();
+}
+
+/// A random initial guess: touching configuration biased to mid-range, random palm
+/// orientation, palm placed so that the fingertips surround the object centre, and each
+/// contact at the region point nearest its fingertip.
+VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
+  const GraspProblem& P = p.problem();
+  const HandModel& hand = *P.hand;
+  const VariableLayout& L = p.layout();
+  const VectorXd& lb = p.lowerBounds();
+  const VectorXd& ub = p.upperBounds();
+  VectorXd y = 0.5 * (lb + ub);
+  for (int k = 0; k < L.dofs; ++k)
+    y(L.q_touching + k) = middleBiased(rng, lb(L.q_touching + k), ub(L.q_touching + k));
+  HandState st(hand);
+  forwardKinematics(hand, y.segment(L.q_touching, L.dofs), st);
+  Vector3d centroid = Vector3d::Zero();
+  for (const ContactSpec& c : P.contacts) {
+    const Finger& f = hand.fingers[c.finger];
+    centroid += st.X_PL[f.tip_link] * f.contact.p_T;
+  }
+  centroid /= std::max<std::size_t>(P.contacts.size(), 1);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  if (hand.planar) {
+    X.linear() = Eigen::AngleAxisd(std::numbers::pi * u(rng), Vector3d::UnitZ()).toRotationMatrix();
+  } else {
+    X.linear() = randomRotation(rng);
+  }
+  const double jitter = 0.2 * P.object->boundingRadius();
+  Vector3d noise(u(rng), u(rng), hand.planar ? 0.0 : u(rng));
+  X.translation() = -(X.linear() * centroid) + jitter * noise;
+  if (!hand.planar) p.setPalmBaseRotation(X.linear());
+  p.setPalmPose(X, y);
+  // Contact parameters: nearest of a few samples of the region.
+  for (std::size_t c = 0; c < P.contacts.size(); ++c) {
+    const Finger& f = hand.fingers[P.contacts[c].finger];
+    const Vector3d tip = X * (st.X_PL[f.tip_link] * f.contact.p_T);
+    const ParameterBox& box = P.contacts[c].region;
+    const int a = L.gamma_size[c];
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d best_g = 0.5 * (box.lower + box.upper);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    for (int s = 0; s < 48; ++s) {
+      Eigen::Vector2d g = Eigen::Vector2d::Zero();
+      for (int i = 0; i < a; ++i) g(i) = box.lower(i) + (box.upper(i) - box.lower(i)) * u01(rng);
+      const double d = (P.object->evaluate(P.contacts[c].patch, g).p - tip).squaredNorm();
+      if (d < best) {
+        best = d;
+        best_g = g;
+      }
+    }
+    for (int i = 0; i < a; ++i) y(L.gamma_offset[c] + i) = best_g(i);
+  }
+  y.segment(L.q_grasping, L.dofs) = y.segment(L.q_touching, L.dofs);
+  y.segment(L.q_reference, L.dofs) = y.segment(L.q_touching, L.dofs);
+  return y;
+}
+
+/// Stage 2 of the initialisation: contact forces at the stage-1 geometry, treating the hand
+/// as rigid (q_g = q_t). Unknowns: per contact the force in its contact frame (normal, then
+/// tangents; normal only for PC). Object balance (9), friction cones (10) and torque limits
+/// (15), (16) with tau = J(q_t)^T f; objective tau^T K_q^-1 tau / 2, the energy (19) the
+/// full problem will minimise. Everything is linear in f but the cones and (16).
+class StaticsStage final : public SmoothProgram {
+ public:
+  StaticsStage(KinestaticProblem& p, const VectorXd& y) : p_(p) {
+    const GraspProblem& P = p.problem();
+    const HandModel& hand = *P.hand;
+    const VariableLayout& L = p.layout();
+    planar_ = hand.planar;
+    m_ = L.dofs;
+    nc_ = static_cast<int>(P.contacts.size());
+    HandState st(hand);
+    forwardKinematics(hand, y.segment(L.q_touching, m_), st);
+    const Eigen::Isometry3d X = p.palmPose(y);
+    for (int k = 0; k < m_; ++k) active_.push_back(false);
+    int off = 0;
+    for (int c = 0; c < nc_; ++c) {
+      const ContactSpec& cs = P.contacts[c];
+      const Finger& f = hand.fingers[cs.finger];
+      Contact ct;
+      ct.offset = off;
+      ct.h = cs.model == ContactModel::kPC ? 1 : (planar_ ? 2 : 3);
+      ct.mu = cs.friction;
+      ct.model = cs.model;
+      Eigen::Vector2d g = Eigen::Vector2d::Zero();
+      for (int a = 0; a < L.gamma_size[c]; ++a) g(a) = y(L.gamma_offset[c] + a);
+      const Vector3d n_in = -P.object->evaluate(cs.patch, g).n;
+      Vector3d t1 = planar_ ? Vector3d(Vector3d::UnitZ().cross(n_in))
+                            : Vector3d(n_in.unitOrthogonal());
+      ct.B.resize(3, ct.h);
+      ct.B.col(0) = n_in;
+      if (ct.h > 1) ct.B.col(1) = t1.normalized();
+      if (ct.h > 2) ct.B.col(2) = n_in.cross(t1).normalized();
+      ct.x = X * (st.X_PL[f.tip_link] * f.contact.p_T);
+      MatrixXd J(3, m_);
+      pointJacobian(hand, st, f.tip_link, f.contact.p_T, J);
+      ct.J = X.linear() * J;
+      for (int k = 0; k < m_; ++k)
+        if (ct.J.col(k).squaredNorm() > 0) active_[k] = true;
+      contacts_.push_back(ct);
+      off += ct.h;
+    }
+    n_ = off;
+    A_.setZero(m_, n_);  // tau = A lambda
+    W_.setZero(6, n_);   // wrench = W lambda
+    for (const Contact& ct : contacts_) {
+      A_.middleCols(ct.offset, ct.h) = ct.J.transpose() * ct.B;
+      W_.block(0, ct.offset, 3, ct.h) = ct.B;
+      for (int j = 0; j < ct.h; ++j)
+        W_.block<3, 1>(3, ct.offset + j) = ct.x.cross(Vector3d(ct.B.col(j)));
+    }
+    const ProblemScales& S = p.scales();
+    lb_.setConstant(n_, -1e3 * S.force);
+    ub_.setConstant(n_, 1e3 * S.force);
+    for (const Contact& ct : contacts_) lb_(ct.offset) = 0;
+    for (int k = 0; k < m_; ++k)
+      if (active_[k]) torque_rows_.push_back(k);
+  }
+
+  /// Forces from a normal-force guess (magnitudes lambda per contact), scaled so that the
+  /// joint torques fall between their limits.
+  VectorXd initial(const VectorXd& magnitudes) const {
+    VectorXd z = VectorXd::Zero(n_);
+    for (int c = 0; c < nc_; ++c) z(contacts_[c].offset) = magnitudes(c);
+    const VectorXd tau = A_ * z;
+    const GraspProblem& P = p_.problem();
+    double s_min = 0, s_max = std::numeric_limits<double>::infinity();
+    const double tmax_abs = tau.cwiseAbs().maxCoeff();
+    for (int k : torque_rows_) {
+      const double a = std::abs(tau(k));
+      if (a < 1e-3 * tmax_abs) continue;
+      s_min = std::max(s_min, P.torque_min(k) / a);
+      s_max = std::min(s_max, P.torque_max(k) / a);
+    }
+    double s = s_min > 0 ? 1.5 * s_min : 0.3 * s_max;
+    if (std::isfinite(s_max)) s = std::min(s, 0.8 * s_max);
+    if (!std::isfinite(s) || s <= 0) s = 1.0;
+    return s * z;
+  }
+
+  /// World force of every contact.
+  std::vector<Vector3d> forces(const VectorXd& z) const {
+    std::vector<Vector3d> f;
+    for (const Contact& ct : contacts_) f.push_back(ct.B * z.segment(ct.offset, ct.h));
+    return f;
+  }
+
+  int variableCount() const override { return n_; }
+  int equalityCount() const override { return planar_ ? 3 : 6; }
+  int inequalityCount() const override {
+    int rows = 0;
+    for (const Contact& ct : contacts_) rows += ct.h > 1 ? 1 : 0;
+    for (int k : torque_rows_) rows += p_.problem().torque_min(k) > 0 ? 3 : 2;
+    return rows;
+  }
+  const VectorXd& lowerBounds() const override { return lb_; }
+  const VectorXd& upperBounds() const override { return ub_; }
+
+  double objective(const VectorXd& z, VectorXd* grad) override {
+    const VectorXd& kq = p_.problem().joint_stiffness;
+    const VectorXd tau = A_ * z;
+    double e = 0;
+    VectorXd g = VectorXd::Zero(m_);
+    for (int k : torque_rows_) {
+      e += 0.5 * tau(k) * tau(k) / kq(k);
+      g(k) = tau(k) / kq(k);
+    }
+    const double scale = p_.scales().energy;
+    if (grad) *grad = A_.transpose() * g / scale;
+    return e / scale;
+  }
+
+  void equalities(const VectorXd& z, VectorXd& c, MatrixXd* jac) override {
+    const ProblemScales& S = p_.scales();
+    const Eigen::Matrix<double, 6, 1> w = W_ * z + p_.problem().external_wrench;
+    std::vector<int> rows = planar_ ? std::vector<int>{0, 1, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
+    c.resize(rows.size());
+    if (jac) jac->resize(rows.size(), n_);
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      const double scale = rows[r] < 3 ? S.force : S.force * S.length;
+      c(r) = w(rows[r]) / scale;
+      if (jac) jac->row(r) = W_.row(rows[r]) / scale;
+    }
+  }
+
+  void inequalities(const VectorXd& z, VectorXd& c, MatrixXd* jac) override {
+    const GraspProblem& P = p_.problem();
+    const ProblemScales& S = p_.scales();
+    c.resize(inequalityCount());
+    if (jac) jac->setZero(inequalityCount(), n_);
+    int r = 0;
+    for (std::size_t ci = 0; ci < contacts_.size(); ++ci) {
+      const Contact& ct = contacts_[ci];
+      if (ct.h == 1) continue;
+      const auto ft = z.segment(ct.offset + 1, ct.h - 1);
+      const double eps = 1e-6 * S.force;
+      const double norm = std::sqrt(ft.squaredNorm() + eps * eps);
+      // SF: the torsional part is left to the full problem; the force cone is the same.
+      c(r) = (norm - ct.mu * z(ct.offset)) / S.force;
+      if (jac) {
+        (*jac)(r, ct.offset) = -ct.mu / S.force;
+        jac->row(r).segment(ct.offset + 1, ct.h - 1) = ft.transpose() / norm / S.force;
+      }
+      ++r;
+    }
+    const VectorXd tau = A_ * z;
+    for (int k : torque_rows_) {
+      c(r) = (tau(k) - P.torque_max(k)) / S.torque;
+      if (jac) jac->row(r) = A_.row(k) / S.torque;
+      ++r;
+      c(r) = (-tau(k) - P.torque_max(k)) / S.torque;
+      if (jac) jac->row(r) = -A_.row(k) / S.torque;
+      ++r;
+      const double tmin = P.torque_min(k);
+      if (tmin > 0) {
+        c(r) = (tmin * tmin - tau(k) * tau(k)) / (2 * tmin) / S.torque;
+        if (jac) jac->row(r) = -tau(k) / tmin / S.torque * A_.row(k);
+        ++r;
+      }
+    }
+  }
+
+ private:
+  struct Contact {
+    int offset = 0;
+    int h = 1;
+    double mu = 0.5;
+    ContactModel model = ContactModel::kPCWF;
+    MatrixXd B;  ///< 3 x h: inward normal, tangents
+    Vector3d x;
+    MatrixXd J;  ///< 3 x m, world
+  };
+  KinestaticProblem& p_;
+  bool planar_ = false;
+  int m_ = 0, nc_ = 0, n_ = 0;
+  std::vector<Contact> contacts_;
+  std::vector<bool> active_;
+  std::vector<int> torque_rows_;
+  MatrixXd A_, W_;
+  VectorXd lb_, ub_;
+};
+
+/// Stage 3 guess: grasping and reference configurations from the stage-2 forces. Each
+/// fingertip moves in by K_c^-1 f (q_g from the Jacobian's damped pseudo-inverse), and the
+/// reference configuration supplies the torques J^T f through the joint springs.
+void configurationsFromForces(KinestaticProblem& p, const std::vector<Vector3d>& forces,
+                              VectorXd& y) {
+  const GraspProblem& P = p.problem();
+  const HandModel& hand = *P.hand;
+  const VariableLayout& L = p.layout();
+  const int m = L.dofs;
+  const VectorXd qt = y.segment(L.q_touching, m);
+  HandState st(hand);
+  forwardKinematics(hand, qt, st);
+  const Eigen::Isometry3d X = p.palmPose(y);
+  VectorXd qg = qt;
+  VectorXd tau = VectorXd::Zero(m);
+  MatrixXd J(3, m);
+  for (std::size_t c = 0; c < P.contacts.size(); ++c) {
+    const ContactSpec& cs = P.contacts[c];
+    const Finger& f = hand.fingers[cs.finger];
+    pointJacobian(hand, st, f.tip_link, f.contact.p_T, J);
+    J = X.linear() * J;
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (int a = 0; a < L.gamma_size[c]; ++a) g(a) = y(L.gamma_offset[c] + a);
+    const Vector3d n = -P.object->evaluate(cs.patch, g).n;
+    const double kn = cs.stiffness(0);
+    const double kt = cs.model == ContactModel::kPC ? 0.0 : cs.stiffness(1);
+    // K_c^-1 f: normal part over k_n, tangential part over k_t.
+    const Vector3d fn = n.dot(forces[c]) * n;
+    const Vector3d dx = fn / kn + (kt > 0 ? Vector3d((forces[c] - fn) / kt) : Vector3d::Zero());
+    const double damping = 1e-6 * (1.0 + J.squaredNorm());
+    const Matrix3d A = J * J.transpose() + damping * Matrix3d::Identity();
+    qg += J.transpose() * A.ldlt().solve(dx);
+    tau += J.transpose() * forces[c];
+  }
+  qg = qg.cwiseMax(p.lowerBounds().segment(L.q_grasping, m))
+           .cwiseMin(p.upperBounds().segment(L.q_grasping, m));
+  y.segment(L.q_grasping, m) = qg;
+  y.segment(L.q_reference, m) = qg + tau.cwiseQuotient(P.joint_stiffness);
+}
+
+}  // namespace
+
+StartOutcome runStart(KinestaticProblem& formulation, int index) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const GraspProblem& P = formulation.problem();
+  const SolverSettings& S = P.solver;
+  std::mt19937_64 rng(startSeed(S.seed, index));
+  auto optimizer = makeNloptOptimizer(S.method);
+  OptimizeOptions opt;
+  opt.max_evaluations = S.max_iterations;
+  opt.max_seconds = S.max_seconds_per_start;
+  opt.constraint_tolerance = 0.1 * S.feasibility_tolerance;
+  StartOutcome out;
+  VectorXd y = randomGuess(formulation, rng);
+
+  if (S.staged_initialisation) {
+    // Stages 1 and 2 are cheap; a start retries them from fresh guesses until both succeed.
+    const double tol = 1e-6;
+    for (int attempt = 0; attempt < std::max(1, S.staged_attempts) && !out.cancelled;
+         ++attempt) {
+      if (attempt > 0) y = randomGuess(formulation, rng);
+      KinematicStage stage(formulation, y);
+      VectorXd z = stage.toZ(y);
+      leastSquaresProjection(stage, z, 60, out.evaluations);
+      OptimizeOptions o1 = opt;
+      o1.constraint_tolerance = 1e-9;
+      const OptimizeResult r1 = optimizer->minimize(stage, z, o1);
+      out.evaluations += r1.evaluations;
+      out.cancelled = r1.cancelled;
+      Eigen::VectorXd ce, ci;
+      stage.equalities(r1.y, ce, nullptr);
+      stage.inequalities(r1.y, ci, nullptr);
+      const double v1 = std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0,
+                                 ci.size() ? ci.maxCoeff() : 0.0);
+      y = stage.toY(r1.y);
+      if (!P.hand->planar) {
+        // Re-centre the rotation parameters on the stage's palm orientation.
+        const Eigen::Isometry3d X = formulation.palmPose(y);
+        formulation.setPalmBaseRotation(X.linear());
+        formulation.setPalmPose(X, y);
+      }
+      StaticsStage statics(formulation, y);
+      const OptimizeResult r2 =
+          optimizer->minimize(statics, statics.initial(stage.lambdas(r1.y)), opt);
+      out.evaluations += r2.evaluations;
+      statics.equalities(r2.y, ce, nullptr);
+      statics.inequalities(r2.y, ci, nullptr);
+      const double v2 = std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0,
+                                 ci.size() ? ci.maxCoeff() : 0.0);
+      configurationsFromForces(formulation, statics.forces(r2.y), y);
+      if (std::getenv("PREHENSILE_DEBUG_STAGES"))
+        std::fprintf(stderr, "start %d attempt %d: kinematic %.2e (obj %.3g), statics %.2e\n",
+                     index, attempt, v1, r1.objective, v2);
+      if (v1 < tol && v2 < tol) break;
+    }
+  }
+  FullProgram full(formulation);
+  if (!out.cancelled) {
+    OptimizeResult r = optimizer->minimize(full, y, opt);
+    out.evaluations += r.evaluations;
+    out.cancelled = r.cancelled;
+    y = r.y;
+    // Close to the manifold but not on it: one more run from there usually lands it.
+    const double v = formulation.maxScaledViolation(y);
+    if (!out.cancelled && v > S.feasibility_tolerance && v < 1e-2) {
+      OptimizeOptions o2 = opt;
+      o2.max_evaluations = std::max(50, opt.max_evaluations / 2);
+      r = optimizer->minimize(full, y, o2);
+      out.evaluations += r.evaluations;
+      out.cancelled = r.cancelled;
+      if (formulation.maxScaledViolation(r.y) < v) y = r.y;
+    }
+  }
+  out.solution = formulation.decode(y);
+  out.solution.iterations = out.evaluations;
+  out.solution.start_index = index;
+  out.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count();
+  out.solution.solve_time_ms = out.time_ms;
+  return out;
+}
+
+bool sameGrasp(const GraspSolution& a, const GraspSolution& b, double length_scale) {
+  const double angle_tol = 1e-3;
+  auto close = [&](const VectorXd& x, const VectorXd& y) {
+    return (x - y).cwiseAbs().maxCoeff() < angle_tol;
+  };
+  if (!close(a.q_touching, b.q_touching) || !close(a.q_grasping, b.q_grasping) ||
+      !close(a.q_reference, b.q_reference))
+    return false;
+  if ((a.X_WP.translation() - b.X_WP.translation()).norm() > 1e-3 * length_scale) return false;
+  const Eigen::AngleAxisd d(a.X_WP.linear().transpose() * b.X_WP.linear());
+  return std::abs(d.angle()) < angle_tol;
+}
+
+SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOptions& options) {
+  validate(problem);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto shared = std::make_shared<const GraspProblem>(problem);
+  const int starts = std::max(problem.solver.starts, 0);
+  int threads = problem.solver.threads;
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min(threads, std::max(starts, 1)));
+
+  std::vector<StartOutcome> outcomes(starts);
+  std::vector<bool> done(starts, false);
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  int finished = 0, feasible = 0;
+  GraspSolution best;
+  bool has_best = false;
+  std::exception_ptr error;
+
+  auto worker = [&]() {
+    try {
+      KinestaticProblem formulation(shared);
+      for (;;) {
+        if (options.cancel && options.cancel->load()) return;
+        const int i = next.fetch_add(1);
+        if (i >= starts) return;
+        StartOutcome o = runStart(formulation, i);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (o.cancelled) return;  // an interrupted start says nothing
+        outcomes[i] = std::move(o);
+        done[i] = true;
+        ++finished;
+        const GraspSolution& s = outcomes[i].solution;
+        if (s.feasible) {
+          ++feasible;
+          if (!has_best || s.energy < best.energy) {
+            best = s;
+            has_best = true;
+          }
+        }
+        if (options.progress) {
+          SynthesisProgress pr;
+          pr.starts_done = finished;
+          pr.starts_total = starts;
+          pr.feasible = feasible;
+          pr.best_energy = has_best ? best.energy : std::numeric_limits<double>::quiet_NaN();
+          pr.latest_best = has_best ? &best : nullptr;
+          options.progress(pr);
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+
+  SynthesisResult result;
+  result.stats.starts = finished;
+  result.stats.feasible = feasible;
+  result.stats.threads = threads;
+  result.stats.seed = problem.solver.seed;
+  result.stats.cancelled = options.cancel && options.cancel->load();
+
+  std::vector<GraspSolution> feasible_solutions;
+  const GraspSolution* best_infeasible = nullptr;
+  double best_violation = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < starts; ++i) {
+    if (!done[i]) continue;
+    GraspSolution& s = outcomes[i].solution;
+    if (s.feasible) {
+      feasible_solutions.push_back(s);
+    } else {
+      const double v = s.max_violation;
+      if (v < best_violation) {
+        best_violation = v;
+        best_infeasible = &s;
+      }
+    }
+  }
+  std::stable_sort(feasible_solutions.begin(), feasible_solutions.end(),
+                   [](const GraspSolution& a, const GraspSolution& b) {
+                     return a.energy < b.energy;
+                   });
+  const double length = problem.object->boundingRadius();
+  for (GraspSolution& s : feasible_solutions) {
+    bool duplicate = false;
+    for (const GraspSolution& kept : result.solutions)
+      if (sameGrasp(s, kept, length)) {
+        duplicate = true;
+        break;
+      }
+    if (!duplicate) result.solutions.push_back(std::move(s));
+  }
+  result.stats.distinct = static_cast<int>(result.solutions.size());
+  if (static_cast<int>(result.solutions.size()) > problem.solver.max_solutions)
+    result.solutions.resize(std::max(problem.solver.max_solutions, 0));
+  if (result.solutions.empty() && best_infeasible) {
+    result.has_best_infeasible = true;
+    result.best_infeasible = *best_infeasible;
+  }
+
+  if (options.compute_clearance) {
+    const ClearanceChecker checker(*problem.hand, *problem.object);
+    HandState st(*problem.hand);
+    auto clearanceOf = [&](GraspSolution& s) {
+      const ClearanceRequest request;
+      forwardKinematics(*problem.hand, s.q_touching, st);
+      s.clearance = checker.compute(st, s.X_WP, request).min_distance;
+      forwardKinematics(*problem.hand, s.q_grasping, st);
+      s.clearance_grasping = checker.compute(st, s.X_WP, request).min_distance;
+    };
+    for (GraspSolution& s : result.solutions) clearanceOf(s);
+    if (result.has_best_infeasible) clearanceOf(result.best_infeasible);
+  }
+  result.stats.wall_time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace prehensile

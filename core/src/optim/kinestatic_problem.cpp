@@ -1,0 +1,1055 @@
+#include "prehensile/core/optim/kinestatic_problem.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include "internal/rotation.hpp"
+#include "prehensile/core/kinematics/forward_kinematics.hpp"
+
+namespace prehensile {
+
+using Eigen::Matrix3d;
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+using internal::skew;
+
+std::string toString(ConstraintGroup group) {
+  switch (group) {
+    case ConstraintGroup::kReachability: return "reachability (1)";
+    case ConstraintGroup::kAlignment: return "normal alignment (2)";
+    case ConstraintGroup::kPenetration: return "no interpenetration (3)";
+    case ConstraintGroup::kObjectBalance: return "object equilibrium (9)";
+    case ConstraintGroup::kFrictionCone: return "friction cone (10)";
+    case ConstraintGroup::kHandBalance: return "hand equilibrium (13)";
+    case ConstraintGroup::kTorqueMax: return "torque max (15)";
+    case ConstraintGroup::kTorqueMin: return "torque min (16)";
+    case ConstraintGroup::kJointLimits: return "joint limits (4, 14)";
+    case ConstraintGroup::kSurfaceRegion: return "contact region";
+  }
+  return "unknown";
+}
+
+namespace {
+
+/// A revolute joint on a kinematic path, with the dof that drives it.
+struct PathJoint {
+  int joint = -1;
+  int dof = -1;
+  double multiplier = 1.0;
+};
+
+/// A point fixed in a link, tested against the object's inside/outside function (3).
+struct SamplePoint {
+  int link = -1;
+  Vector3d p_L = Vector3d::Zero();
+  double margin = 0.0;  ///< required clearance of the point (the phalanx radius)
+  int contact = -1;     ///< contact whose finger carries it; -1 for the palm
+  std::string name;
+};
+
+/// The tangent-plane test of the paper's (3): joint origin on the outer side of the
+/// tangent plane at its finger's contact.
+struct PlaneTest {
+  int contact = -1;
+  int link = -1;  ///< the joint's child link; its origin is the joint origin
+  std::string name;
+};
+
+struct ContactData {
+  int finger = -1;
+  int tip_link = -1;
+  int patch = 0;
+  Vector3d p_T, n_T;
+  std::array<Vector3d, 2> u_T;  ///< tip tangent axes, perpendicular to n_T
+  ContactModel model = ContactModel::kPCWF;
+  double kn = 1, kt = 1, ktheta = 0, mu = 0.5, nu = 0.1;
+  bool align = false;
+  std::vector<PathJoint> path;  ///< revolute joints root -> tip
+};
+
+/// World position of a link point and its derivatives.
+struct PointEval {
+  Vector3d p_P;        ///< palm frame
+  Vector3d x;          ///< world
+  MatrixXd J;          ///< 3 x m, world, dof level
+  Eigen::Matrix<double, 3, 6> P;  ///< 3 x palm_size (first columns used)
+};
+
+}  // namespace
+
+struct KinestaticProblem::Impl {
+  std::shared_ptr<const GraspProblem> problem;
+  const HandModel* hand = nullptr;
+  const ParametricSurface* object = nullptr;
+  bool planar = false;
+  int D = 3;  ///< positional rows per vector constraint (2 planar)
+  int m = 0;
+  VariableLayout L;
+  ProblemScales S;
+  std::vector<ContactData> contacts;
+  std::vector<std::vector<PathJoint>> link_path;  ///< revolute joints root -> link
+  std::vector<SamplePoint> samples_touching, samples_grasping, samples_palm;
+  std::vector<PlaneTest> plane_tests;
+  std::vector<bool> dof_active;  ///< dof moves a contact's finger
+  VectorXd kq, tau_min, tau_max;
+  VectorXd lb, ub;
+  std::vector<ConstraintRow> eq_rows, in_rows;
+  Matrix3d R_base = Matrix3d::Identity();
+
+  // Evaluation buffers.
+  HandState st_t, st_g;
+  VectorXd cached_y;
+  bool cached_grad = false;
+  bool cache_valid = false;
+  Matrix3d R;
+  Vector3d t;
+  std::array<Matrix3d, 3> dR;  ///< dR/drot_i
+  int n_rot = 0;
+  VectorXd eq, in;
+  MatrixXd eq_jac, in_jac;
+  double obj = 0;
+  VectorXd obj_grad;
+
+  explicit Impl(std::shared_ptr<const GraspProblem> p);
+  void buildLayout();
+  void buildSamples();
+  void buildRows();
+  void buildBounds();
+  void evaluate(const VectorXd& y, bool grad);
+  void palmFromY(const VectorXd& y);
+  void pointEval(const HandState& st, int link, const Vector3d& p_L, bool grad,
+                 PointEval& out) const;
+  /// d(R v_P)/d palm columns for a palm-frame vector v_P (rotation part only).
+  void palmRotationColumns(const Vector3d& v_P, Eigen::Matrix<double, 3, 6>& P) const;
+};
+
+KinestaticProblem::Impl::Impl(std::shared_ptr<const GraspProblem> p) : problem(std::move(p)) {
+  if (!problem || !problem->hand || !problem->object)
+    throw std::invalid_argument("KinestaticProblem: problem without hand or object");
+  hand = problem->hand.get();
+  object = problem->object.get();
+  planar = hand->planar;
+  if (planar != object->planar())
+    throw std::invalid_argument(planar ? "a planar hand needs a planar object"
+                                       : "a spatial hand needs a spatial object");
+  D = planar ? 2 : 3;
+  m = hand->dofCount();
+  kq = problem->joint_stiffness;
+  tau_min = problem->torque_min;
+  tau_max = problem->torque_max;
+
+  // Revolute path of every link, root first.
+  link_path.assign(hand->links.size(), {});
+  for (std::size_t l = 0; l < hand->links.size(); ++l) {
+    std::vector<PathJoint> path;
+    int link = static_cast<int>(l);
+    while (link >= 0 && hand->links[link].parent_joint >= 0) {
+      const Joint& j = hand->joints[hand->links[link].parent_joint];
+      if (j.type == JointType::kRevolute)
+        path.push_back({hand->links[link].parent_joint, j.dof, j.multiplier});
+      link = j.parent_link;
+    }
+    std::reverse(path.begin(), path.end());
+    link_path[l] = std::move(path);
+  }
+
+  dof_active.assign(m, false);
+  for (const ContactSpec& cs : problem->contacts) {
+    const Finger& f = hand->fingers.at(cs.finger);
+    ContactData c;
+    c.finger = cs.finger;
+    c.tip_link = f.tip_link;
+    c.patch = cs.patch;
+    c.p_T = f.contact.p_T;
+    c.n_T = f.contact.n_T.normalized();
+    if (planar) {
+      c.u_T[0] = Vector3d::UnitZ().cross(c.n_T).normalized();
+      c.u_T[1] = Vector3d::UnitZ();
+    } else {
+      Vector3d a = std::abs(c.n_T.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
+      c.u_T[0] = c.n_T.cross(a).normalized();
+      c.u_T[1] = c.n_T.cross(c.u_T[0]).normalized();
+    }
+    c.model = cs.model;
+    c.kn = cs.stiffness(0);
+    c.kt = cs.model == ContactModel::kPC ? 0.0 : cs.stiffness(1);
+    c.ktheta = cs.model == ContactModel::kSF ? cs.stiffness(cs.stiffness.size() - 1) : 0.0;
+    c.mu = cs.friction;
+    c.nu = cs.torsional_friction;
+    c.align = cs.align_normal;
+    c.path = link_path[c.tip_link];
+    for (const PathJoint& pj : c.path) dof_active[pj.dof] = true;
+    contacts.push_back(c);
+  }
+
+  // Scales: length from the object, torque from the limits, force = torque / finger length.
+  S.length = object->boundingRadius();
+  double tmin = 0, tmax = 0;
+  int n_active = 0;
+  for (int k = 0; k < m; ++k) {
+    if (!dof_active[k]) continue;
+    tmin += tau_min(k);
+    tmax += tau_max(k);
+    ++n_active;
+  }
+  n_active = std::max(n_active, 1);
+  tmin /= n_active;
+  tmax /= n_active;
+  S.torque = tmin > 0 ? std::sqrt(tmin * tmax) : 0.1 * tmax;
+  double reach = 0;
+  {
+    HandState st(*hand);
+    forwardKinematics(*hand, VectorXd::Zero(m), st);
+    for (const ContactData& c : contacts) {
+      double len = 0;
+      Vector3d prev = Vector3d::Zero();
+      bool first = true;
+      for (const PathJoint& pj : c.path) {
+        const Vector3d o = st.origin_P[pj.joint];
+        if (!first) len += (o - prev).norm();
+        prev = o;
+        first = false;
+      }
+      len += (st.X_PL[c.tip_link] * c.p_T - prev).norm();
+      reach = std::max(reach, len);
+    }
+  }
+  if (reach <= 0) reach = S.length;
+  S.force = S.torque / reach;
+  double kmean = 0;
+  for (int k = 0; k < m; ++k) kmean += kq(k);
+  kmean /= std::max(m, 1);
+  S.energy = S.torque * S.torque / std::max(kmean, 1e-12);
+
+  buildLayout();
+  buildSamples();
+  buildRows();
+  buildBounds();
+  st_t = HandState(*hand);
+  st_g = HandState(*hand);
+  eq.resize(eq_rows.size());
+  in.resize(in_rows.size());
+  eq_jac.setZero(eq_rows.size(), L.size);
+  in_jac.setZero(in_rows.size(), L.size);
+  obj_grad.setZero(L.size);
+}
+
+void KinestaticProblem::Impl::buildLayout() {
+  L.dofs = m;
+  L.q_reference = 0;
+  L.q_grasping = m;
+  L.q_touching = 2 * m;
+  L.palm = 3 * m;
+  L.palm_size = planar ? 3 : 6;
+  n_rot = planar ? 1 : 3;
+  L.gamma = L.palm + L.palm_size;
+  int off = L.gamma;
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const int a = object->parameterCount();
+    L.gamma_offset.push_back(off);
+    L.gamma_size.push_back(a);
+    off += a;
+  }
+  L.size = off;
+}
+
+void KinestaticProblem::Impl::buildSamples() {
+  const int ns = std::max(problem->phalanx_samples, 1);
+  // Radius of a link's collision geometry: the margin its axis points must keep.
+  auto linkRadius = [&](int link) {
+    double r = 0;
+    for (const LinkShape& s : hand->links[link].collisions) {
+      switch (s.kind) {
+        case LinkShape::Kind::kCylinder:
+        case LinkShape::Kind::kCapsule:
+        case LinkShape::Kind::kSphere: r = std::max(r, s.size(0)); break;
+        case LinkShape::Kind::kBox: r = std::max(r, 0.5 * s.size.minCoeff()); break;
+        case LinkShape::Kind::kMesh: break;
+      }
+    }
+    return r;
+  };
+  for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
+    const ContactData& c = contacts[ci];
+    const Finger& f = hand->fingers[c.finger];
+    // Segments between consecutive link origins of the chain, each fixed in its parent link,
+    // starting at the first moving link; the last one runs to the contact point.
+    int first_moving = -1;
+    for (std::size_t k = 0; k < f.joints.size(); ++k)
+      if (hand->joints[f.joints[k]].type == JointType::kRevolute) {
+        first_moving = static_cast<int>(k);
+        break;
+      }
+    if (first_moving < 0) continue;
+    for (std::size_t k = first_moving; k < f.links.size(); ++k) {
+      const int link = f.links[k];
+      const bool tip = link == c.tip_link;
+      const Vector3d end = tip ? c.p_T : hand->joints[f.joints[k + 1]].X_PJ.translation();
+      const double len = end.norm();
+      const double radius = linkRadius(link);
+      const std::string base = f.name + "/" + hand->links[link].name;
+      // Joint origin: the paper's tangent-plane test, and the inside/outside test.
+      if (hand->links[link].parent_joint >= 0 &&
+          hand->joints[hand->links[link].parent_joint].type == JointType::kRevolute)
+        plane_tests.push_back({static_cast<int>(ci), link, base + " origin"});
+      if (len < 1e-9 * S.length) {
+        continue;
+      }
+      // Near the contact the fingertip touches by design: stop short of it.
+      double stop = 1.0;
+      if (tip) {
+        const double exclusion = std::max(2.0 * radius, 0.25 * len);
+        stop = std::max(0.0, 1.0 - exclusion / len);
+      }
+      for (int s = 0; s <= ns; ++s) {
+        const double lambda = stop * static_cast<double>(s) / ns;
+        if (tip && s == ns && stop <= 0) break;
+        SamplePoint sp{link, lambda * end, radius, static_cast<int>(ci),
+                       base + " at " + std::to_string(lambda).substr(0, 4)};
+        samples_touching.push_back(sp);
+        if (!tip) samples_grasping.push_back(sp);
+      }
+    }
+  }
+  // Palm: corners and face centres of its boxes.
+  for (const LinkShape& s : hand->links[0].collisions) {
+    if (s.kind != LinkShape::Kind::kBox) continue;
+    const Vector3d h = 0.5 * s.size;
+    for (int ix = -1; ix <= 1; ++ix)
+      for (int iy = -1; iy <= 1; ++iy)
+        for (int iz = -1; iz <= 1; ++iz) {
+          const int nz = (ix != 0) + (iy != 0) + (iz != 0);
+          if (nz == 2) continue;  // keep corners (3) and face centres (1)
+          if (nz == 0) continue;
+          const Vector3d p = s.X_LS * Vector3d(ix * h.x(), iy * h.y(), iz * h.z());
+          samples_palm.push_back({0, p, 0.0, -1, "palm"});
+        }
+  }
+}
+
+void KinestaticProblem::Impl::buildRows() {
+  const char* axes[] = {"x", "y", "z"};
+  const std::string len_unit = hand->length_unit;
+  const std::string force_unit = "N";
+  const std::string torque_unit = "N " + len_unit;
+  for (const ContactData& c : contacts) {
+    const std::string fname = hand->fingers[c.finger].name;
+    for (int d = 0; d < D; ++d)
+      eq_rows.push_back({ConstraintGroup::kReachability, S.length, len_unit,
+                         "contact " + fname + ", " + axes[d], true});
+    if (c.align)
+      for (int d = 0; d < D - 1; ++d)
+        eq_rows.push_back({ConstraintGroup::kAlignment, 1.0, "",
+                           "contact " + fname + ", tangent " + std::to_string(d + 1), true});
+  }
+  for (int d = 0; d < D; ++d)
+    eq_rows.push_back({ConstraintGroup::kObjectBalance, S.force, force_unit,
+                       std::string("force ") + axes[d]});
+  for (int d = planar ? 2 : 0; d < 3; ++d)
+    eq_rows.push_back({ConstraintGroup::kObjectBalance, S.force * S.length,
+                       force_unit + " " + len_unit, std::string("moment ") + axes[d]});
+  for (int k = 0; k < m; ++k)
+    if (dof_active[k])
+      eq_rows.push_back(
+          {ConstraintGroup::kHandBalance, S.torque, torque_unit, "joint " + hand->dof_names[k]});
+
+  for (const ContactData& c : contacts) {
+    const std::string fname = hand->fingers[c.finger].name;
+    if (c.align)
+      in_rows.push_back({ConstraintGroup::kAlignment, 1.0, "",
+                         "contact " + fname + ": fingertip normal must oppose the object's",
+                         true});
+    in_rows.push_back({ConstraintGroup::kFrictionCone, S.force, force_unit,
+                       "contact " + fname + ": normal force must push"});
+    if (c.model != ContactModel::kPC)
+      in_rows.push_back({ConstraintGroup::kFrictionCone, S.force, force_unit,
+                         "contact " + fname + ": tangential force outside the cone"});
+  }
+  for (int k = 0; k < m; ++k) {
+    if (!dof_active[k]) continue;
+    in_rows.push_back({ConstraintGroup::kTorqueMax, S.torque, torque_unit,
+                       "joint " + hand->dof_names[k] + ": tau above max"});
+    in_rows.push_back({ConstraintGroup::kTorqueMax, S.torque, torque_unit,
+                       "joint " + hand->dof_names[k] + ": -tau above max"});
+    if (tau_min(k) > 0)
+      in_rows.push_back({ConstraintGroup::kTorqueMin, S.torque, torque_unit,
+                         "joint " + hand->dof_names[k] + ": |tau| below min"});
+  }
+  for (const PlaneTest& p : plane_tests)
+    in_rows.push_back({ConstraintGroup::kPenetration, S.length, len_unit,
+                       p.name + " behind the tangent plane (touching)", true});
+  for (const SamplePoint& s : samples_touching)
+    in_rows.push_back(
+        {ConstraintGroup::kPenetration, S.length, len_unit, s.name + " inside (touching)", true});
+  for (const SamplePoint& s : samples_grasping)
+    in_rows.push_back(
+        {ConstraintGroup::kPenetration, S.length, len_unit, s.name + " inside (grasping)"});
+  for (const SamplePoint& s : samples_palm)
+    in_rows.push_back(
+        {ConstraintGroup::kPenetration, S.length, len_unit, s.name + " inside", true});
+}
+
+void KinestaticProblem::Impl::buildBounds() {
+  lb.resize(L.size);
+  ub.resize(L.size);
+  VectorXd qlo = hand->dof_lower, qhi = hand->dof_upper;
+  // A mimic joint's own limits bound the dof it follows too.
+  for (const Joint& j : hand->joints) {
+    if (j.type != JointType::kRevolute || j.dof < 0) continue;
+    if (j.multiplier == 0) continue;
+    double lo = (j.lower - j.offset) / j.multiplier;
+    double hi = (j.upper - j.offset) / j.multiplier;
+    if (lo > hi) std::swap(lo, hi);
+    qlo(j.dof) = std::max(qlo(j.dof), lo);
+    qhi(j.dof) = std::min(qhi(j.dof), hi);
+  }
+  for (int k = 0; k < m; ++k) {
+    const double span = std::min(tau_max(k) / kq(k), std::numbers::pi);
+    lb(L.q_reference + k) = qlo(k) - span;
+    ub(L.q_reference + k) = qhi(k) + span;
+    lb(L.q_grasping + k) = lb(L.q_touching + k) = qlo(k);
+    ub(L.q_grasping + k) = ub(L.q_touching + k) = qhi(k);
+  }
+  // Palm position: within reach of the object unless the problem bounds it.
+  double reach = 0;
+  {
+    HandState st(*hand);
+    forwardKinematics(*hand, VectorXd::Zero(m), st);
+    for (const ContactData& c : contacts) {
+      double len = 0;
+      Vector3d prev = Vector3d::Zero();
+      for (const PathJoint& pj : c.path) {
+        len += (st.origin_P[pj.joint] - prev).norm();
+        prev = st.origin_P[pj.joint];
+      }
+      len += (st.X_PL[c.tip_link] * c.p_T - prev).norm();
+      reach = std::max(reach, len);
+    }
+  }
+  const double box = object->boundingRadius() + reach;
+  for (int d = 0; d < (planar ? 2 : 3); ++d) {
+    lb(L.palm + d) = problem->has_palm_bounds ? problem->palm_bounds.lower(d) : -box;
+    ub(L.palm + d) = problem->has_palm_bounds ? problem->palm_bounds.upper(d) : box;
+  }
+  for (int r = 0; r < n_rot; ++r) {
+    lb(L.palm + L.palm_size - n_rot + r) = -std::numbers::pi;
+    ub(L.palm + L.palm_size - n_rot + r) = std::numbers::pi;
+  }
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const ParameterBox& box_c = problem->contacts[c].region;
+    for (int a = 0; a < L.gamma_size[c]; ++a) {
+      lb(L.gamma_offset[c] + a) = box_c.lower(a);
+      ub(L.gamma_offset[c] + a) = box_c.upper(a);
+    }
+  }
+}
+
+void KinestaticProblem::Impl::palmFromY(const VectorXd& y) {
+  if (planar) {
+    const double th = y(L.palm + 2);
+    R = Eigen::AngleAxisd(th, Vector3d::UnitZ()).toRotationMatrix();
+    t = Vector3d(y(L.palm), y(L.palm + 1), 0);
+    dR[0] = skew(Vector3d::UnitZ()) * R;
+  } else {
+    const Vector3d r = y.segment<3>(L.palm + 3);
+    const Matrix3d E = internal::expSO3(r);
+    R = R_base * E;
+    t = y.segment<3>(L.palm);
+    const auto dE = internal::expSO3Derivatives(r, E);
+    for (int i = 0; i < 3; ++i) dR[i] = R_base * dE[i];
+  }
+}
+
+void KinestaticProblem::Impl::palmRotationColumns(const Vector3d& v_P,
+                                                  Eigen::Matrix<double, 3, 6>& P) const {
+  const int rot0 = L.palm_size - n_rot;
+  for (int i = 0; i < n_rot; ++i) P.col(rot0 + i) = dR[i] * v_P;
+}
+
+void KinestaticProblem::Impl::pointEval(const HandState& st, int link, const Vector3d& p_L,
+                                        bool grad, PointEval& out) const {
+  out.p_P = st.X_PL[link] * p_L;
+  out.x = R * out.p_P + t;
+  if (!grad) return;
+  out.J.setZero(3, m);
+  for (const PathJoint& pj : link_path[link]) {
+    const Vector3d c = st.axis_P[pj.joint].cross(out.p_P - st.origin_P[pj.joint]);
+    out.J.col(pj.dof) += pj.multiplier * (R * c);
+  }
+  out.P.setZero();
+  if (planar) {
+    out.P(0, 0) = 1;
+    out.P(1, 1) = 1;
+  } else {
+    out.P.leftCols<3>().setIdentity();
+  }
+  palmRotationColumns(out.p_P, out.P);
+}
+
+void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
+  if (cache_valid && (cached_grad || !grad) && y.size() == cached_y.size() && y == cached_y)
+    return;
+  palmFromY(y);
+  const VectorXd qr = y.segment(L.q_reference, m);
+  const VectorXd qg = y.segment(L.q_grasping, m);
+  const VectorXd qt = y.segment(L.q_touching, m);
+  forwardKinematics(*hand, qt, st_t);
+  forwardKinematics(*hand, qg, st_g);
+  const int n = L.size;
+  const int rot0 = L.palm + L.palm_size - n_rot;
+  if (grad) {
+    eq_jac.setZero();
+    in_jac.setZero();
+    obj_grad.setZero();
+  }
+
+  // Objective (19).
+  {
+    const VectorXd dq = qr - qg;
+    obj = 0.5 * dq.dot(kq.cwiseProduct(dq)) / S.energy;
+    if (grad) {
+      const VectorXd g = kq.cwiseProduct(dq) / S.energy;
+      obj_grad.segment(L.q_reference, m) = g;
+      obj_grad.segment(L.q_grasping, m) = -g;
+    }
+  }
+
+  int ie = 0, ii = 0;
+  // Sums for the object balance (9).
+  Vector3d sum_f = problem->external_wrench.head<3>();
+  Vector3d sum_m = problem->external_wrench.tail<3>();
+  MatrixXd dsum_f, dsum_m;
+  if (grad) {
+    dsum_f.setZero(3, n);
+    dsum_m.setZero(3, n);
+  }
+  // Per-dof J^T f accumulators for (13).
+  VectorXd jtf = VectorXd::Zero(m);
+  MatrixXd djtf;
+  if (grad) djtf.setZero(m, n);
+
+  // Friction rows are emitted after all equalities; collect them per contact here.
+  struct ConeRow {
+    double value;
+    Eigen::RowVectorXd grad;
+  };
+  std::vector<ConeRow> cone_rows;
+  std::vector<ConeRow> align_ineq_rows;
+
+  PointEval et, eg;
+  for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
+    const ContactData& c = contacts[ci];
+    const int go = L.gamma_offset[ci];
+    const int ga = L.gamma_size[ci];
+    Eigen::Vector2d gamma = Eigen::Vector2d::Zero();
+    for (int a = 0; a < ga; ++a) gamma(a) = y(go + a);
+    const SurfacePoint sp = object->evaluate(c.patch, gamma);
+
+    pointEval(st_t, c.tip_link, c.p_T, grad, et);
+    pointEval(st_g, c.tip_link, c.p_T, grad, eg);
+
+    // (1) reachability.
+    for (int d = 0; d < D; ++d) {
+      eq(ie) = (et.x(d) - sp.p(d)) / S.length;
+      if (grad) {
+        auto row = eq_jac.row(ie);
+        row.segment(L.q_touching, m) = et.J.row(d) / S.length;
+        row.segment(L.palm, L.palm_size) = et.P.row(d).head(L.palm_size) / S.length;
+        for (int a = 0; a < ga; ++a) row(go + a) = -sp.dp(d, a) / S.length;
+      }
+      ++ie;
+    }
+
+    // Fingertip axes at touching, in the world.
+    const Matrix3d Rt = R * st_t.X_PL[c.tip_link].linear();
+    // Angular Jacobian columns at touching (world, dof level).
+    MatrixXd Jw_t;
+    if (grad) {
+      Jw_t.setZero(3, m);
+      for (const PathJoint& pj : c.path)
+        Jw_t.col(pj.dof) += pj.multiplier * (R * st_t.axis_P[pj.joint]);
+    }
+    // Derivative rows of n_obj . v for v = R_t v_T (fixed in the tip).
+    auto dotRow = [&](const Vector3d& v_T, Eigen::RowVectorXd& g) {
+      const Vector3d v = Rt * v_T;
+      g.setZero(n);
+      for (int k = 0; k < m; ++k) g(L.q_touching + k) = sp.n.dot(Vector3d(Jw_t.col(k)).cross(v));
+      const Vector3d v_P = st_t.X_PL[c.tip_link].linear() * v_T;
+      for (int i = 0; i < n_rot; ++i) g(rot0 + i) = sp.n.dot(dR[i] * v_P);
+      for (int a = 0; a < ga; ++a) g(go + a) = sp.dn.col(a).dot(v);
+    };
+
+    // (2) alignment: the object normal is orthogonal to the tip's tangent axes, and opposes
+    // the tip normal (an inequality selects that branch).
+    if (c.align) {
+      Eigen::RowVectorXd g;
+      for (int d = 0; d < D - 1; ++d) {
+        eq(ie) = sp.n.dot(Rt * c.u_T[d]);
+        if (grad) {
+          dotRow(c.u_T[d], g);
+          eq_jac.row(ie) = g;
+        }
+        ++ie;
+      }
+      ConeRow r{sp.n.dot(Rt * c.n_T) + 0.5, Eigen::RowVectorXd()};
+      if (grad) dotRow(c.n_T, r.grad);
+      align_ineq_rows.push_back(std::move(r));
+    }
+
+    // Spring law: f = K(n_in) (x_g - x_t), K = kt I + (kn - kt) n n^T.
+    const Vector3d n_in = -sp.n;
+    const Vector3d d = eg.x - et.x;
+    const double nd = n_in.dot(d);
+    const Vector3d f = c.kt * d + (c.kn - c.kt) * nd * n_in;
+    const Matrix3d K = c.kt * Matrix3d::Identity() + (c.kn - c.kt) * n_in * n_in.transpose();
+    MatrixXd df;  // 3 x n
+    if (grad) {
+      df.setZero(3, n);
+      df.middleCols(L.q_grasping, m) = K * eg.J;
+      df.middleCols(L.q_touching, m) = -K * et.J;
+      df.middleCols(L.palm, L.palm_size) =
+          K * (eg.P.leftCols(L.palm_size) - et.P.leftCols(L.palm_size));
+      const Matrix3d dfdn = (c.kn - c.kt) * (n_in * d.transpose() + nd * Matrix3d::Identity());
+      for (int a = 0; a < ga; ++a) df.col(go + a) = dfdn * (-sp.dn.col(a));
+    }
+
+    // SF torsion: m = ktheta * s * axis, s = axis . (u_t x u_g) ~ sin(twist).
+    Vector3d mom = Vector3d::Zero();
+    MatrixXd dmom;
+    if (grad) dmom.setZero(3, n);
+    if (c.model == ContactModel::kSF) {
+      const Vector3d axis = planar ? Vector3d::UnitZ() : Vector3d(sp.n);
+      const Vector3d uT = planar ? c.n_T : c.u_T[0];
+      const Matrix3d Rg = R * st_g.X_PL[c.tip_link].linear();
+      const Vector3d ut = Rt * uT, ug = Rg * uT;
+      const Vector3d cr = ut.cross(ug);
+      const double s = axis.dot(cr);
+      mom = c.ktheta * s * axis;
+      if (grad) {
+        Eigen::RowVectorXd ds = Eigen::RowVectorXd::Zero(n);
+        for (const PathJoint& pj : c.path) {
+          const Vector3d wt = pj.multiplier * (R * st_t.axis_P[pj.joint]);
+          const Vector3d wg = pj.multiplier * (R * st_g.axis_P[pj.joint]);
+          ds(L.q_touching + pj.dof) += axis.dot(wt.cross(ut).cross(ug));
+          ds(L.q_grasping + pj.dof) += axis.dot(ut.cross(wg.cross(ug)));
+        }
+        const Vector3d ut_P = st_t.X_PL[c.tip_link].linear() * uT;
+        const Vector3d ug_P = st_g.X_PL[c.tip_link].linear() * uT;
+        for (int i = 0; i < n_rot; ++i)
+          ds(rot0 + i) = axis.dot((dR[i] * ut_P).cross(ug) + ut.cross(dR[i] * ug_P));
+        if (!planar)
+          for (int a = 0; a < ga; ++a) ds(go + a) = sp.dn.col(a).dot(cr);
+        dmom = c.ktheta * axis * ds;
+        if (!planar)
+          for (int a = 0; a < ga; ++a) dmom.col(go + a) += c.ktheta * s * sp.dn.col(a);
+      }
+    }
+
+    // (9) sums: forces, and moments about the origin with arms at x_g.
+    sum_f += f;
+    sum_m += eg.x.cross(f) + mom;
+    if (grad) {
+      dsum_f += df;
+      MatrixXd dxg = MatrixXd::Zero(3, n);
+      dxg.middleCols(L.q_grasping, m) = eg.J;
+      dxg.middleCols(L.palm, L.palm_size) = eg.P.leftCols(L.palm_size);
+      for (int col = 0; col < n; ++col)
+        dsum_m.col(col) += Vector3d(dxg.col(col)).cross(f) + eg.x.cross(Vector3d(df.col(col))) +
+                           dmom.col(col);
+    }
+
+    // (13) J(q_g)^T f per dof, in the palm frame: column c_j = a_j x (p - o_j).
+    {
+      const Vector3d f_P = R.transpose() * f;
+      const Vector3d m_P = R.transpose() * mom;
+      const int np = static_cast<int>(c.path.size());
+      std::vector<Vector3d> cj(np), aj(np);
+      for (int j = 0; j < np; ++j) {
+        aj[j] = st_g.axis_P[c.path[j].joint];
+        cj[j] = aj[j].cross(eg.p_P - st_g.origin_P[c.path[j].joint]);
+        jtf(c.path[j].dof) += c.path[j].multiplier * (cj[j].dot(f_P) + aj[j].dot(m_P));
+      }
+      if (grad) {
+        // d f_P = R^T df + dR^T f (palm rotation).
+        MatrixXd dfP = R.transpose() * df;
+        MatrixXd dmP = R.transpose() * dmom;
+        for (int i = 0; i < n_rot; ++i) {
+          dfP.col(rot0 + i) += dR[i].transpose() * f;
+          dmP.col(rot0 + i) += dR[i].transpose() * mom;
+        }
+        for (int j = 0; j < np; ++j) {
+          const PathJoint& pj = c.path[j];
+          auto row = djtf.row(pj.dof);
+          row += pj.multiplier * (cj[j].transpose() * dfP + aj[j].transpose() * dmP);
+          // Second-order kinematics: dc_j/dq_i = a_i x c_j (i up to j), a_j x c_i (i after j);
+          // da_j/dq_i = a_i x a_j (i before j).
+          for (int i = 0; i < np; ++i) {
+            const PathJoint& pi = c.path[i];
+            const Vector3d dc = i <= j ? aj[i].cross(cj[j]) : aj[j].cross(cj[i]);
+            double v = dc.dot(f_P);
+            if (i < j) v += aj[i].cross(aj[j]).dot(m_P);
+            row(L.q_grasping + pi.dof) += pj.multiplier * pi.multiplier * v;
+          }
+        }
+      }
+    }
+
+    // (10) friction cone rows.
+    {
+      const double fn = f.dot(n_in);
+      ConeRow push{-fn / S.force, Eigen::RowVectorXd()};
+      Eigen::RowVectorXd dfn;
+      if (grad) {
+        dfn = n_in.transpose() * df;
+        for (int a = 0; a < ga; ++a) dfn(go + a) += f.dot(-sp.dn.col(a));
+        push.grad = -dfn / S.force;
+      }
+      cone_rows.push_back(std::move(push));
+      if (c.model != ContactModel::kPC) {
+        const Vector3d ft = f - fn * n_in;
+        const double eps = 1e-6 * S.force;
+        const double ftn = std::sqrt(ft.squaredNorm() + eps * eps);
+        double value = 0;
+        double mn = 0;
+        const double eps_m = 1e-6 * S.force * S.length;
+        if (c.model == ContactModel::kSF) {
+          mn = std::sqrt(mom.squaredNorm() + eps_m * eps_m);
+          value = ftn / c.mu + mn / c.nu - fn;
+        } else {
+          value = ftn - c.mu * fn;
+        }
+        ConeRow cone{value / S.force, Eigen::RowVectorXd()};
+        if (grad) {
+          MatrixXd dft = df - n_in * dfn;
+          for (int a = 0; a < ga; ++a) dft.col(go + a) -= fn * (-sp.dn.col(a));
+          Eigen::RowVectorXd dftn = (ft.transpose() * dft) / ftn;
+          if (c.model == ContactModel::kSF) {
+            Eigen::RowVectorXd dmn = (mom.transpose() * dmom) / mn;
+            cone.grad = (dftn / c.mu + dmn / c.nu - dfn) / S.force;
+          } else {
+            cone.grad = (dftn - c.mu * dfn) / S.force;
+          }
+        }
+        cone_rows.push_back(std::move(cone));
+      }
+    }
+  }
+
+  // (9) rows.
+  for (int d = 0; d < D; ++d) {
+    eq(ie) = sum_f(d) / S.force;
+    if (grad) eq_jac.row(ie) = dsum_f.row(d) / S.force;
+    ++ie;
+  }
+  for (int d = planar ? 2 : 0; d < 3; ++d) {
+    eq(ie) = sum_m(d) / (S.force * S.length);
+    if (grad) eq_jac.row(ie) = dsum_m.row(d) / (S.force * S.length);
+    ++ie;
+  }
+  // (13) rows: K_q (q_r - q_g) - J^T f = 0.
+  for (int k = 0; k < m; ++k) {
+    if (!dof_active[k]) continue;
+    eq(ie) = (kq(k) * (qr(k) - qg(k)) - jtf(k)) / S.torque;
+    if (grad) {
+      eq_jac.row(ie) = -djtf.row(k) / S.torque;
+      eq_jac(ie, L.q_reference + k) += kq(k) / S.torque;
+      eq_jac(ie, L.q_grasping + k) -= kq(k) / S.torque;
+    }
+    ++ie;
+  }
+
+  // Inequalities, in the order of buildRows().
+  std::size_t a_idx = 0, c_idx = 0;
+  for (const ContactData& c : contacts) {
+    if (c.align) {
+      in(ii) = align_ineq_rows[a_idx].value;
+      if (grad) in_jac.row(ii) = align_ineq_rows[a_idx].grad;
+      ++a_idx;
+      ++ii;
+    }
+    const int rows = c.model == ContactModel::kPC ? 1 : 2;
+    for (int r = 0; r < rows; ++r) {
+      in(ii) = cone_rows[c_idx].value;
+      if (grad) in_jac.row(ii) = cone_rows[c_idx].grad;
+      ++c_idx;
+      ++ii;
+    }
+  }
+  for (int k = 0; k < m; ++k) {
+    if (!dof_active[k]) continue;
+    const double tau = kq(k) * (qr(k) - qg(k));
+    const double dtau_dqr = kq(k);
+    in(ii) = (tau - tau_max(k)) / S.torque;
+    if (grad) {
+      in_jac(ii, L.q_reference + k) = dtau_dqr / S.torque;
+      in_jac(ii, L.q_grasping + k) = -dtau_dqr / S.torque;
+    }
+    ++ii;
+    in(ii) = (-tau - tau_max(k)) / S.torque;
+    if (grad) {
+      in_jac(ii, L.q_reference + k) = -dtau_dqr / S.torque;
+      in_jac(ii, L.q_grasping + k) = dtau_dqr / S.torque;
+    }
+    ++ii;
+    if (tau_min(k) > 0) {
+      // (16) as (tau_min^2 - tau^2) / (2 tau_min): smooth, and equal to tau_min - |tau| at the
+      // boundary, so its scale is a torque.
+      in(ii) = (tau_min(k) * tau_min(k) - tau * tau) / (2 * tau_min(k)) / S.torque;
+      if (grad) {
+        const double g = -tau / tau_min(k) / S.torque;
+        in_jac(ii, L.q_reference + k) = g * dtau_dqr;
+        in_jac(ii, L.q_grasping + k) = -g * dtau_dqr;
+      }
+      ++ii;
+    }
+  }
+  // (3) the paper's tangent-plane test at touching: (s_c - r) . n_in > 0.
+  for (const PlaneTest& p : plane_tests) {
+    const ContactData& c = contacts[p.contact];
+    const int go = L.gamma_offset[p.contact];
+    const int ga = L.gamma_size[p.contact];
+    Eigen::Vector2d gamma = Eigen::Vector2d::Zero();
+    for (int a = 0; a < ga; ++a) gamma(a) = y(go + a);
+    const SurfacePoint sp = object->evaluate(c.patch, gamma);
+    pointEval(st_t, p.link, Vector3d::Zero(), grad, et);
+    // Outside the tangent plane: (r - s) . n_out >= 0, written -(r - s) . n_out <= 0.
+    in(ii) = -(et.x - sp.p).dot(sp.n) / S.length;
+    if (grad) {
+      auto row = in_jac.row(ii);
+      row.segment(L.q_touching, m) = -(sp.n.transpose() * et.J) / S.length;
+      row.segment(L.palm, L.palm_size) =
+          -(sp.n.transpose() * et.P.leftCols(L.palm_size)) / S.length;
+      for (int a = 0; a < ga; ++a)
+        row(go + a) = -((-sp.dp.col(a)).dot(sp.n) + (et.x - sp.p).dot(sp.dn.col(a))) / S.length;
+    }
+    ++ii;
+  }
+  // (3) sampled phalanx points: inside/outside value at least the phalanx radius.
+  auto sampleRows = [&](const std::vector<SamplePoint>& samples, const HandState& st, int qoff) {
+    for (const SamplePoint& s : samples) {
+      pointEval(st, s.link, s.p_L, grad, et);
+      const InsideOutside io = object->insideOutside(et.x);
+      in(ii) = (s.margin - io.value) / S.length;
+      if (grad) {
+        auto row = in_jac.row(ii);
+        row.segment(qoff, m) = -(io.gradient.transpose() * et.J) / S.length;
+        row.segment(L.palm, L.palm_size) =
+            -(io.gradient.transpose() * et.P.leftCols(L.palm_size)) / S.length;
+      }
+      ++ii;
+    }
+  };
+  sampleRows(samples_touching, st_t, L.q_touching);
+  sampleRows(samples_grasping, st_g, L.q_grasping);
+  sampleRows(samples_palm, st_t, L.q_touching);
+
+  (void)ii;
+  (void)ie;
+  cached_y = y;
+  cached_grad = grad;
+  cache_valid = true;
+}
+
+// ---------------------------------------------------------------------------------------
+
+KinestaticProblem::KinestaticProblem(std::shared_ptr<const GraspProblem> problem)
+    : impl_(std::make_unique<Impl>(std::move(problem))) {}
+KinestaticProblem::~KinestaticProblem() = default;
+KinestaticProblem::KinestaticProblem(KinestaticProblem&&) noexcept = default;
+KinestaticProblem& KinestaticProblem::operator=(KinestaticProblem&&) noexcept = default;
+
+const GraspProblem& KinestaticProblem::problem() const { return *impl_->problem; }
+const VariableLayout& KinestaticProblem::layout() const { return impl_->L; }
+const ProblemScales& KinestaticProblem::scales() const { return impl_->S; }
+int KinestaticProblem::variableCount() const { return impl_->L.size; }
+int KinestaticProblem::equalityCount() const { return static_cast<int>(impl_->eq_rows.size()); }
+int KinestaticProblem::inequalityCount() const {
+  return static_cast<int>(impl_->in_rows.size());
+}
+const std::vector<ConstraintRow>& KinestaticProblem::equalityRows() const {
+  return impl_->eq_rows;
+}
+const std::vector<ConstraintRow>& KinestaticProblem::inequalityRows() const {
+  return impl_->in_rows;
+}
+const VectorXd& KinestaticProblem::lowerBounds() const { return impl_->lb; }
+const VectorXd& KinestaticProblem::upperBounds() const { return impl_->ub; }
+
+void KinestaticProblem::setPalmBaseRotation(const Matrix3d& R_base) {
+  impl_->R_base = R_base;
+  impl_->cache_valid = false;
+}
+const Matrix3d& KinestaticProblem::palmBaseRotation() const { return impl_->R_base; }
+
+Eigen::Isometry3d KinestaticProblem::palmPose(const VectorXd& y) const {
+  const Impl& I = *impl_;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (I.planar) {
+    X.linear() = Eigen::AngleAxisd(y(I.L.palm + 2), Vector3d::UnitZ()).toRotationMatrix();
+    X.translation() = Vector3d(y(I.L.palm), y(I.L.palm + 1), 0);
+  } else {
+    X.linear() = I.R_base * internal::expSO3(y.segment<3>(I.L.palm + 3));
+    X.translation() = y.segment<3>(I.L.palm);
+  }
+  return X;
+}
+
+void KinestaticProblem::setPalmPose(const Eigen::Isometry3d& X_WP, VectorXd& y) const {
+  const Impl& I = *impl_;
+  if (I.planar) {
+    const Matrix3d Rm = X_WP.linear();
+    y(I.L.palm) = X_WP.translation().x();
+    y(I.L.palm + 1) = X_WP.translation().y();
+    y(I.L.palm + 2) = std::atan2(Rm(1, 0), Rm(0, 0));
+  } else {
+    y.segment<3>(I.L.palm) = X_WP.translation();
+    y.segment<3>(I.L.palm + 3) = internal::logSO3(I.R_base.transpose() * X_WP.linear());
+  }
+}
+
+double KinestaticProblem::objective(const VectorXd& y, VectorXd* grad) {
+  impl_->evaluate(y, grad != nullptr);
+  if (grad) *grad = impl_->obj_grad;
+  return impl_->obj;
+}
+
+void KinestaticProblem::equalities(const VectorXd& y, VectorXd& c, MatrixXd* jac) {
+  impl_->evaluate(y, jac != nullptr);
+  c = impl_->eq;
+  if (jac) *jac = impl_->eq_jac;
+}
+
+void KinestaticProblem::inequalities(const VectorXd& y, VectorXd& c, MatrixXd* jac) {
+  impl_->evaluate(y, jac != nullptr);
+  c = impl_->in;
+  if (jac) *jac = impl_->in_jac;
+}
+
+double KinestaticProblem::maxScaledViolation(const VectorXd& y) {
+  Impl& I = *impl_;
+  I.evaluate(y, false);
+  double v = 0;
+  if (I.eq.size()) v = std::max(v, I.eq.cwiseAbs().maxCoeff());
+  if (I.in.size()) v = std::max(v, I.in.maxCoeff());
+  for (int k = 0; k < I.L.size; ++k) {
+    // Bounds in scaled units: angles are already O(1); palm and gamma by length.
+    const double s = (k >= I.L.palm && k < I.L.palm + (I.planar ? 2 : 3)) ? I.S.length : 1.0;
+    v = std::max(v, (I.lb(k) - y(k)) / s);
+    v = std::max(v, (y(k) - I.ub(k)) / s);
+  }
+  return v;
+}
+
+std::vector<ConstraintViolation> KinestaticProblem::violations(const VectorXd& y,
+                                                               double tolerance) {
+  Impl& I = *impl_;
+  I.evaluate(y, false);
+  // Worst row per group.
+  std::map<ConstraintGroup, std::pair<double, ConstraintViolation>> worst;
+  auto consider = [&](ConstraintGroup g, double scaled, double own, const std::string& detail) {
+    if (scaled <= tolerance) return;
+    auto it = worst.find(g);
+    if (it == worst.end() || scaled > it->second.first)
+      worst[g] = {scaled, ConstraintViolation{toString(g), own, detail}};
+  };
+  for (int r = 0; r < I.eq.size(); ++r) {
+    const ConstraintRow& row = I.eq_rows[r];
+    consider(row.group, std::abs(I.eq(r)), std::abs(I.eq(r)) * row.scale,
+             row.detail + (row.unit.empty() ? "" : " [" + row.unit + "]"));
+  }
+  for (int r = 0; r < I.in.size(); ++r) {
+    const ConstraintRow& row = I.in_rows[r];
+    consider(row.group, I.in(r), I.in(r) * row.scale,
+             row.detail + (row.unit.empty() ? "" : " [" + row.unit + "]"));
+  }
+  for (int k = 0; k < I.L.size; ++k) {
+    const double lo = I.lb(k) - y(k), hi = y(k) - I.ub(k);
+    const double v = std::max(lo, hi);
+    const bool is_q = k < I.L.palm;
+    const bool is_gamma = k >= I.L.gamma;
+    const ConstraintGroup g = is_gamma ? ConstraintGroup::kSurfaceRegion
+                                       : (is_q ? ConstraintGroup::kJointLimits
+                                               : ConstraintGroup::kReachability);
+    std::string name = "variable " + std::to_string(k);
+    if (is_q) {
+      const int dof = k % I.m;
+      const char* which[] = {"reference", "grasping", "touching"};
+      name = std::string(which[k / I.m]) + " " + I.hand->dof_names[dof];
+    }
+    consider(g, v, v, name + " outside its bounds");
+  }
+  std::vector<ConstraintViolation> out;
+  std::vector<std::pair<double, ConstraintViolation>> sorted;
+  for (auto& [g, p] : worst) sorted.push_back(p);
+  std::sort(sorted.begin(), sorted.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (auto& p : sorted) out.push_back(p.second);
+  return out;
+}
+
+GraspSolution KinestaticProblem::decode(const VectorXd& y) {
+  Impl& I = *impl_;
+  I.evaluate(y, false);
+  GraspSolution s;
+  s.y = y;
+  s.X_WP = palmPose(y);
+  s.q_reference = y.segment(I.L.q_reference, I.m);
+  s.q_grasping = y.segment(I.L.q_grasping, I.m);
+  s.q_touching = y.segment(I.L.q_touching, I.m);
+  const VectorXd dq = s.q_reference - s.q_grasping;
+  s.torques = I.kq.cwiseProduct(dq);
+  s.energy = 0.5 * dq.dot(s.torques);
+  const double tol = I.problem->solver.feasibility_tolerance;
+  s.max_violation = 0;
+  s.violations = violations(y, tol);
+  // max_violation in the constraint's own unit: the worst row's own value.
+  double worst_scaled = maxScaledViolation(y);
+  for (const ConstraintViolation& v : s.violations) s.max_violation = std::max(s.max_violation, v.value);
+  if (s.violations.empty()) {
+    // Report the largest residual even below tolerance, in own units.
+    double v = 0;
+    for (int r = 0; r < I.eq.size(); ++r) v = std::max(v, std::abs(I.eq(r)) * I.eq_rows[r].scale);
+    for (int r = 0; r < I.in.size(); ++r) v = std::max(v, I.in(r) * I.in_rows[r].scale);
+    s.max_violation = v;
+  }
+  s.feasible = worst_scaled <= tol;
+
+  PointEval et, eg;
+  for (std::size_t ci = 0; ci < I.contacts.size(); ++ci) {
+    const ContactData& c = I.contacts[ci];
+    SolvedContact sc;
+    sc.finger = c.finger;
+    sc.link = c.tip_link;
+    sc.p_T = c.p_T;
+    sc.n_T = c.n_T;
+    sc.gamma_size = I.L.gamma_size[ci];
+    for (int a = 0; a < sc.gamma_size; ++a) sc.gamma(a) = y(I.L.gamma_offset[ci] + a);
+    const SurfacePoint sp = I.object->evaluate(c.patch, sc.gamma);
+    sc.point = sp.p;
+    sc.normal = sp.n;
+    I.pointEval(I.st_t, c.tip_link, c.p_T, false, et);
+    I.pointEval(I.st_g, c.tip_link, c.p_T, false, eg);
+    sc.point_touching = et.x;
+    sc.point_grasping = eg.x;
+    const Vector3d n_in = -sp.n;
+    const Vector3d d = eg.x - et.x;
+    sc.force = c.kt * d + (c.kn - c.kt) * n_in.dot(d) * n_in;
+    if (c.model == ContactModel::kSF) {
+      const Vector3d axis = I.planar ? Vector3d::UnitZ() : Vector3d(sp.n);
+      const Vector3d uT = I.planar ? c.n_T : c.u_T[0];
+      const Vector3d ut = I.R * I.st_t.X_PL[c.tip_link].linear() * uT;
+      const Vector3d ug = I.R * I.st_g.X_PL[c.tip_link].linear() * uT;
+      sc.moment = c.ktheta * axis.dot(ut.cross(ug)) * axis;
+    }
+    s.contacts.push_back(sc);
+  }
+  return s;
+}
+
+}  // namespace prehensile

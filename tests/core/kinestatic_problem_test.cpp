@@ -1,0 +1,137 @@
+// The kinestatic program's analytic gradients against central finite differences, at random
+// points of both paper examples and of variants exercising PC, SF and planar/spatial paths.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "prehensile/core/io/problem_file.hpp"
+#include "prehensile/core/optim/kinestatic_problem.hpp"
+
+namespace prehensile {
+namespace {
+
+const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
+
+std::shared_ptr<const GraspProblem> loadExample(const std::string& file) {
+  return std::make_shared<const GraspProblem>(
+      readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}}));
+}
+
+Eigen::VectorXd randomPoint(KinestaticProblem& p, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::VectorXd& lb = p.lowerBounds();
+  const Eigen::VectorXd& ub = p.upperBounds();
+  Eigen::VectorXd y(p.variableCount());
+  for (int k = 0; k < y.size(); ++k) y(k) = lb(k) + (ub(k) - lb(k)) * (0.05 + 0.9 * u(rng));
+  // Keep the palm within a few object sizes, where the rows are of ordinary magnitude.
+  const VariableLayout& L = p.layout();
+  for (int d = 0; d < (p.problem().hand->planar ? 2 : 3); ++d)
+    y(L.palm + d) *= 0.3;
+  // Grasping close to touching, so that forces are of ordinary size.
+  for (int k = 0; k < L.dofs; ++k)
+    y(L.q_grasping + k) = y(L.q_touching + k) + 0.05 * (u(rng) - 0.5);
+  return y;
+}
+
+/// Relative error of an analytic Jacobian against central differences.
+void expectJacobianMatches(KinestaticProblem& p, const Eigen::VectorXd& y, bool equality) {
+  Eigen::VectorXd c0;
+  Eigen::MatrixXd J;
+  if (equality)
+    p.equalities(y, c0, &J);
+  else
+    p.inequalities(y, c0, &J);
+  const double h = 1e-6;
+  for (int k = 0; k < y.size(); ++k) {
+    Eigen::VectorXd yp = y, ym = y, cp, cm;
+    yp(k) += h;
+    ym(k) -= h;
+    if (equality) {
+      p.equalities(yp, cp, nullptr);
+      p.equalities(ym, cm, nullptr);
+    } else {
+      p.inequalities(yp, cp, nullptr);
+      p.inequalities(ym, cm, nullptr);
+    }
+    const Eigen::VectorXd fd = (cp - cm) / (2 * h);
+    for (int r = 0; r < fd.size(); ++r) {
+      const double scale = std::max(1.0, std::abs(fd(r)));
+      const auto& rows = equality ? p.equalityRows() : p.inequalityRows();
+      EXPECT_NEAR(J(r, k), fd(r), 2e-5 * scale)
+          << (equality ? "equality" : "inequality") << " row " << r << " ("
+          << toString(rows[r].group) << ", " << rows[r].detail << "), variable " << k;
+    }
+  }
+}
+
+void checkGradients(const std::shared_ptr<const GraspProblem>& problem, int points) {
+  KinestaticProblem p(problem);
+  std::mt19937_64 rng(42);
+  for (int i = 0; i < points; ++i) {
+    if (!problem->hand->planar) {
+      std::normal_distribution<double> n(0, 1);
+      Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+      p.setPalmBaseRotation(q.normalized().toRotationMatrix());
+    }
+    Eigen::VectorXd y = randomPoint(p, rng);
+    // Small rotation parameters, as during a solve (the base rotation carries the rest).
+    const VariableLayout& L = p.layout();
+    if (!problem->hand->planar) y.segment<3>(L.palm + 3) *= 0.2;
+    Eigen::VectorXd g;
+    p.objective(y, &g);
+    const double h = 1e-6;
+    for (int k = 0; k < y.size(); ++k) {
+      Eigen::VectorXd yp = y, ym = y;
+      yp(k) += h;
+      ym(k) -= h;
+      const double fd = (p.objective(yp, nullptr) - p.objective(ym, nullptr)) / (2 * h);
+      EXPECT_NEAR(g(k), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "objective, variable " << k;
+    }
+    expectJacobianMatches(p, y, true);
+    expectJacobianMatches(p, y, false);
+  }
+}
+
+TEST(KinestaticProblem, Example1GradientsMatchFiniteDifferences) {
+  checkGradients(loadExample("example1.json"), 5);
+}
+
+TEST(KinestaticProblem, Example2GradientsMatchFiniteDifferences) {
+  checkGradients(loadExample("example2.json"), 5);
+}
+
+TEST(KinestaticProblem, SoftFingerAndFrictionlessGradientsMatchFiniteDifferences) {
+  for (const char* file : {"example1.json", "example2.json"}) {
+    GraspProblem sf = *loadExample(file);
+    const bool planar = sf.hand->planar;
+    for (std::size_t c = 0; c < sf.contacts.size(); ++c) {
+      ContactSpec& spec = sf.contacts[c];
+      if (c == 0) {
+        spec.model = ContactModel::kPC;
+        spec.stiffness = Eigen::VectorXd::Constant(1, spec.stiffness(0));
+      } else {
+        spec.model = ContactModel::kSF;
+        Eigen::VectorXd k(planar ? 3 : 4);
+        k.setConstant(spec.stiffness(0));
+        k(k.size() - 1) = 0.7 * spec.stiffness(0) * sf.object->boundingRadius();
+        spec.stiffness = k;
+      }
+    }
+    checkGradients(std::make_shared<const GraspProblem>(sf), 3);
+  }
+}
+
+TEST(KinestaticProblem, LayoutMatchesThePaperDimensions) {
+  // Example 1: 3m + sum a_c = 12 + 2 unknowns plus the SE(2) palm; Example 2: 30 + 6 + 6.
+  KinestaticProblem p1(loadExample("example1.json"));
+  EXPECT_EQ(p1.variableCount(), 3 * 4 + 3 + 2);
+  KinestaticProblem p2(loadExample("example2.json"));
+  EXPECT_EQ(p2.variableCount(), 3 * 10 + 6 + 6);
+  // Equalities: reachability D n, alignment (D - 1) n when aligned, object balance D, hand m.
+  EXPECT_EQ(p1.equalityCount(), 2 * 2 + 3 + 4);
+  EXPECT_EQ(p2.equalityCount(), 3 * 3 + 2 * 3 + 6 + 10);
+}
+
+}  // namespace
+}  // namespace prehensile
