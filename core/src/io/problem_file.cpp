@@ -1,0 +1,493 @@
+#include "prehensile/core/io/problem_file.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include "internal/json_helpers.hpp"
+
+namespace prehensile {
+namespace {
+
+using internal::Json;
+using internal::JsonReader;
+using internal::Pointer;
+namespace fs = std::filesystem;
+
+constexpr const char* kFormat = "prehensile-problem/1";
+
+// The values of contact_defaults before the file overrides them.
+struct ContactDefaults {
+  ContactModel model = ContactModel::kPCWF;
+  double friction = 0.5;
+  double torsional_friction = 0.1;
+  bool has_stiffness = false;
+  Eigen::VectorXd stiffness;  // Empty: 1 per spring, sized when the model is known.
+  bool stiffness_scalar = false;
+  Pointer stiffness_at;  // Where the stiffness came from, for size errors.
+  bool align_normal = false;
+};
+
+class ProblemParser {
+ public:
+  ProblemParser(const fs::path& origin, const ProblemSearchPaths& search)
+      : origin_(origin), search_(search), r_(origin.string()) {}
+
+  GraspProblem parse(const std::string& text) {
+    const Json root = internal::parseJsonText(text, r_.origin());
+    const Pointer top;
+    r_.requireObject(root, top,
+                     {"format", "name", "description", "hand", "object", "contact_defaults",
+                      "contacts", "joint_stiffness", "torque_limits", "external_wrench",
+                      "palm_bounds", "phalanx_samples", "solver"});
+    const Json& format = r_.member(root, top, "format", Json(kFormat).dump());
+    if (!format.is_string() || format.get<std::string>() != kFormat) {
+      r_.failValue(top / "format", Json(kFormat).dump(), format);
+    }
+
+    GraspProblem p;
+    p.source_path = origin_;
+    p.name = root.contains("name") ? r_.string(root["name"], top / "name") : defaultName();
+    if (root.contains("description")) r_.string(root["description"], top / "description");
+
+    readHand(r_.member(root, top, "hand", "the path of a hand sidecar (*.hand.json)"), p);
+    readObject(r_.member(root, top, "object", "an object such as {\"type\": \"ellipsoid\", ...}"),
+               p);
+    const HandModel& hand = *p.hand;
+
+    ContactDefaults defaults;
+    if (root.contains("contact_defaults")) {
+      readContactFields(root["contact_defaults"], top / "contact_defaults", defaults, false);
+    }
+    if (root.contains("contacts")) {
+      const Json& contacts = root["contacts"];
+      if (!contacts.is_array() || contacts.empty()) {
+        r_.failValue(top / "contacts", "a non-empty array of contacts", contacts);
+      }
+      for (std::size_t c = 0; c < contacts.size(); ++c) {
+        p.contacts.push_back(readContact(contacts[c], top / "contacts" / c, defaults, p));
+      }
+    } else {
+      for (int f = 0; f < hand.fingerCount(); ++f) {
+        p.contacts.push_back(makeContact(defaults, f, p));
+      }
+    }
+
+    p.joint_stiffness = hand.default_joint_stiffness;
+    if (root.contains("joint_stiffness")) {
+      p.joint_stiffness = readDofVector(root["joint_stiffness"], top / "joint_stiffness", hand,
+                                        hand.default_joint_stiffness);
+    }
+    p.torque_min = hand.default_torque_min;
+    p.torque_max = hand.default_torque_max;
+    if (root.contains("torque_limits")) {
+      const Json& limits = root["torque_limits"];
+      const Pointer at = top / "torque_limits";
+      r_.requireObject(limits, at, {"min", "max"});
+      if (limits.contains("min")) {
+        p.torque_min = readDofVector(limits["min"], at / "min", hand, hand.default_torque_min);
+      }
+      if (limits.contains("max")) {
+        p.torque_max = readDofVector(limits["max"], at / "max", hand, hand.default_torque_max);
+      }
+    }
+    if (root.contains("external_wrench")) {
+      p.external_wrench = r_.vector(root["external_wrench"], top / "external_wrench", 6);
+    }
+    if (root.contains("palm_bounds")) {
+      const Json& b = root["palm_bounds"];
+      const Pointer at = top / "palm_bounds";
+      r_.requireObject(b, at, {"lower", "upper"});
+      p.has_palm_bounds = true;
+      p.palm_bounds.lower =
+          r_.vector(r_.member(b, at, "lower", "an array of 3 numbers"), at / "lower", 3);
+      p.palm_bounds.upper =
+          r_.vector(r_.member(b, at, "upper", "an array of 3 numbers"), at / "upper", 3);
+    }
+    if (root.contains("phalanx_samples")) {
+      p.phalanx_samples =
+          static_cast<int>(r_.integer(root["phalanx_samples"], top / "phalanx_samples", 1, 1000));
+    }
+    if (root.contains("solver")) readSolver(root["solver"], top / "solver", p.solver);
+
+    try {
+      validate(p);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(r_.origin() + ": " + e.what());
+    }
+    return p;
+  }
+
+ private:
+  std::string defaultName() const {
+    std::string stem = origin_.filename().string();
+    const auto dot = stem.find('.');
+    return dot == std::string::npos ? stem : stem.substr(0, dot);
+  }
+
+  void readHand(const Json& value, GraspProblem& p) {
+    const Pointer at = Pointer("/hand");
+    const fs::path rel = fs::path(r_.string(value, at));
+    std::vector<fs::path> candidates;
+    if (rel.is_absolute()) {
+      candidates.push_back(rel);
+    } else {
+      candidates.push_back(origin_.parent_path() / rel);
+      for (const auto& dir : search_.data_dirs) candidates.push_back(dir / rel);
+    }
+    fs::path found;
+    for (const auto& c : candidates) {
+      std::error_code ec;
+      if (fs::is_regular_file(c, ec)) {
+        found = c;
+        break;
+      }
+    }
+    if (found.empty()) {
+      std::string where;
+      for (const auto& c : candidates) where += (where.empty() ? "" : ", ") + c.string();
+      r_.fail(at, "an existing hand sidecar file (looked for " + where + ")",
+              value.dump() + ", which was not found");
+    }
+    try {
+      p.hand = std::make_shared<const HandModel>(loadHand(fs::absolute(found).lexically_normal()));
+    } catch (const std::exception& e) {
+      r_.failMessage(at, std::string("cannot load the hand: ") + e.what());
+    }
+  }
+
+  void readObject(const Json& value, GraspProblem& p) {
+    const Pointer at = Pointer("/object");
+    if (!value.is_object()) r_.failValue(at, "an object with a \"type\"", value);
+    const std::string type = r_.string(
+        r_.member(value, at, "type", "the object type such as \"ellipsoid\""), at / "type");
+    std::vector<std::pair<std::string, std::vector<double>>> dims;
+    for (const auto& item : value.items()) {
+      if (item.key() == "type") continue;
+      const Eigen::VectorXd v = r_.vector(item.value(), at / item.key(), -1, true);
+      dims.emplace_back(item.key(), std::vector<double>(v.data(), v.data() + v.size()));
+    }
+    try {
+      p.object = makeParametricSurface(type, dims);
+    } catch (const std::exception& e) {
+      // Point at the dimension the message names, else at the type.
+      Pointer where = at / "type";
+      const std::string msg = e.what();
+      for (const auto& d : dims) {
+        if (msg.find(d.first) != std::string::npos) where = at / d.first;
+      }
+      r_.failMessage(where, msg);
+    }
+    if (!p.object) r_.failMessage(at / "type", "unknown object type " + Json(type).dump());
+  }
+
+  // Reads model, friction, torsional_friction, stiffness, align_normal (and, for a contact,
+  // finger and region, handled by the caller).
+  void readContactFields(const Json& value, const Pointer& at, ContactDefaults& d,
+                         bool is_contact) {
+    if (is_contact) {
+      r_.requireObject(value, at,
+                       {"finger", "region", "model", "friction", "torsional_friction", "stiffness",
+                        "align_normal"});
+    } else {
+      r_.requireObject(value, at,
+                       {"model", "friction", "torsional_friction", "stiffness", "align_normal"});
+    }
+    if (value.contains("model")) {
+      const std::string text = r_.string(value["model"], at / "model");
+      const auto model = parseContactModel(text);
+      if (!model) r_.failValue(at / "model", "\"PC\", \"PCWF\" or \"SF\"", value["model"]);
+      d.model = *model;
+    }
+    if (value.contains("friction")) d.friction = r_.number(value["friction"], at / "friction");
+    if (value.contains("torsional_friction")) {
+      d.torsional_friction = r_.number(value["torsional_friction"], at / "torsional_friction");
+    }
+    if (value.contains("stiffness")) {
+      d.has_stiffness = true;
+      d.stiffness_scalar = value["stiffness"].is_number();
+      d.stiffness = r_.vector(value["stiffness"], at / "stiffness", -1, true);
+      d.stiffness_at = at / "stiffness";
+    }
+    if (value.contains("align_normal")) {
+      d.align_normal = r_.boolean(value["align_normal"], at / "align_normal");
+    }
+  }
+
+  ContactSpec makeContact(const ContactDefaults& d, int finger, const GraspProblem& p) {
+    ContactSpec s;
+    s.finger = finger;
+    s.patch = 0;
+    s.region = p.object->domain(0);
+    s.model = d.model;
+    s.friction = d.friction;
+    s.torsional_friction = d.torsional_friction;
+    s.align_normal = d.align_normal;
+    const int springs = springCount(d.model, p.hand->planar);
+    if (!d.has_stiffness) {
+      s.stiffness = Eigen::VectorXd::Ones(springs);
+    } else if (d.stiffness_scalar) {
+      s.stiffness = Eigen::VectorXd::Constant(springs, d.stiffness[0]);
+    } else {
+      if (d.stiffness.size() != springs) {
+        r_.fail(d.stiffness_at,
+                "an array of " + std::to_string(springs) + " stiffnesses (" +
+                    std::string(toString(d.model)) + (p.hand->planar ? ", planar" : ", spatial") +
+                    ": normal, tangential..., torsion)",
+                "an array of " + std::to_string(d.stiffness.size()) + " elements");
+      }
+      s.stiffness = d.stiffness;
+    }
+    return s;
+  }
+
+  ContactSpec readContact(const Json& value, const Pointer& at, const ContactDefaults& defaults,
+                          const GraspProblem& p) {
+    ContactDefaults d = defaults;
+    readContactFields(value, at, d, true);
+    const HandModel& hand = *p.hand;
+    const Json& finger_json = r_.member(value, at, "finger", "a finger name");
+    std::string names;
+    for (const auto& f : hand.fingers) names += (names.empty() ? "" : ", ") + f.name;
+    const int finger =
+        finger_json.is_string() ? hand.findFinger(finger_json.get<std::string>()) : -1;
+    if (finger < 0) {
+      r_.failValue(at / "finger", "a finger of hand '" + hand.name + "' (" + names + ")",
+                   finger_json);
+    }
+    ContactSpec s = makeContact(d, finger, p);
+    if (value.contains("region")) readRegion(value["region"], at / "region", *p.object, s);
+    return s;
+  }
+
+  void readRegion(const Json& value, const Pointer& at, const ParametricSurface& object,
+                  ContactSpec& s) {
+    r_.requireObject(value, at, {"patch", "lower", "upper"});
+    if (value.contains("patch")) {
+      const Json& patch = value["patch"];
+      std::string names;
+      for (int i = 0; i < object.patchCount(); ++i) {
+        names += (i ? ", " : "") + Json(object.patchName(i)).dump();
+      }
+      const std::string expected = "a patch index in [0, " +
+                                   std::to_string(object.patchCount() - 1) + "] or name (" + names +
+                                   ")";
+      s.patch = -1;
+      if (patch.is_string()) {
+        for (int i = 0; i < object.patchCount(); ++i) {
+          if (object.patchName(i) == patch.get<std::string>()) s.patch = i;
+        }
+      } else if (patch.is_number_integer()) {
+        const auto i = patch.get<long long>();
+        if (i >= 0 && i < object.patchCount()) s.patch = static_cast<int>(i);
+      }
+      if (s.patch < 0) r_.failValue(at / "patch", expected, patch);
+    }
+    const ParameterBox domain = object.domain(s.patch);
+    s.region = domain;
+    const int dims = object.parameterCount();
+    for (const char* key : {"lower", "upper"}) {
+      if (!value.contains(key)) continue;
+      const Eigen::VectorXd v = r_.vector(value[key], at / key, dims, dims == 1);
+      Eigen::Vector2d& target = std::string(key) == "lower" ? s.region.lower : s.region.upper;
+      target.head(dims) = v;
+    }
+    // Checked here, not only in validate(), so that the message points at the bound.
+    for (int i = 0; i < dims; ++i) {
+      const auto bound = [&](const char* key, double v) {
+        r_.fail(at / key / static_cast<std::size_t>(i),
+                "a parameter in the patch domain [" + Json(domain.lower[i]).dump() + ", " +
+                    Json(domain.upper[i]).dump() + "]",
+                Json(v).dump());
+      };
+      if (s.region.lower[i] < domain.lower[i] - 1e-9) bound("lower", s.region.lower[i]);
+      if (s.region.upper[i] > domain.upper[i] + 1e-9) bound("upper", s.region.upper[i]);
+      if (s.region.lower[i] > s.region.upper[i]) {
+        r_.fail(at / "upper" / static_cast<std::size_t>(i),
+                "an upper bound >= lower bound " + Json(s.region.lower[i]).dump(),
+                Json(s.region.upper[i]).dump());
+      }
+    }
+  }
+
+  // A number (every dof), an array in dof order, or an object by dof name (others keep
+  // `fallback`).
+  Eigen::VectorXd readDofVector(const Json& value, const Pointer& at, const HandModel& hand,
+                                const Eigen::VectorXd& fallback) {
+    const int m = hand.dofCount();
+    std::string names;
+    for (const auto& n : hand.dof_names) names += (names.empty() ? "" : ", ") + n;
+    if (value.is_number()) return Eigen::VectorXd::Constant(m, value.get<double>());
+    if (value.is_array()) {
+      if (static_cast<int>(value.size()) != m) {
+        r_.failValue(at,
+                     "a number, or an array of " + std::to_string(m) + " numbers in dof order (" +
+                         names + "), or an object by joint name",
+                     value);
+      }
+      return r_.vector(value, at, m);
+    }
+    if (value.is_object()) {
+      Eigen::VectorXd v = fallback.size() == m ? fallback : Eigen::VectorXd::Zero(m);
+      for (const auto& item : value.items()) {
+        int dof = -1;
+        for (int i = 0; i < m; ++i) {
+          if (hand.dof_names[i] == item.key()) dof = i;
+        }
+        if (dof < 0) {
+          r_.fail(at / item.key(), "a dof of hand '" + hand.name + "' (" + names + ")",
+                  "the unknown joint " + Json(item.key()).dump());
+        }
+        v[dof] = r_.number(item.value(), at / item.key());
+      }
+      return v;
+    }
+    r_.failValue(at, "a number, an array in dof order or an object by joint name", value);
+  }
+
+  void readSolver(const Json& value, const Pointer& at, SolverSettings& s) {
+    r_.requireObject(
+        value, at,
+        {"starts", "seed", "threads", "method", "staged_initialisation", "staged_attempts",
+         "max_iterations", "max_seconds_per_start", "feasibility_tolerance", "max_solutions"});
+    constexpr long long kIntMax = std::numeric_limits<int>::max();
+    if (value.contains("starts")) {
+      s.starts = static_cast<int>(r_.integer(value["starts"], at / "starts", 1, kIntMax));
+    }
+    if (value.contains("seed")) {
+      s.seed = static_cast<std::uint64_t>(
+          r_.integer(value["seed"], at / "seed", 0, std::numeric_limits<long long>::max()));
+    }
+    if (value.contains("threads")) {
+      s.threads = static_cast<int>(r_.integer(value["threads"], at / "threads", 0, 4096));
+    }
+    if (value.contains("method")) {
+      const std::string method = r_.string(value["method"], at / "method");
+      if (method == "slsqp") {
+        s.method = OptimizerMethod::kSlsqp;
+      } else if (method == "auglag") {
+        s.method = OptimizerMethod::kAuglag;
+      } else {
+        r_.failValue(at / "method", "\"slsqp\" or \"auglag\"", value["method"]);
+      }
+    }
+    if (value.contains("staged_initialisation")) {
+      s.staged_initialisation =
+          r_.boolean(value["staged_initialisation"], at / "staged_initialisation");
+    }
+    if (value.contains("staged_attempts")) {
+      s.staged_attempts =
+          static_cast<int>(r_.integer(value["staged_attempts"], at / "staged_attempts", 1, 1000));
+    }
+    if (value.contains("max_iterations")) {
+      s.max_iterations =
+          static_cast<int>(r_.integer(value["max_iterations"], at / "max_iterations", 1, kIntMax));
+    }
+    if (value.contains("max_seconds_per_start")) {
+      s.max_seconds_per_start =
+          r_.number(value["max_seconds_per_start"], at / "max_seconds_per_start");
+    }
+    if (value.contains("feasibility_tolerance")) {
+      s.feasibility_tolerance =
+          r_.number(value["feasibility_tolerance"], at / "feasibility_tolerance");
+    }
+    if (value.contains("max_solutions")) {
+      s.max_solutions =
+          static_cast<int>(r_.integer(value["max_solutions"], at / "max_solutions", 1, kIntMax));
+    }
+  }
+
+  fs::path origin_;
+  const ProblemSearchPaths& search_;
+  JsonReader r_;
+};
+
+// The hand path as the file should hold it: relative to the problem file's folder when the
+// problem has one (so a moved folder keeps working), else absolute.
+std::string handPathText(const GraspProblem& p) {
+  const fs::path sidecar = fs::absolute(p.hand->sidecar_path).lexically_normal();
+  if (p.source_path.empty()) return sidecar.generic_string();
+  const fs::path dir = fs::absolute(p.source_path).lexically_normal().parent_path();
+  const fs::path rel = sidecar.lexically_relative(dir);
+  return rel.empty() ? sidecar.generic_string() : rel.generic_string();
+}
+
+Json regionJson(const ContactSpec& s, int dims) {
+  Json r;
+  r["patch"] = s.patch;
+  r["lower"] = internal::vectorJson(s.region.lower.head(dims));
+  r["upper"] = internal::vectorJson(s.region.upper.head(dims));
+  return r;
+}
+
+}  // namespace
+
+GraspProblem parseProblem(const std::string& json_text, const std::filesystem::path& origin,
+                          const ProblemSearchPaths& search) {
+  return ProblemParser(origin, search).parse(json_text);
+}
+
+GraspProblem readProblemFile(const std::filesystem::path& path, const ProblemSearchPaths& search) {
+  return parseProblem(internal::readTextFile(path), path, search);
+}
+
+std::string serializeProblem(const GraspProblem& p) {
+  if (!p.hand || !p.object) throw std::invalid_argument("serializeProblem: no hand or object");
+  const HandModel& hand = *p.hand;
+  Json root;
+  root["format"] = kFormat;
+  root["name"] = p.name;
+  root["hand"] = handPathText(p);
+
+  Json object;
+  object["type"] = p.object->type();
+  for (const auto& [key, values] : p.object->parameters()) {
+    object[key] = values.size() == 1
+                      ? internal::numberJson(values[0])
+                      : internal::vectorJson(Eigen::Map<const Eigen::VectorXd>(
+                            values.data(), static_cast<Eigen::Index>(values.size())));
+  }
+  root["object"] = object;
+
+  // Every contact spelled out, so that the file round-trips without relying on defaults.
+  Json contacts = Json::array();
+  const int dims = p.object->parameterCount();
+  for (const ContactSpec& s : p.contacts) {
+    Json c;
+    c["finger"] = s.finger >= 0 && s.finger < hand.fingerCount() ? Json(hand.fingers[s.finger].name)
+                                                                 : Json(s.finger);
+    c["region"] = regionJson(s, dims);
+    c["model"] = std::string(toString(s.model));
+    c["friction"] = s.friction;
+    c["torsional_friction"] = s.torsional_friction;
+    c["stiffness"] = internal::vectorJson(s.stiffness);
+    c["align_normal"] = s.align_normal;
+    contacts.push_back(c);
+  }
+  root["contacts"] = contacts;
+  root["joint_stiffness"] = internal::vectorJson(p.joint_stiffness);
+  root["torque_limits"] = {{"min", internal::vectorJson(p.torque_min)},
+                           {"max", internal::vectorJson(p.torque_max)}};
+  root["external_wrench"] = internal::vectorJson(p.external_wrench);
+  if (p.has_palm_bounds) {
+    root["palm_bounds"] = {{"lower", internal::vectorJson(p.palm_bounds.lower)},
+                           {"upper", internal::vectorJson(p.palm_bounds.upper)}};
+  }
+  root["phalanx_samples"] = p.phalanx_samples;
+  const SolverSettings& s = p.solver;
+  root["solver"] = {{"starts", s.starts},
+                    {"seed", s.seed},
+                    {"threads", s.threads},
+                    {"method", s.method == OptimizerMethod::kSlsqp ? "slsqp" : "auglag"},
+                    {"staged_initialisation", s.staged_initialisation},
+                    {"staged_attempts", s.staged_attempts},
+                    {"max_iterations", s.max_iterations},
+                    {"max_seconds_per_start", s.max_seconds_per_start},
+                    {"feasibility_tolerance", s.feasibility_tolerance},
+                    {"max_solutions", s.max_solutions}};
+  return internal::prettyJson(root);
+}
+
+}  // namespace prehensile

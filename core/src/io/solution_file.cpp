@@ -1,0 +1,533 @@
+#include "prehensile/core/io/solution_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <system_error>
+
+#include "internal/json_helpers.hpp"
+
+namespace prehensile {
+namespace {
+
+using internal::Json;
+using internal::JsonReader;
+using internal::Pointer;
+namespace fs = std::filesystem;
+
+constexpr const char* kFormat = "prehensile-solution/1";
+
+// `path` relative to `root` when it lies below it, else absolute (generic separators).
+std::string pathBelow(const fs::path& path, const fs::path& root) {
+  std::error_code ec;
+  fs::path abs = fs::weakly_canonical(fs::absolute(path), ec);
+  if (ec) abs = fs::absolute(path).lexically_normal();
+  if (root.empty()) return abs.generic_string();
+  fs::path abs_root = fs::weakly_canonical(fs::absolute(root), ec);
+  if (ec) abs_root = fs::absolute(root).lexically_normal();
+  const fs::path rel = abs.lexically_relative(abs_root);
+  if (rel.empty() || *rel.begin() == "..") return abs.generic_string();
+  return rel.generic_string();
+}
+
+std::string linkName(const HandModel& hand, int link) {
+  return link >= 0 && link < static_cast<int>(hand.links.size()) ? hand.links[link].name : "";
+}
+
+std::string fingerName(const HandModel& hand, int finger) {
+  return finger >= 0 && finger < hand.fingerCount() ? hand.fingers[finger].name : "";
+}
+
+Json contactJson(const HandModel& hand, const SolvedContact& c) {
+  // Planar hands move in z = 0; write exact zeros rather than round-off.
+  const auto flat = [&](Eigen::Vector3d v) {
+    if (hand.planar) v.z() = 0.0;
+    return internal::vector3Json(v);
+  };
+  Json j;
+  j["finger"] = fingerName(hand, c.finger);
+  j["link"] = linkName(hand, c.link);
+  j["local_point"] = internal::vector3Json(c.p_T);
+  j["local_normal"] = internal::vector3Json(c.n_T);
+  j["gamma"] = internal::vectorJson(c.gamma.head(std::clamp(c.gamma_size, 0, 2)));
+  j["point"] = flat(c.point);
+  j["normal"] = flat(c.normal);
+  j["point_touching"] = flat(c.point_touching);
+  j["point_grasping"] = flat(c.point_grasping);
+  j["force"] = flat(c.force);
+  j["moment"] = internal::vector3Json(c.moment);
+  return j;
+}
+
+Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool best_infeasible) {
+  Json j;
+  j["rank"] = rank;
+  j["feasible"] = s.feasible;
+  j["energy"] = internal::numberJson(s.energy);
+  j["max_violation"] = internal::numberJson(s.max_violation);
+  j["palm_pose"] = internal::matrixJson(s.X_WP.matrix());
+  j["q_touching"] = internal::vectorJson(s.q_touching);
+  j["q_grasping"] = internal::vectorJson(s.q_grasping);
+  j["q_reference"] = internal::vectorJson(s.q_reference);
+  j["torques"] = internal::vectorJson(s.torques);
+  j["clearance"] = internal::numberJson(s.clearance);
+  j["clearance_grasping"] = internal::numberJson(s.clearance_grasping);
+  Json contacts = Json::array();
+  for (const SolvedContact& c : s.contacts) contacts.push_back(contactJson(hand, c));
+  j["contacts"] = contacts;
+  Json violations = Json::array();
+  for (const ConstraintViolation& v : s.violations) {
+    violations.push_back(
+        {{"group", v.group}, {"value", internal::numberJson(v.value)}, {"detail", v.detail}});
+  }
+  j["violations"] = violations;
+  j["iterations"] = s.iterations;
+  j["solve_time_ms"] = internal::numberJson(s.solve_time_ms);
+  j["start_index"] = s.start_index;
+  j["best_infeasible"] = best_infeasible;
+  return j;
+}
+
+Json problemJson(const GraspProblem& p) {
+  const HandModel& hand = *p.hand;
+  const int dims = p.object->parameterCount();
+  Json j;
+  j["name"] = p.name;
+  bool same_model = true;
+  for (const ContactSpec& c : p.contacts) same_model = same_model && c.model == p.contacts[0].model;
+  if (same_model && !p.contacts.empty()) {
+    j["contact_model"] = std::string(toString(p.contacts[0].model));
+  } else {
+    Json models = Json::array();
+    for (const ContactSpec& c : p.contacts) models.push_back(std::string(toString(c.model)));
+    j["contact_model"] = models;
+  }
+  Json fingers = Json::array(), friction = Json::array(), torsional = Json::array(),
+       stiffness = Json::array(), align = Json::array(), regions = Json::array();
+  for (const ContactSpec& c : p.contacts) {
+    fingers.push_back(fingerName(hand, c.finger));
+    friction.push_back(internal::numberJson(c.friction));
+    torsional.push_back(internal::numberJson(c.torsional_friction));
+    stiffness.push_back(internal::vectorJson(c.stiffness));
+    align.push_back(c.align_normal);
+    regions.push_back({{"patch", c.patch},
+                       {"lower", internal::vectorJson(c.region.lower.head(dims))},
+                       {"upper", internal::vectorJson(c.region.upper.head(dims))}});
+  }
+  j["fingers"] = fingers;
+  j["friction"] = friction;
+  j["torsional_friction"] = torsional;
+  j["joint_stiffness"] = internal::vectorJson(p.joint_stiffness);
+  j["contact_stiffness"] = stiffness;
+  j["torque_min"] = internal::vectorJson(p.torque_min);
+  j["torque_max"] = internal::vectorJson(p.torque_max);
+  j["align_normals"] = align;
+  j["regions"] = regions;
+  j["external_wrench"] = internal::vectorJson(p.external_wrench);
+  return j;
+}
+
+}  // namespace
+
+std::string serializeSolution(const GraspProblem& problem, const SynthesisResult& result,
+                              const std::filesystem::path& repository_root) {
+  if (!problem.hand || !problem.object) {
+    throw std::invalid_argument("serializeSolution: the problem has no hand or object");
+  }
+  const HandModel& hand = *problem.hand;
+  Json root;
+  root["format"] = kFormat;
+  root["hand"] = {{"name", hand.name},
+                  {"description", pathBelow(hand.urdf_path, repository_root)},
+                  {"sidecar", pathBelow(hand.sidecar_path, repository_root)},
+                  {"length_unit", hand.length_unit},
+                  {"planar", hand.planar},
+                  {"dofs", hand.dof_names}};
+  Json object;
+  object["type"] = problem.object->type();
+  for (const auto& [key, values] : problem.object->parameters()) {
+    object[key] = values.size() == 1
+                      ? internal::numberJson(values[0])
+                      : internal::vectorJson(Eigen::Map<const Eigen::VectorXd>(
+                            values.data(), static_cast<Eigen::Index>(values.size())));
+  }
+  root["object"] = object;
+  root["problem"] = problemJson(problem);
+
+  // Feasible first by energy (stable, so equal energies keep the solver's order), then any
+  // infeasible entries, then the best infeasible attempt.
+  std::vector<const GraspSolution*> order;
+  for (const auto& s : result.solutions) order.push_back(&s);
+  std::stable_sort(order.begin(), order.end(), [](const GraspSolution* a, const GraspSolution* b) {
+    if (a->feasible != b->feasible) return a->feasible;
+    return a->feasible && a->energy < b->energy;
+  });
+  Json solutions = Json::array();
+  for (const GraspSolution* s : order) {
+    solutions.push_back(solutionJson(hand, *s, static_cast<int>(solutions.size()), false));
+  }
+  if (result.has_best_infeasible) {
+    GraspSolution best = result.best_infeasible;
+    best.feasible = false;
+    solutions.push_back(solutionJson(hand, best, static_cast<int>(solutions.size()), true));
+  }
+  root["solutions"] = solutions;
+  if (result.diagnosis.ran) {
+    const InfeasibilityDiagnosis& d = result.diagnosis;
+    Json diag = {{"blocking", d.blocking}, {"summary", d.summary}};
+    if (d.torque_min_tested) {
+      diag["torque_min_fraction"] = internal::numberJson(d.torque_min_fraction);
+      diag["smallest_torque"] = internal::numberJson(d.smallest_torque);
+    }
+    root["diagnosis"] = diag;
+  }
+  const SynthesisStats& st = result.stats;
+  root["stats"] = {
+      {"starts", st.starts},      {"feasible", st.feasible},
+      {"distinct", st.distinct},  {"wall_time_ms", internal::numberJson(st.wall_time_ms)},
+      {"threads", st.threads},    {"seed", st.seed},
+      {"cancelled", st.cancelled}};
+  return internal::prettyJson(root);
+}
+
+void writeFileAtomically(const std::filesystem::path& path, const std::string& text) {
+  const fs::path target = path.empty() ? path : fs::absolute(path);
+  const auto fail = [&](const std::string& what, int err) {
+    throw std::runtime_error(path.string() + ": " + what + " (" + std::strerror(err) + ")");
+  };
+  if (path.empty()) throw std::runtime_error("writeFileAtomically: empty path");
+  // Same folder as the target, so that rename() is atomic (no cross-device move).
+  const fs::path tmp =
+      target.parent_path() / (target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("cannot create " + tmp.string(), errno);
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      fail("cannot write " + tmp.string(), err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    fail("cannot flush " + tmp.string(), err);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail("cannot close " + tmp.string(), err);
+  }
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail("cannot rename " + tmp.string() + " onto it", err);
+  }
+}
+
+namespace {
+
+// The repository root relative paths in a solution file refer to.
+std::vector<fs::path> rootCandidates(const fs::path& solution_file) {
+  std::vector<fs::path> roots;
+  if (const char* env = std::getenv("PREHENSILE_DATA_DIR"); env && *env) roots.emplace_back(env);
+#ifdef PREHENSILE_DATA_DIR
+  roots.emplace_back(PREHENSILE_DATA_DIR);
+#endif
+  roots.push_back(solution_file.parent_path());
+  return roots;
+}
+
+fs::path resolve(const fs::path& p, const std::vector<fs::path>& roots) {
+  if (p.is_absolute()) return p;
+  std::error_code ec;
+  for (const auto& r : roots) {
+    if (fs::exists(r / p, ec)) return fs::absolute(r / p).lexically_normal();
+  }
+  return {};
+}
+
+class SolutionReader {
+ public:
+  explicit SolutionReader(const fs::path& path) : path_(path), r_(path.string()) {}
+
+  SolutionDocument read() {
+    const Json root = internal::parseJsonText(internal::readTextFile(path_), r_.origin());
+    const Pointer top;
+    if (!root.is_object()) r_.failValue(top, "an object", root);
+    const Json& format = r_.member(root, top, "format", Json(kFormat).dump());
+    if (!format.is_string() || format.get<std::string>() != kFormat) {
+      r_.failValue(top / "format", Json(kFormat).dump(), format);
+    }
+    SolutionDocument doc;
+    GraspProblem& p = doc.problem;
+    readHand(r_.member(root, top, "hand", "the hand description"), p);
+    readObject(r_.member(root, top, "object", "the object"), p);
+    readProblem(r_.member(root, top, "problem", "the problem settings"), p);
+    const Json& solutions = r_.member(root, top, "solutions", "an array of solutions");
+    if (!solutions.is_array()) r_.failValue(top / "solutions", "an array", solutions);
+    for (std::size_t i = 0; i < solutions.size(); ++i) {
+      const Json& s = solutions[i];
+      GraspSolution sol = readSolution(s, top / "solutions" / i, p);
+      if (s.is_object() && s.value("best_infeasible", false)) {
+        doc.result.has_best_infeasible = true;
+        doc.result.best_infeasible = std::move(sol);
+      } else {
+        doc.result.solutions.push_back(std::move(sol));
+      }
+    }
+    if (root.contains("stats")) readStats(root["stats"], top / "stats", doc.result.stats);
+    return doc;
+  }
+
+ private:
+  void readHand(const Json& h, GraspProblem& p) {
+    const Pointer at = Pointer("/hand");
+    if (!h.is_object()) r_.failValue(at, "an object", h);
+    const auto roots = rootCandidates(path_);
+    fs::path sidecar;
+    Pointer where = at / "sidecar";
+    if (h.contains("sidecar")) {
+      sidecar = resolve(r_.string(h["sidecar"], where), roots);
+    } else {
+      // Older or foreign files: the sidecar beside the URDF, named after it.
+      where = at / "description";
+      const fs::path urdf =
+          resolve(r_.string(r_.member(h, at, "description", "the URDF path"), where), roots);
+      if (!urdf.empty()) sidecar = urdf.parent_path() / (urdf.stem().string() + ".hand.json");
+    }
+    if (sidecar.empty() || !fs::exists(sidecar)) {
+      std::string looked;
+      for (const auto& r : roots) looked += (looked.empty() ? "" : ", ") + r.string();
+      r_.fail(where, "a hand sidecar below the repository root (" + looked + ") or absolute",
+              where == at / "sidecar" ? h["sidecar"].dump() : h["description"].dump());
+    }
+    try {
+      p.hand = std::make_shared<const HandModel>(loadHand(sidecar));
+    } catch (const std::exception& e) {
+      r_.failMessage(where, std::string("cannot load the hand: ") + e.what());
+    }
+    if (h.contains("dofs")) {
+      const Json& dofs = h["dofs"];
+      if (!dofs.is_array() || dofs.size() != p.hand->dof_names.size()) {
+        r_.failValue(at / "dofs", "the " + std::to_string(p.hand->dofCount()) + " dofs of the hand",
+                     dofs);
+      }
+      for (std::size_t i = 0; i < dofs.size(); ++i) {
+        if (r_.string(dofs[i], at / "dofs" / i) != p.hand->dof_names[i]) {
+          r_.failValue(at / "dofs" / i,
+                       Json(p.hand->dof_names[i]).dump() + " (the hand's dof order)", dofs[i]);
+        }
+      }
+    }
+  }
+
+  void readObject(const Json& o, GraspProblem& p) {
+    const Pointer at = Pointer("/object");
+    if (!o.is_object()) r_.failValue(at, "an object", o);
+    const std::string type = r_.string(r_.member(o, at, "type", "the object type"), at / "type");
+    std::vector<std::pair<std::string, std::vector<double>>> dims;
+    for (const auto& item : o.items()) {
+      if (item.key() == "type") continue;
+      const Eigen::VectorXd v = r_.vector(item.value(), at / item.key(), -1, true);
+      dims.emplace_back(item.key(), std::vector<double>(v.data(), v.data() + v.size()));
+    }
+    try {
+      p.object = makeParametricSurface(type, dims);
+    } catch (const std::exception& e) {
+      r_.failMessage(at, e.what());
+    }
+  }
+
+  void readProblem(const Json& j, GraspProblem& p) {
+    const Pointer at = Pointer("/problem");
+    if (!j.is_object()) r_.failValue(at, "an object", j);
+    const HandModel& hand = *p.hand;
+    const int m = hand.dofCount();
+    if (j.contains("name")) p.name = r_.string(j["name"], at / "name");
+    const Json& friction = r_.member(j, at, "friction", "an array, one per contact");
+    const Eigen::VectorXd mu = r_.vector(friction, at / "friction");
+    const auto n = static_cast<std::size_t>(mu.size());
+    const auto perContact = [&](const char* key) -> const Json& {
+      const Json& v = r_.member(j, at, key, "an array of " + std::to_string(n) + " entries");
+      if (!v.is_array() || v.size() != n) {
+        r_.failValue(at / key, "an array of " + std::to_string(n) + " entries (one per contact)",
+                     v);
+      }
+      return v;
+    };
+    const Json& stiffness = perContact("contact_stiffness");
+    const Json& align = perContact("align_normals");
+    const Json& model = r_.member(j, at, "contact_model", "a contact model or one per contact");
+    for (std::size_t c = 0; c < n; ++c) {
+      ContactSpec s;
+      s.finger = static_cast<int>(c);
+      if (j.contains("fingers")) {
+        const Pointer fat = at / "fingers" / c;
+        const Json& names = perContact("fingers");
+        s.finger = hand.findFinger(r_.string(names[c], fat));
+        if (s.finger < 0) r_.failValue(fat, "a finger of hand '" + hand.name + "'", names[c]);
+      }
+      const Json& mj = model.is_array() ? model.at(std::min(c, model.size() - 1)) : model;
+      const Pointer mat = model.is_array() ? at / "contact_model" / c : at / "contact_model";
+      const auto cm = parseContactModel(r_.string(mj, mat));
+      if (!cm) r_.failValue(mat, "\"PC\", \"PCWF\" or \"SF\"", mj);
+      s.model = *cm;
+      s.friction = mu[static_cast<Eigen::Index>(c)];
+      if (j.contains("torsional_friction")) {
+        const Json& nu = perContact("torsional_friction");
+        s.torsional_friction = r_.number(nu[c], at / "torsional_friction" / c, true);
+      }
+      s.stiffness = r_.vector(stiffness[c], at / "contact_stiffness" / c);
+      s.align_normal = r_.boolean(align[c], at / "align_normals" / c);
+      s.region = p.object->domain(0);
+      if (j.contains("regions")) {
+        const Json& reg = perContact("regions")[c];
+        const Pointer rat = at / "regions" / c;
+        if (!reg.is_object()) r_.failValue(rat, "an object", reg);
+        const int dims = p.object->parameterCount();
+        if (reg.contains("patch")) {
+          s.patch = static_cast<int>(
+              r_.integer(reg["patch"], rat / "patch", 0, p.object->patchCount() - 1));
+        }
+        s.region = p.object->domain(s.patch);
+        if (reg.contains("lower")) {
+          s.region.lower.head(dims) = r_.vector(reg["lower"], rat / "lower", dims);
+        }
+        if (reg.contains("upper")) {
+          s.region.upper.head(dims) = r_.vector(reg["upper"], rat / "upper", dims);
+        }
+      }
+      p.contacts.push_back(s);
+    }
+    p.joint_stiffness =
+        r_.vector(r_.member(j, at, "joint_stiffness", "one per dof"), at / "joint_stiffness", m);
+    p.torque_min = r_.vector(r_.member(j, at, "torque_min", "one per dof"), at / "torque_min", m);
+    p.torque_max = r_.vector(r_.member(j, at, "torque_max", "one per dof"), at / "torque_max", m);
+    if (j.contains("external_wrench")) {
+      p.external_wrench = r_.vector(j["external_wrench"], at / "external_wrench", 6);
+    }
+  }
+
+  Eigen::Vector3d vec3(const Json& parent, const Pointer& at, const char* key) {
+    return r_.vector(r_.member(parent, at, key, "an array of 3 numbers"), at / key, 3);
+  }
+
+  GraspSolution readSolution(const Json& j, const Pointer& at, const GraspProblem& p) {
+    if (!j.is_object()) r_.failValue(at, "a solution object", j);
+    const HandModel& hand = *p.hand;
+    const int m = hand.dofCount();
+    GraspSolution s;
+    s.feasible = r_.boolean(r_.member(j, at, "feasible", "true or false"), at / "feasible");
+    s.energy = r_.number(r_.member(j, at, "energy", "a number"), at / "energy", true);
+    s.max_violation =
+        r_.number(r_.member(j, at, "max_violation", "a number"), at / "max_violation", true);
+    const Eigen::MatrixXd X =
+        r_.matrix(r_.member(j, at, "palm_pose", "a 4x4 matrix"), at / "palm_pose", 4, 4);
+    s.X_WP.matrix() = X;
+    const auto dofVector = [&](const char* key) {
+      return r_.vector(r_.member(j, at, key, "one number per dof"), at / key, m);
+    };
+    s.q_touching = dofVector("q_touching");
+    s.q_grasping = dofVector("q_grasping");
+    s.q_reference = dofVector("q_reference");
+    s.torques = dofVector("torques");
+    s.clearance = r_.number(r_.member(j, at, "clearance", "a number"), at / "clearance", true);
+    if (j.contains("clearance_grasping")) {
+      s.clearance_grasping = r_.number(j["clearance_grasping"], at / "clearance_grasping", true);
+    }
+    const Json& contacts = r_.member(j, at, "contacts", "an array of contacts");
+    if (!contacts.is_array()) r_.failValue(at / "contacts", "an array", contacts);
+    for (std::size_t c = 0; c < contacts.size(); ++c) {
+      const Json& cj = contacts[c];
+      const Pointer cat = at / "contacts" / c;
+      if (!cj.is_object()) r_.failValue(cat, "a contact object", cj);
+      SolvedContact sc;
+      const Json& finger = r_.member(cj, cat, "finger", "a finger name");
+      sc.finger = hand.findFinger(r_.string(finger, cat / "finger"));
+      if (sc.finger < 0) r_.failValue(cat / "finger", "a finger of the hand", finger);
+      const Json& link = r_.member(cj, cat, "link", "a link name");
+      sc.link = hand.findLink(r_.string(link, cat / "link"));
+      if (sc.link < 0) r_.failValue(cat / "link", "a link of the hand", link);
+      sc.p_T = vec3(cj, cat, "local_point");
+      sc.n_T = vec3(cj, cat, "local_normal");
+      const Eigen::VectorXd gamma =
+          r_.vector(r_.member(cj, cat, "gamma", "0 to 2 parameters"), cat / "gamma");
+      if (gamma.size() > 2) r_.failValue(cat / "gamma", "0 to 2 parameters", cj["gamma"]);
+      sc.gamma_size = static_cast<int>(gamma.size());
+      sc.gamma.head(gamma.size()) = gamma;
+      sc.point = vec3(cj, cat, "point");
+      sc.normal = vec3(cj, cat, "normal");
+      sc.point_touching = vec3(cj, cat, "point_touching");
+      sc.point_grasping = vec3(cj, cat, "point_grasping");
+      sc.force = vec3(cj, cat, "force");
+      sc.moment = vec3(cj, cat, "moment");
+      s.contacts.push_back(sc);
+    }
+    if (j.contains("violations")) {
+      const Json& vs = j["violations"];
+      if (!vs.is_array()) r_.failValue(at / "violations", "an array", vs);
+      for (std::size_t i = 0; i < vs.size(); ++i) {
+        const Pointer vat = at / "violations" / i;
+        if (!vs[i].is_object()) r_.failValue(vat, "an object", vs[i]);
+        ConstraintViolation v;
+        v.group = r_.string(r_.member(vs[i], vat, "group", "a string"), vat / "group");
+        v.value = r_.number(r_.member(vs[i], vat, "value", "a number"), vat / "value", true);
+        if (vs[i].contains("detail")) v.detail = r_.string(vs[i]["detail"], vat / "detail");
+        s.violations.push_back(v);
+      }
+    }
+    if (j.contains("iterations")) {
+      s.iterations = static_cast<int>(r_.integer(j["iterations"], at / "iterations", 0, 1 << 30));
+    }
+    if (j.contains("solve_time_ms")) {
+      s.solve_time_ms = r_.number(j["solve_time_ms"], at / "solve_time_ms", true);
+    }
+    if (j.contains("start_index")) {
+      s.start_index =
+          static_cast<int>(r_.integer(j["start_index"], at / "start_index", -1, 1 << 30));
+    }
+    return s;
+  }
+
+  void readStats(const Json& j, const Pointer& at, SynthesisStats& st) {
+    if (!j.is_object()) r_.failValue(at, "an object", j);
+    const auto count = [&](const char* key, int& out) {
+      if (j.contains(key)) out = static_cast<int>(r_.integer(j[key], at / key, 0, 1 << 30));
+    };
+    count("starts", st.starts);
+    count("feasible", st.feasible);
+    count("distinct", st.distinct);
+    count("threads", st.threads);
+    if (j.contains("wall_time_ms"))
+      st.wall_time_ms = r_.number(j["wall_time_ms"], at / "wall_time_ms", true);
+    if (j.contains("seed")) {
+      st.seed = static_cast<unsigned long long>(
+          r_.integer(j["seed"], at / "seed", 0, std::numeric_limits<long long>::max()));
+    }
+    if (j.contains("cancelled")) st.cancelled = r_.boolean(j["cancelled"], at / "cancelled");
+  }
+
+  fs::path path_;
+  JsonReader r_;
+};
+
+}  // namespace
+
+SolutionDocument readSolutionFile(const std::filesystem::path& path) {
+  return SolutionReader(path).read();
+}
+
+}  // namespace prehensile

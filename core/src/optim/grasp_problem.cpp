@@ -1,0 +1,188 @@
+#include "prehensile/core/optim/grasp_problem.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace prehensile {
+namespace {
+
+// Field names are JSON pointers into the problem file, so that a message from validate()
+// points at the same place as one from the parser.
+[[noreturn]] void fail(const std::string& field, const std::string& what) {
+  throw std::invalid_argument(field + ": " + what);
+}
+
+std::string str(double v) {
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+void requireFinite(const std::string& field, const Eigen::VectorXd& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) fail(field + "/" + std::to_string(i), "must be a finite number");
+  }
+}
+
+void requireSize(const std::string& field, const Eigen::VectorXd& v, Eigen::Index n,
+                 const std::string& of) {
+  if (v.size() != n) {
+    fail(field,
+         "expected " + std::to_string(n) + " values (" + of + "), got " + std::to_string(v.size()));
+  }
+}
+
+std::string dofName(const HandModel& hand, int i) {
+  return i < static_cast<int>(hand.dof_names.size()) ? hand.dof_names[i] : std::to_string(i);
+}
+
+void validateContact(const GraspProblem& p, int c, std::vector<int>& finger_use) {
+  const HandModel& hand = *p.hand;
+  const ParametricSurface& object = *p.object;
+  const ContactSpec& spec = p.contacts[c];
+  const std::string base = "/contacts/" + std::to_string(c);
+
+  if (spec.finger < 0 || spec.finger >= hand.fingerCount()) {
+    fail(base + "/finger", "finger index " + std::to_string(spec.finger) +
+                               " is not a finger of hand '" + hand.name + "'");
+  }
+  if (finger_use[spec.finger] >= 0) {
+    fail(base + "/finger", "finger '" + hand.fingers[spec.finger].name +
+                               "' is already used by contact " +
+                               std::to_string(finger_use[spec.finger]));
+  }
+  finger_use[spec.finger] = c;
+
+  if (spec.patch < 0 || spec.patch >= object.patchCount()) {
+    fail(base + "/region/patch", "object '" + object.type() + "' has " +
+                                     std::to_string(object.patchCount()) + " patch(es), got " +
+                                     std::to_string(spec.patch));
+  }
+  const int dims = object.parameterCount();
+  for (int i = 0; i < dims; ++i) {
+    if (!std::isfinite(spec.region.lower[i]) || !std::isfinite(spec.region.upper[i])) {
+      fail(base + "/region", "bounds must be finite numbers");
+    }
+    if (spec.region.lower[i] > spec.region.upper[i]) {
+      fail(base + "/region", "lower[" + std::to_string(i) + "] = " + str(spec.region.lower[i]) +
+                                 " exceeds upper[" + std::to_string(i) +
+                                 "] = " + str(spec.region.upper[i]));
+    }
+  }
+  const ParameterBox domain = object.domain(spec.patch);
+  if (!domain.contains(spec.region, dims, 1e-9)) {
+    std::string lo, hi;
+    for (int i = 0; i < dims; ++i) {
+      lo += (i ? ", " : "") + str(domain.lower[i]);
+      hi += (i ? ", " : "") + str(domain.upper[i]);
+    }
+    fail(base + "/region", "must lie inside the patch domain [" + lo + "] .. [" + hi + "]");
+  }
+
+  if (!std::isfinite(spec.friction) || spec.friction <= 0.0) {
+    fail(base + "/friction", "must be > 0, got " + str(spec.friction));
+  }
+  if (spec.model == ContactModel::kSF &&
+      (!std::isfinite(spec.torsional_friction) || spec.torsional_friction <= 0.0)) {
+    fail(base + "/torsional_friction", "must be > 0 for SF, got " + str(spec.torsional_friction));
+  }
+  const int springs = springCount(spec.model, hand.planar);
+  requireSize(base + "/stiffness", spec.stiffness, springs,
+              std::string(toString(spec.model)) + (hand.planar ? ", planar" : ", spatial"));
+  requireFinite(base + "/stiffness", spec.stiffness);
+  for (int i = 0; i < springs; ++i) {
+    if (spec.stiffness[i] <= 0.0) {
+      fail(base + "/stiffness/" + std::to_string(i), "must be > 0, got " + str(spec.stiffness[i]));
+    }
+  }
+  // The spring law assumes an isotropic tangent plane: only spatial PCWF/SF have two tangents.
+  if (!hand.planar && spec.model != ContactModel::kPC && spec.stiffness[1] != spec.stiffness[2]) {
+    fail(base + "/stiffness", "the two tangential springs must be equal, got " +
+                                  str(spec.stiffness[1]) + " and " + str(spec.stiffness[2]));
+  }
+}
+
+}  // namespace
+
+void validate(const GraspProblem& p) {
+  if (!p.hand) fail("/hand", "no hand loaded");
+  if (!p.object) fail("/object", "no object");
+  const HandModel& hand = *p.hand;
+  const int m = hand.dofCount();
+
+  if (hand.planar != p.object->planar()) {
+    fail("/object", std::string("a ") + (hand.planar ? "planar" : "spatial") + " hand needs a " +
+                        (hand.planar ? "planar" : "spatial") + " object, got '" + p.object->type() +
+                        "'");
+  }
+
+  if (p.contacts.empty()) fail("/contacts", "at least one contact is needed");
+  std::vector<int> finger_use(hand.fingers.size(), -1);
+  for (int c = 0; c < static_cast<int>(p.contacts.size()); ++c) validateContact(p, c, finger_use);
+
+  const std::string dofs = "one per dof of hand '" + hand.name + "'";
+  requireSize("/joint_stiffness", p.joint_stiffness, m, dofs);
+  requireFinite("/joint_stiffness", p.joint_stiffness);
+  for (int i = 0; i < m; ++i) {
+    if (p.joint_stiffness[i] <= 0.0) {
+      fail("/joint_stiffness/" + std::to_string(i),
+           "joint " + dofName(hand, i) + ": must be > 0, got " + str(p.joint_stiffness[i]));
+    }
+  }
+  requireSize("/torque_limits/min", p.torque_min, m, dofs);
+  requireSize("/torque_limits/max", p.torque_max, m, dofs);
+  requireFinite("/torque_limits/min", p.torque_min);
+  requireFinite("/torque_limits/max", p.torque_max);
+  for (int i = 0; i < m; ++i) {
+    if (p.torque_min[i] < 0.0) {
+      fail("/torque_limits/min/" + std::to_string(i),
+           "joint " + dofName(hand, i) + ": must be >= 0, got " + str(p.torque_min[i]));
+    }
+    if (p.torque_max[i] < p.torque_min[i]) {
+      fail("/torque_limits/max/" + std::to_string(i),
+           "joint " + dofName(hand, i) + ": must be >= min " + str(p.torque_min[i]) + ", got " +
+               str(p.torque_max[i]));
+    }
+  }
+
+  requireFinite("/external_wrench", p.external_wrench);
+  if (p.has_palm_bounds) {
+    requireFinite("/palm_bounds/lower", p.palm_bounds.lower);
+    requireFinite("/palm_bounds/upper", p.palm_bounds.upper);
+    for (int i = 0; i < 3; ++i) {
+      if (p.palm_bounds.lower[i] > p.palm_bounds.upper[i]) {
+        fail("/palm_bounds", "lower[" + std::to_string(i) + "] = " + str(p.palm_bounds.lower[i]) +
+                                 " exceeds upper[" + std::to_string(i) +
+                                 "] = " + str(p.palm_bounds.upper[i]));
+      }
+    }
+  }
+  if (p.phalanx_samples < 1) {
+    fail("/phalanx_samples", "must be >= 1, got " + std::to_string(p.phalanx_samples));
+  }
+
+  const SolverSettings& s = p.solver;
+  if (s.starts < 1) fail("/solver/starts", "must be >= 1, got " + std::to_string(s.starts));
+  if (s.threads < 0) fail("/solver/threads", "must be >= 0, got " + std::to_string(s.threads));
+  if (s.staged_attempts < 1) {
+    fail("/solver/staged_attempts", "must be >= 1, got " + std::to_string(s.staged_attempts));
+  }
+  if (s.max_iterations < 1) {
+    fail("/solver/max_iterations", "must be >= 1, got " + std::to_string(s.max_iterations));
+  }
+  if (!std::isfinite(s.max_seconds_per_start) || s.max_seconds_per_start <= 0.0) {
+    fail("/solver/max_seconds_per_start", "must be > 0, got " + str(s.max_seconds_per_start));
+  }
+  if (!std::isfinite(s.feasibility_tolerance) || s.feasibility_tolerance <= 0.0) {
+    fail("/solver/feasibility_tolerance", "must be > 0, got " + str(s.feasibility_tolerance));
+  }
+  if (s.max_solutions < 1) {
+    fail("/solver/max_solutions", "must be >= 1, got " + std::to_string(s.max_solutions));
+  }
+}
+
+}  // namespace prehensile

@@ -1,0 +1,247 @@
+// The solution file: every contract field of shared/spec/solution-format.md with its type and
+// shape, the ordering rules, atomic writing and the read-back.
+
+#include "prehensile/core/io/solution_file.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "prehensile/core/io/problem_file.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace prehensile;
+using nlohmann::json;
+
+const fs::path kRoot = PREHENSILE_DATA_DIR;
+
+GraspProblem example1() {
+  return readProblemFile(kRoot / "resources/problems/example1.json", {{kRoot}});
+}
+
+GraspSolution solution(const GraspProblem& p, double energy, bool feasible, int start) {
+  GraspSolution s;
+  s.feasible = feasible;
+  s.energy = energy;
+  s.max_violation = feasible ? 1e-9 : 0.3;
+  if (!feasible) s.violations.push_back({"torque min (16)", 0.2, "joint f1_j2: |tau| = 0.80 < 1"});
+  s.X_WP.translation() = Eigen::Vector3d(0.1, -2.0, 0.0);
+  s.X_WP.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const int m = p.hand->dofCount();
+  s.q_touching = Eigen::VectorXd::LinSpaced(m, 0.1, 0.4);
+  s.q_grasping = s.q_touching * 1.1;
+  s.q_reference = s.q_touching * 1.5 + Eigen::VectorXd::Constant(m, 1.0 / 3.0);
+  s.torques = p.joint_stiffness.cwiseProduct(s.q_reference - s.q_grasping);
+  s.clearance = 0.05;
+  s.clearance_grasping = -0.01;
+  for (const ContactSpec& spec : p.contacts) {
+    SolvedContact c;
+    c.finger = spec.finger;
+    c.link = p.hand->fingers[spec.finger].tip_link;
+    c.p_T = Eigen::Vector3d(0, 1, 0);
+    c.n_T = Eigen::Vector3d(0, 1, 0);
+    c.gamma[0] = 1.2 + spec.finger;
+    c.gamma_size = 1;
+    c.point = Eigen::Vector3d(0.5, 0.4, 1e-13);  // Planar: z must come out exactly 0.
+    c.normal = Eigen::Vector3d(0.6, 0.8, 0);
+    c.point_touching = c.point;
+    c.point_grasping = Eigen::Vector3d(0.45, 0.35, 0);
+    c.force = Eigen::Vector3d(-0.3, -0.4, 0);
+    s.contacts.push_back(c);
+  }
+  s.iterations = 57;
+  s.solve_time_ms = 3.1;
+  s.start_index = start;
+  return s;
+}
+
+SynthesisResult result(const GraspProblem& p) {
+  SynthesisResult r;
+  // Out of order on purpose: the file must rank by energy.
+  r.solutions.push_back(solution(p, 0.872, true, 5));
+  r.solutions.push_back(solution(p, 0.766, true, 2));
+  r.has_best_infeasible = true;
+  r.best_infeasible = solution(p, 0.5, false, 9);
+  r.stats = {64, 50, 2, 120.0, 2, 1, false};
+  return r;
+}
+
+void expectNumberArray(const json& j, std::size_t n, const std::string& what) {
+  ASSERT_TRUE(j.is_array()) << what;
+  ASSERT_EQ(j.size(), n) << what;
+  for (const auto& e : j) EXPECT_TRUE(e.is_number()) << what;
+}
+
+TEST(SolutionFile, ContractFields) {
+  const GraspProblem p = example1();
+  const json doc = json::parse(serializeSolution(p, result(p), kRoot));
+  EXPECT_EQ(doc.at("format"), "prehensile-solution/1");
+
+  const json& hand = doc.at("hand");
+  EXPECT_EQ(hand.at("name"), "planar_two_finger");
+  EXPECT_EQ(hand.at("description"), "hands/planar_two_finger/planar_two_finger.urdf");
+  EXPECT_EQ(hand.at("sidecar"), "hands/planar_two_finger/planar_two_finger.hand.json");
+  EXPECT_EQ(hand.at("length_unit"), "cm");
+  EXPECT_EQ(hand.at("dofs"), json({"f1_j1", "f1_j2", "f2_j1", "f2_j2"}));
+
+  EXPECT_EQ(doc.at("object"), json({{"type", "ellipse"}, {"semi_axes", {0.8, 0.7}}}));
+
+  const json& prob = doc.at("problem");
+  EXPECT_EQ(prob.at("contact_model"), "PCWF");
+  expectNumberArray(prob.at("friction"), 2, "friction");
+  expectNumberArray(prob.at("torsional_friction"), 2, "torsional_friction");
+  expectNumberArray(prob.at("joint_stiffness"), 4, "joint_stiffness");
+  ASSERT_EQ(prob.at("contact_stiffness").size(), 2u);
+  for (const auto& k : prob.at("contact_stiffness")) expectNumberArray(k, 2, "contact_stiffness");
+  expectNumberArray(prob.at("torque_min"), 4, "torque_min");
+  EXPECT_EQ(prob.at("torque_min")[0], 0.5);
+  expectNumberArray(prob.at("torque_max"), 4, "torque_max");
+  EXPECT_EQ(prob.at("align_normals"), json({false, false}));
+  ASSERT_EQ(prob.at("regions").size(), 2u);
+  expectNumberArray(prob.at("regions")[0].at("lower"), 1, "regions lower");
+  expectNumberArray(prob.at("external_wrench"), 6, "external_wrench");
+
+  const json& sols = doc.at("solutions");
+  ASSERT_EQ(sols.size(), 3u);
+  const double energies[] = {0.766, 0.872, 0.5};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const json& s = sols[i];
+    SCOPED_TRACE(i);
+    EXPECT_EQ(s.at("rank"), static_cast<int>(i));
+    EXPECT_EQ(s.at("feasible"), i < 2);
+    EXPECT_EQ(s.at("energy"), energies[i]);
+    EXPECT_TRUE(s.at("max_violation").is_number());
+    ASSERT_EQ(s.at("palm_pose").size(), 4u);
+    for (const auto& row : s.at("palm_pose")) expectNumberArray(row, 4, "palm_pose row");
+    EXPECT_EQ(s.at("palm_pose")[3], json({0.0, 0.0, 0.0, 1.0}));
+    for (const char* key : {"q_touching", "q_grasping", "q_reference", "torques"}) {
+      expectNumberArray(s.at(key), 4, key);
+    }
+    EXPECT_EQ(s.at("clearance"), 0.05);
+    EXPECT_EQ(s.at("clearance_grasping"), -0.01);
+    EXPECT_TRUE(s.at("violations").is_array());
+    EXPECT_TRUE(s.at("iterations").is_number_integer());
+    EXPECT_TRUE(s.at("solve_time_ms").is_number());
+    EXPECT_TRUE(s.at("start_index").is_number_integer());
+    ASSERT_EQ(s.at("contacts").size(), 2u);
+    const json& c = s.at("contacts")[1];
+    EXPECT_EQ(c.at("finger"), "f2");
+    EXPECT_EQ(c.at("link"), "f2_l2");
+    expectNumberArray(c.at("gamma"), 1, "gamma");
+    for (const char* key : {"local_point", "local_normal", "point", "normal", "point_touching",
+                            "point_grasping", "force", "moment"}) {
+      expectNumberArray(c.at(key), 3, key);
+    }
+    EXPECT_EQ(c.at("point")[2], 0.0);
+  }
+  EXPECT_EQ(sols[0].at("start_index"), 2);
+  EXPECT_EQ(sols[2].at("violations")[0].at("group"), "torque min (16)");
+  EXPECT_EQ(sols[2].at("violations")[0].at("value"), 0.2);
+  EXPECT_TRUE(sols[2].at("violations")[0].at("detail").is_string());
+
+  const json& st = doc.at("stats");
+  EXPECT_EQ(st.at("starts"), 64);
+  EXPECT_EQ(st.at("feasible"), 50);
+  EXPECT_EQ(st.at("distinct"), 2);
+  EXPECT_EQ(st.at("wall_time_ms"), 120.0);
+  EXPECT_EQ(st.at("threads"), 2);
+  EXPECT_EQ(st.at("seed"), 1);
+}
+
+TEST(SolutionFile, AbsolutePathsOutsideTheRoot) {
+  const GraspProblem p = example1();
+  const json doc = json::parse(serializeSolution(p, {}, "/nonexistent/elsewhere"));
+  const fs::path description = doc.at("hand").at("description").get<std::string>();
+  EXPECT_TRUE(description.is_absolute());
+  EXPECT_TRUE(doc.at("solutions").empty());
+}
+
+class SolutionFileIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("prehensile_solution_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(SolutionFileIo, WritesAtomically) {
+  const fs::path file = dir_ / "out.json";
+  writeFileAtomically(file, "first");
+  writeFileAtomically(file, "second\n");
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(text, "second\n");
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++entries;
+  EXPECT_EQ(entries, 1);  // No temporary left behind.
+  try {
+    writeFileAtomically(dir_ / "missing" / "out.json", "x");
+    FAIL() << "wrote into a missing folder";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find((dir_ / "missing" / "out.json").string()),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(SolutionFileIo, ReadsBack) {
+  const GraspProblem p = example1();
+  const SynthesisResult r = result(p);
+  const std::string text = serializeSolution(p, r, kRoot);
+  const fs::path file = dir_ / "solution.json";
+  writeFileAtomically(file, text);
+
+  const SolutionDocument doc = readSolutionFile(file);
+  EXPECT_EQ(doc.problem.hand->name, "planar_two_finger");
+  EXPECT_EQ(doc.problem.object->type(), "ellipse");
+  ASSERT_EQ(doc.problem.contacts.size(), 2u);
+  EXPECT_EQ(doc.problem.contacts[1].finger, 1);
+  EXPECT_EQ(doc.problem.contacts[0].stiffness, p.contacts[0].stiffness);
+  EXPECT_EQ(doc.problem.torque_min, p.torque_min);
+  EXPECT_EQ(doc.problem.joint_stiffness, p.joint_stiffness);
+  ASSERT_EQ(doc.result.solutions.size(), 2u);
+  ASSERT_TRUE(doc.result.has_best_infeasible);
+  EXPECT_FALSE(doc.result.best_infeasible.feasible);
+  EXPECT_EQ(doc.result.best_infeasible.violations.size(), 1u);
+  const GraspSolution& a = doc.result.solutions[0];
+  const GraspSolution& b = r.solutions[1];  // Lowest energy.
+  EXPECT_EQ(a.energy, b.energy);
+  EXPECT_TRUE(a.X_WP.matrix().isApprox(b.X_WP.matrix(), 0.0));
+  EXPECT_EQ(a.q_touching, b.q_touching);
+  EXPECT_EQ(a.q_reference, b.q_reference);
+  EXPECT_EQ(a.torques, b.torques);
+  EXPECT_EQ(a.start_index, 2);
+  ASSERT_EQ(a.contacts.size(), 2u);
+  EXPECT_EQ(a.contacts[1].link, b.contacts[1].link);
+  EXPECT_EQ(a.contacts[1].gamma_size, 1);
+  EXPECT_EQ(a.contacts[1].gamma[0], b.contacts[1].gamma[0]);
+  EXPECT_EQ(a.contacts[1].force, b.contacts[1].force);
+  EXPECT_EQ(doc.result.stats.starts, 64);
+  // Writing the read document again gives the same text.
+  EXPECT_EQ(serializeSolution(doc.problem, doc.result, kRoot), text);
+}
+
+TEST_F(SolutionFileIo, ReadErrorsNameFileAndField) {
+  const GraspProblem p = example1();
+  json doc = json::parse(serializeSolution(p, result(p), kRoot));
+  doc["solutions"][1]["q_touching"] = {1, 2};
+  const fs::path file = dir_ / "broken.json";
+  std::ofstream(file) << doc.dump();
+  try {
+    readSolutionFile(file);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(file.string() + ": /solutions/1/q_touching: "), std::string::npos) << msg;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,35 @@
+#pragma once
+// An independent checker of solution files ("prehensile-solution/1"). It re-derives every
+// constraint of the kinestatic model from the file and the URDF alone: its own URDF reading
+// (urdfdom), its own forward kinematics, finite-difference Jacobians and surface formulas.
+// It deliberately shares no code with core's kinematics, objects or solver, so that a bug
+// there cannot hide itself here.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace prehensile::checker {
+
+/// One violated check. `solution` is the index in the file's "solutions" array, or -1 for a
+/// problem with the file itself (unreadable, missing field, unknown object type).
+struct CheckFailure {
+  int solution = -1;
+  std::string constraint;  ///< e.g. "reachability (1)", "friction cone (10)", "file"
+  double value = 0.0;      ///< Size of the violation, in the constraint's unit.
+  double tolerance = 0.0;  ///< What it was compared with.
+  std::string detail;      ///< Which contact/joint and which quantity.
+};
+
+/// Checks every solution marked feasible in `solution`. Relative paths in the file
+/// (hand.description) are taken relative to `repo_root`. Tolerances are 1e-6 relative to the
+/// problem's scales: length L = largest object dimension, force F = largest contact stiffness
+/// times L, torque T = largest torque_max; angles and unit vectors 1e-6 absolute.
+/// @return the failures; empty when every feasible solution passes.
+std::vector<CheckFailure> checkSolutionFile(const std::filesystem::path& solution,
+                                            const std::filesystem::path& repo_root);
+
+/// One line per failure, for test messages and the CLI's self-check.
+std::string formatFailures(const std::vector<CheckFailure>& failures);
+
+}  // namespace prehensile::checker
