@@ -157,13 +157,12 @@ int runRender(const std::vector<std::string>& args) {
   }
   const auto& solutions = document.result.solutions;
   if (index >= static_cast<int>(solutions.size())) {
-    return usageError("--solution " + std::to_string(index) + " is out of range: " +
-                      solution_path + " holds " + std::to_string(solutions.size()) +
-                      " solution" + (solutions.size() == 1 ? "" : "s"));
+    return usageError("--solution " + std::to_string(index) + " is out of range: " + solution_path +
+                      " holds " + std::to_string(solutions.size()) + " solution" +
+                      (solutions.size() == 1 ? "" : "s"));
   }
   if (!document.problem.hand) {
-    std::fprintf(stderr, "prehensile-cli render: %s names no usable hand\n",
-                 solution_path.c_str());
+    std::fprintf(stderr, "prehensile-cli render: %s names no usable hand\n", solution_path.c_str());
     return 2;
   }
 

@@ -285,16 +285,10 @@ int runSolve(const std::vector<std::string>& args) {
       std::printf("Closest attempt (start %d) still violates:\n", b.start_index);
       for (const ConstraintViolation& v : b.violations)
         std::printf("  %-26s by %.4g  (%s)\n", v.group.c_str(), v.value, v.detail.c_str());
-      if (b.torques.size()) {
-        double smallest = INFINITY;
-        for (int k = 0; k < b.torques.size(); ++k)
-          smallest = std::min(smallest, std::abs(b.torques(k)));
-        std::printf("  smallest joint torque reached: %.4g (torque_min %.4g)\n", smallest,
-                    problem.torque_min.minCoeff());
-      }
     } else {
       std::printf("\n");
     }
+    if (result.diagnosis.ran) std::printf("diagnosis: %s\n", result.diagnosis.summary.c_str());
     return 1;
   }
   if (!a.render.empty()) {

@@ -515,6 +515,51 @@ void configurationsFromForces(KinestaticProblem& p, const std::vector<Vector3d>&
 
 }  // namespace
 
+namespace {
+
+/// Stages 1 and 2 from the guess in y; on return y holds the stage-3 guess. True when both
+/// stages met their constraints.
+bool stagedGuess(KinestaticProblem& formulation, GraspOptimizer& optimizer,
+                 const OptimizeOptions& opt, int index, int attempt, VectorXd& y,
+                 StartOutcome& out) {
+  const GraspProblem& P = formulation.problem();
+  const double tol = 1e-6;
+  KinematicStage stage(formulation, y);
+  VectorXd z = stage.toZ(y);
+  leastSquaresProjection(stage, z, 60, out.evaluations);
+  OptimizeOptions o1 = opt;
+  o1.constraint_tolerance = 1e-9;
+  const OptimizeResult r1 = optimizer.minimize(stage, z, o1);
+  out.evaluations += r1.evaluations;
+  out.cancelled = r1.cancelled;
+  Eigen::VectorXd ce, ci;
+  stage.equalities(r1.y, ce, nullptr);
+  stage.inequalities(r1.y, ci, nullptr);
+  const double v1 =
+      std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0, ci.size() ? ci.maxCoeff() : 0.0);
+  y = stage.toY(r1.y);
+  if (!P.hand->planar) {
+    // Re-centre the rotation parameters on the stage's palm orientation.
+    const Eigen::Isometry3d X = formulation.palmPose(y);
+    formulation.setPalmBaseRotation(X.linear());
+    formulation.setPalmPose(X, y);
+  }
+  StaticsStage statics(formulation, y);
+  const OptimizeResult r2 = optimizer.minimize(statics, statics.initial(stage.lambdas(r1.y)), opt);
+  out.evaluations += r2.evaluations;
+  statics.equalities(r2.y, ce, nullptr);
+  statics.inequalities(r2.y, ci, nullptr);
+  const double v2 =
+      std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0, ci.size() ? ci.maxCoeff() : 0.0);
+  configurationsFromForces(formulation, statics.forces(r2.y), y);
+  if (std::getenv("PREHENSILE_DEBUG_STAGES"))
+    std::fprintf(stderr, "start %d attempt %d: kinematic %.2e (obj %.3g), statics %.2e\n", index,
+                 attempt, v1, r1.objective, v2);
+  return v1 < tol && v2 < tol;
+}
+
+}  // namespace
+
 StartOutcome runStart(KinestaticProblem& formulation, int index) {
   const auto t0 = std::chrono::steady_clock::now();
   const GraspProblem& P = formulation.problem();
@@ -526,67 +571,50 @@ StartOutcome runStart(KinestaticProblem& formulation, int index) {
   opt.max_seconds = S.max_seconds_per_start;
   opt.constraint_tolerance = 0.1 * S.feasibility_tolerance;
   StartOutcome out;
-  VectorXd y = randomGuess(formulation, rng);
-
-  if (S.staged_initialisation) {
-    // Stages 1 and 2 are cheap; a start retries them from fresh guesses until both succeed.
-    const double tol = 1e-6;
-    for (int attempt = 0; attempt < std::max(1, S.staged_attempts) && !out.cancelled;
-         ++attempt) {
-      if (attempt > 0) y = randomGuess(formulation, rng);
-      KinematicStage stage(formulation, y);
-      VectorXd z = stage.toZ(y);
-      leastSquaresProjection(stage, z, 60, out.evaluations);
-      OptimizeOptions o1 = opt;
-      o1.constraint_tolerance = 1e-9;
-      const OptimizeResult r1 = optimizer->minimize(stage, z, o1);
-      out.evaluations += r1.evaluations;
-      out.cancelled = r1.cancelled;
-      Eigen::VectorXd ce, ci;
-      stage.equalities(r1.y, ce, nullptr);
-      stage.inequalities(r1.y, ci, nullptr);
-      const double v1 = std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0,
-                                 ci.size() ? ci.maxCoeff() : 0.0);
-      y = stage.toY(r1.y);
-      if (!P.hand->planar) {
-        // Re-centre the rotation parameters on the stage's palm orientation.
-        const Eigen::Isometry3d X = formulation.palmPose(y);
-        formulation.setPalmBaseRotation(X.linear());
-        formulation.setPalmPose(X, y);
-      }
-      StaticsStage statics(formulation, y);
-      const OptimizeResult r2 =
-          optimizer->minimize(statics, statics.initial(stage.lambdas(r1.y)), opt);
-      out.evaluations += r2.evaluations;
-      statics.equalities(r2.y, ce, nullptr);
-      statics.inequalities(r2.y, ci, nullptr);
-      const double v2 = std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0,
-                                 ci.size() ? ci.maxCoeff() : 0.0);
-      configurationsFromForces(formulation, statics.forces(r2.y), y);
-      if (std::getenv("PREHENSILE_DEBUG_STAGES"))
-        std::fprintf(stderr, "start %d attempt %d: kinematic %.2e (obj %.3g), statics %.2e\n",
-                     index, attempt, v1, r1.objective, v2);
-      if (v1 < tol && v2 < tol) break;
-    }
-  }
   FullProgram full(formulation);
-  if (!out.cancelled) {
+  bool have = false;
+  double best_violation = std::numeric_limits<double>::infinity();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  // A start is a sequence of attempts from fresh guesses (staged initialisation only): cheap
+  // stages that fail, or a full solve that does not land, move on to the next guess.
+  const int attempts = S.staged_initialisation ? std::max(1, S.staged_attempts) : 1;
+  for (int attempt = 0; attempt < attempts && !out.cancelled; ++attempt) {
+    if (attempt > 0 && elapsed() > S.max_seconds_per_start) break;
+    VectorXd y = randomGuess(formulation, rng);
+    if (S.staged_initialisation) {
+      const bool staged = stagedGuess(formulation, *optimizer, opt, index, attempt, y, out);
+      if (out.cancelled) break;
+      if (!staged && attempt + 1 < attempts) continue;
+    }
     OptimizeResult r = optimizer->minimize(full, y, opt);
     out.evaluations += r.evaluations;
     out.cancelled = r.cancelled;
     y = r.y;
     // Close to the manifold but not on it: one more run from there usually lands it.
-    const double v = formulation.maxScaledViolation(y);
+    double v = formulation.maxScaledViolation(y);
     if (!out.cancelled && v > S.feasibility_tolerance && v < 1e-2) {
       OptimizeOptions o2 = opt;
       o2.max_evaluations = std::max(50, opt.max_evaluations / 2);
       r = optimizer->minimize(full, y, o2);
       out.evaluations += r.evaluations;
       out.cancelled = r.cancelled;
-      if (formulation.maxScaledViolation(r.y) < v) y = r.y;
+      const double v2 = formulation.maxScaledViolation(r.y);
+      if (v2 < v) {
+        y = r.y;
+        v = v2;
+      }
     }
+    if (!have || v < best_violation) {
+      // Decode now: the palm's base rotation belongs to this attempt.
+      out.solution = formulation.decode(y);
+      best_violation = v;
+      have = true;
+    }
+    if (out.solution.feasible) break;
   }
-  out.solution = formulation.decode(y);
+  if (!have) out.solution = formulation.decode(randomGuess(formulation, rng));
   out.solution.iterations = out.evaluations;
   out.solution.start_index = index;
   out.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
@@ -713,6 +741,10 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
     result.best_infeasible = *best_infeasible;
   }
 
+  if (result.solutions.empty() && !result.stats.cancelled && options.diagnose_infeasible &&
+      starts > 0)
+    result.diagnosis = diagnoseInfeasibility(problem, options);
+
   if (options.compute_clearance) {
     const ClearanceChecker checker(*problem.hand, *problem.object);
     HandState st(*problem.hand);
@@ -729,6 +761,91 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   result.stats.wall_time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+}  // namespace prehensile
+
+namespace prehensile {
+
+InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
+                                             const SynthesisOptions& options) {
+  InfeasibilityDiagnosis d;
+  d.ran = true;
+  SynthesisOptions quiet;
+  quiet.cancel = options.cancel;
+  quiet.compute_clearance = false;
+  quiet.diagnose_infeasible = false;
+  GraspProblem base = problem;
+  base.solver.starts = std::min(std::max(problem.solver.starts, 1), 8);
+  base.solver.max_solutions = 1;
+  auto feasible = [&](const GraspProblem& p, GraspSolution* best) {
+    const SynthesisResult r = synthesizeGrasps(p, quiet);
+    if (best && !r.solutions.empty()) *best = r.solutions.front();
+    return !r.solutions.empty();
+  };
+  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+
+  // Minimum torque (16): bisect the largest fraction of tau_min that can be met.
+  if (problem.torque_min.size() && problem.torque_min.maxCoeff() > 0 && !cancelled()) {
+    d.torque_min_tested = true;
+    GraspProblem p = base;
+    GraspSolution best;
+    p.torque_min.setZero();
+    if (feasible(p, &best)) {
+      d.blocking.push_back("torque min (16)");
+      double lo = 0, hi = 1;
+      GraspSolution at_lo = best;
+      for (int it = 0; it < 6 && !cancelled(); ++it) {
+        const double mid = 0.5 * (lo + hi);
+        p.torque_min = mid * problem.torque_min;
+        if (feasible(p, &best)) {
+          lo = mid;
+          at_lo = best;
+        } else {
+          hi = mid;
+        }
+      }
+      d.torque_min_fraction = lo;
+      d.smallest_torque = at_lo.torques.cwiseAbs().minCoeff();
+    }
+  }
+  // Friction (10), torque max (15), alignment (2): relaxed one at a time.
+  if (!cancelled()) {
+    GraspProblem p = base;
+    for (ContactSpec& c : p.contacts) c.friction *= 4;
+    if (feasible(p, nullptr)) d.blocking.push_back("friction cone (10)");
+  }
+  if (!cancelled()) {
+    GraspProblem p = base;
+    p.torque_max *= 10;
+    if (feasible(p, nullptr)) d.blocking.push_back("torque max (15)");
+  }
+  bool any_aligned = false;
+  for (const ContactSpec& c : problem.contacts) any_aligned |= c.align_normal;
+  if (any_aligned && !cancelled()) {
+    GraspProblem p = base;
+    for (ContactSpec& c : p.contacts) c.align_normal = false;
+    if (feasible(p, nullptr)) d.blocking.push_back("normal alignment (2)");
+  }
+
+  char buffer[256];
+  if (d.blocking.empty()) {
+    d.summary =
+        "no single relaxation (torque min, 4x friction, 10x torque max, no alignment) made the "
+        "problem feasible: check reachability of the regions and the joint limits";
+  } else {
+    d.summary = "feasible once relaxed: ";
+    for (std::size_t i = 0; i < d.blocking.size(); ++i)
+      d.summary += (i ? ", " : "") + d.blocking[i];
+    if (d.torque_min_tested && !d.blocking.empty() && d.blocking.front() == "torque min (16)") {
+      std::snprintf(buffer, sizeof buffer,
+                    "; the largest minimum torque met is %.3g of torque_min (smallest joint "
+                    "torque %.4g)",
+                    d.torque_min_fraction, d.smallest_torque);
+      d.summary += buffer;
+    }
+  }
+  return d;
 }
 
 }  // namespace prehensile

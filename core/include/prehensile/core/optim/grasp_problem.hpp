@@ -45,9 +45,9 @@ struct SolverSettings {
   std::uint64_t seed = 1;
   OptimizerMethod method = OptimizerMethod::kSlsqp;
   bool staged_initialisation = true;
-  /// Staged initialisation: fresh guesses a start may try until its kinematic and statics
-  /// stages both succeed.
-  int staged_attempts = 4;
+  /// Staged initialisation: fresh guesses a start may try until one ends feasible (each
+  /// guess goes through the kinematic and statics stages, then the full problem).
+  int staged_attempts = 6;
   int max_iterations = 400;   ///< Per start, per stage.
   double max_seconds_per_start = 5.0;
   /// Feasibility tolerance on every constraint, relative to the problem's scales

@@ -60,6 +60,20 @@ struct SynthesisStats {
   bool cancelled = false;
 };
 
+/// Why a problem found no feasible grasp: which constraint groups, relaxed alone, let a
+/// feasible grasp be found, and for the minimum torque (16) the largest fraction of it that
+/// can be met.
+struct InfeasibilityDiagnosis {
+  bool ran = false;
+  std::vector<std::string> blocking;  ///< Groups whose relaxation alone gives a feasible grasp.
+  bool torque_min_tested = false;
+  /// Largest fraction of torque_min found feasible (0 when even none is infeasible).
+  double torque_min_fraction = 0.0;
+  /// Smallest |tau| over the joints of the grasp found at that fraction (torque unit).
+  double smallest_torque = 0.0;
+  std::string summary;  ///< One sentence for the user.
+};
+
 /// The outcome of a multi-start synthesis: feasible grasps first, ranked by energy;
 /// when nothing is feasible, the best infeasible attempt and its diagnosis.
 struct SynthesisResult {
@@ -68,6 +82,7 @@ struct SynthesisResult {
   /// When no start was feasible: the attempt with the smallest max violation.
   bool has_best_infeasible = false;
   GraspSolution best_infeasible;
+  InfeasibilityDiagnosis diagnosis;  ///< Filled when nothing feasible was found.
 };
 
 }  // namespace prehensile

@@ -29,6 +29,8 @@ struct SynthesisOptions {
   std::function<void(const SynthesisProgress&)> progress;
   const std::atomic<bool>* cancel = nullptr;
   bool compute_clearance = true;  ///< FCL post-check of every kept grasp.
+  /// When nothing is feasible, find which constraints block (re-solves relaxed problems).
+  bool diagnose_infeasible = true;
 };
 
 /// The outcome of one start (for tests and benchmarks).
@@ -48,6 +50,11 @@ StartOutcome runStart(KinestaticProblem& formulation, int index);
 /// @throws std::invalid_argument when the problem is invalid.
 SynthesisResult synthesizeGrasps(const GraspProblem& problem,
                                  const SynthesisOptions& options = {});
+
+/// Relaxes one constraint group at a time (torque min, friction, torque max, alignment) and
+/// re-solves with a few starts; for the minimum torque, bisects the largest feasible fraction.
+InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
+                                             const SynthesisOptions& options);
 
 /// The RNG seed of start `index` for a run seeded with `seed` (splitmix64).
 std::uint64_t startSeed(std::uint64_t seed, int index);

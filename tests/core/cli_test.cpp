@@ -1,0 +1,83 @@
+// The headless command on good and bad input: exit codes and messages.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "support/solution_checker.hpp"
+
+namespace {
+
+const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
+
+struct CliRun {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliRun runCli(const std::string& args) {
+  const std::string command = std::string(PREHENSILE_CLI) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe)) r.output += buffer.data();
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(Cli, SolvesExampleOneAndWritesAVerifiedFile) {
+  const auto out = std::filesystem::temp_directory_path() / "prehensile_cli_example1.json";
+  const CliRun r = runCli("solve --example 1 --starts 8 --seed 2 --quiet --out " + out.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("feasible"), std::string::npos);
+  ASSERT_TRUE(std::filesystem::exists(out));
+  const auto failures = prehensile::checker::checkSolutionFile(out, kRoot);
+  EXPECT_TRUE(failures.empty()) << prehensile::checker::formatFailures(failures);
+}
+
+TEST(Cli, BadInputGivesAClearErrorAndExitCode2) {
+  const std::filesystem::path data = kRoot / "tests/data/problems";
+  const struct {
+    std::string args;
+    std::string expected;  // a piece of the message
+  } cases[] = {
+      {"solve " + (data / "malformed.json").string(), "line"},
+      {"solve " + (data / "unknown_hand.json").string(), "hand"},
+      {"solve " + (data / "region_outside.json").string(), "region"},
+      {"solve " + (data / "unknown_key.json").string(), "unknown"},
+      {"solve /nonexistent/problem.json", "problem.json"},
+      {"solve --example 3", "--example"},
+      {"solve --example 1 --starts zero", "--starts"},
+      {"frobnicate", "unknown command"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = runCli(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
+TEST(Cli, BrokenHandUrdfGivesAClearError) {
+  // A problem that names a hand whose URDF has a joint with a missing child link.
+  const auto problem = std::filesystem::temp_directory_path() / "prehensile_broken_hand.json";
+  std::ofstream(problem) << R"({"format": "prehensile-problem/1", "hand": ")"
+                         << (kRoot / "tests/data/hands/broken_joint.hand.json").string()
+                         << R"(", "object": {"type": "ellipse", "semi_axes": [0.8, 0.7]}})";
+  const CliRun r = runCli("solve " + problem.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("broken_joint.urdf"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ListsTheShippedHands) {
+  const CliRun r = runCli("hands");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("planar_two_finger"), std::string::npos);
+  EXPECT_NE(r.output.find("schunk_sah"), std::string::npos);
+}
+
+}  // namespace

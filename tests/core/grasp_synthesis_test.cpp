@@ -1,0 +1,144 @@
+// Both paper examples solved from fixed seeds; every returned feasible grasp is re-checked by
+// the independent checker (its own URDF reading, kinematics and constraint formulas).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "prehensile/core/io/problem_file.hpp"
+#include "prehensile/core/io/solution_file.hpp"
+#include "prehensile/core/optim/grasp_synthesis.hpp"
+#include "support/solution_checker.hpp"
+
+namespace prehensile {
+namespace {
+
+const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
+
+GraspProblem example(const std::string& file) {
+  return readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}});
+}
+
+/// Writes the result as a solution file and runs the independent checker on it.
+void expectIndependentlyVerified(const GraspProblem& problem, const SynthesisResult& result,
+                                 const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("prehensile_" + name + ".json");
+  writeFileAtomically(path, serializeSolution(problem, result, kRoot));
+  const auto failures = checker::checkSolutionFile(path, kRoot);
+  EXPECT_TRUE(failures.empty()) << checker::formatFailures(failures);
+}
+
+TEST(GraspSynthesis, Example1FindsVerifiedGrasps) {
+  GraspProblem p = example("example1.json");
+  p.solver.starts = 16;
+  p.solver.threads = 2;
+  p.solver.seed = 7;
+  const SynthesisResult r = synthesizeGrasps(p);
+  EXPECT_EQ(r.stats.starts, 16);
+  EXPECT_GE(r.stats.feasible, 12);  // the benchmark measures the fraction; this guards it
+  ASSERT_FALSE(r.solutions.empty());
+  for (std::size_t i = 1; i < r.solutions.size(); ++i)
+    EXPECT_LE(r.solutions[i - 1].energy, r.solutions[i].energy);
+  for (const GraspSolution& s : r.solutions) {
+    EXPECT_TRUE(s.feasible);
+    // Energies of the paper's variant lie around 0.77 to 1 (kinestatic-model.md).
+    EXPECT_GT(s.energy, 0.5);
+    // Torque limits, recomputed from the configurations.
+    const Eigen::VectorXd tau = p.joint_stiffness.cwiseProduct(s.q_reference - s.q_grasping);
+    for (int k = 0; k < tau.size(); ++k) {
+      EXPECT_GE(std::abs(tau(k)), p.torque_min(k) * (1 - 1e-6));
+      EXPECT_LE(std::abs(tau(k)), p.torque_max(k) * (1 + 1e-6));
+    }
+  }
+  expectIndependentlyVerified(p, r, "example1");
+}
+
+TEST(GraspSynthesis, Example2FindsVerifiedGrasps) {
+  GraspProblem p = example("example2.json");
+  p.solver.starts = 6;
+  p.solver.threads = 2;
+  p.solver.seed = 3;
+  const SynthesisResult r = synthesizeGrasps(p);
+  EXPECT_GE(r.stats.feasible, 3);
+  ASSERT_FALSE(r.solutions.empty());
+  for (const GraspSolution& s : r.solutions) {
+    EXPECT_TRUE(s.feasible);
+    EXPECT_GT(s.energy, 100.0);  // no grasp needs less than ~150 N mm (kinestatic-model.md)
+    ASSERT_EQ(s.contacts.size(), 3u);
+    // Aligned normals: the fingertip normal opposes the object's at touching.
+    EXPECT_GT(s.clearance, -1.0);  // FCL: no deep cut of a phalanx at touching
+  }
+  expectIndependentlyVerified(p, r, "example2");
+}
+
+TEST(GraspSynthesis, ResultsDoNotDependOnThreadCount) {
+  GraspProblem p = example("example1.json");
+  p.solver.starts = 6;
+  p.solver.seed = 11;
+  p.solver.threads = 1;
+  const SynthesisResult a = synthesizeGrasps(p);
+  p.solver.threads = 2;
+  const SynthesisResult b = synthesizeGrasps(p);
+  ASSERT_EQ(a.solutions.size(), b.solutions.size());
+  for (std::size_t i = 0; i < a.solutions.size(); ++i)
+    EXPECT_DOUBLE_EQ(a.solutions[i].energy, b.solutions[i].energy);
+}
+
+TEST(GraspSynthesis, PaperExample1IsDiagnosedAsBlockedByTheMinimumTorque) {
+  GraspProblem p = example("example1_paper.json");
+  p.solver.starts = 8;
+  p.solver.threads = 2;
+  const SynthesisResult r = synthesizeGrasps(p);
+  EXPECT_TRUE(r.solutions.empty());
+  ASSERT_TRUE(r.has_best_infeasible);
+  EXPECT_FALSE(r.best_infeasible.feasible);
+  EXPECT_FALSE(r.best_infeasible.violations.empty());
+  ASSERT_TRUE(r.diagnosis.ran);
+  ASSERT_FALSE(r.diagnosis.blocking.empty());
+  EXPECT_EQ(r.diagnosis.blocking.front(), "torque min (16)");
+  // The independent search of kinestatic-model.md reached a smallest torque of about 0.8.
+  EXPECT_GT(r.diagnosis.torque_min_fraction, 0.5);
+  EXPECT_LT(r.diagnosis.torque_min_fraction, 1.0);
+}
+
+TEST(GraspSynthesis, CancelStopsPromptly) {
+  GraspProblem p = example("example2.json");
+  p.solver.starts = 200;
+  p.solver.threads = 2;
+  std::atomic<bool> cancel{false};
+  SynthesisOptions options;
+  options.cancel = &cancel;
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    cancel = true;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const SynthesisResult r = synthesizeGrasps(p, options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stopper.join();
+  EXPECT_TRUE(r.stats.cancelled);
+  EXPECT_LT(r.stats.starts, 200);
+  EXPECT_LT(seconds, 5.0);  // generous: a stop is honoured within one evaluation
+}
+
+TEST(GraspSynthesis, ProgressIsReportedForEveryStart) {
+  GraspProblem p = example("example1.json");
+  p.solver.starts = 5;
+  p.solver.threads = 2;
+  std::atomic<int> calls{0};
+  int last_done = 0;
+  SynthesisOptions options;
+  options.progress = [&](const SynthesisProgress& pr) {
+    ++calls;
+    last_done = std::max(last_done, pr.starts_done);
+  };
+  synthesizeGrasps(p, options);
+  EXPECT_EQ(calls.load(), 5);
+  EXPECT_EQ(last_done, 5);
+}
+
+}  // namespace
+}  // namespace prehensile
