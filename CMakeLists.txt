@@ -38,6 +38,7 @@ find_package(Threads REQUIRED)
 set(PREHENSILE_DATA_DIR "${CMAKE_SOURCE_DIR}")
 
 add_subdirectory(core)
+add_subdirectory(render)
 add_subdirectory(app)
 
 if(PREHENSILE_BUILD_TESTS)

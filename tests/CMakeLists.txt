@@ -1,9 +1,10 @@
 include(GoogleTest)
 file(GLOB PREHENSILE_CORE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp")
-add_executable(core_tests ${PREHENSILE_CORE_TESTS})
+add_executable(core_tests ${PREHENSILE_CORE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/solution_checker.cpp)
 target_link_libraries(core_tests PRIVATE prehensile_core GTest::gtest GTest::gtest_main
   urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json)
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(core_tests PRIVATE PREHENSILE_DATA_DIR="${PREHENSILE_DATA_DIR}"
   PREHENSILE_CLI="$<TARGET_FILE:prehensile-cli>")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+add_subdirectory(render)

@@ -1,4 +1,5 @@
 // `prehensile-cli render`: draw one solution of a solution file to a PNG, headless (OSMesa).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -33,7 +34,7 @@ const char* kRenderHelp =
     "  --no-forces          no contact force arrows\n"
     "  --time               print the render time\n"
     "\n"
-    "exit status: 0 written, 1 rendering failed, 2 bad input.\n";
+    "exit status: 0 written, 1 rendering or writing the picture failed, 2 bad input.\n";
 
 int usageError(const std::string& message) {
   std::fprintf(stderr, "prehensile-cli render: %s\n(see prehensile-cli help render)\n",
@@ -122,8 +123,12 @@ int runRender(const std::vector<std::string>& args) {
   if (!view_text.empty() && !sheet) {
     try {
       view = pr::parseViewPreset(view_text);
-    } catch (const std::invalid_argument& e) {
-      return usageError(std::string(e.what()) + " or all");
+    } catch (const std::invalid_argument&) {
+      std::string known;
+      for (pr::ViewPreset preset : pr::kAllViewPresets) {
+        known += std::string(pr::toString(preset)) + ", ";
+      }
+      return usageError("unknown view '" + view_text + "' (known: " + known + "all)");
     }
   }
   pr::GraspSceneOptions options;
@@ -178,7 +183,12 @@ int runRender(const std::vector<std::string>& args) {
         const pr::Scene scene = pr::buildGraspScene(document.problem, solutions[index], options);
         tiles.push_back(renderer->render(scene, width / 2, height / 2));
       }
-      image = pr::contactSheet(tiles, 2);
+      // Odd sizes: the 2x2 tiles leave a one-pixel strip, kept white.
+      const pr::Image sheet_image = pr::contactSheet(tiles, 2);
+      image = pr::Image(width, height, 255, 255, 255);
+      for (int y = 0; y < sheet_image.height; ++y) {
+        std::copy_n(sheet_image.pixel(0, y), 4 * sheet_image.width, image.pixel(0, y));
+      }
     } else {
       options.camera.preset = view ? *view : planar ? pr::ViewPreset::kTop : pr::ViewPreset::kIso;
       const pr::Scene scene = pr::buildGraspScene(document.problem, solutions[index], options);

@@ -1,0 +1,311 @@
+#include "prehensile/render/scene_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "prehensile/core/kinematics/forward_kinematics.hpp"
+#include "prehensile/render/primitives.hpp"
+
+namespace prehensile::render {
+
+namespace {
+
+constexpr std::array<std::string_view, 3> kConfigurationNames = {"touching", "grasping",
+                                                                 "reference"};
+
+// Scene meshes of one hand's link shapes, made once and placed per configuration.
+struct HandGeometry {
+  struct Part {
+    int link = -1;
+    int mesh = -1;
+    Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+  };
+  std::vector<Part> parts;
+  int skipped_meshes = 0;
+};
+
+bool drawable(const LinkShape& shape) { return shape.kind != LinkShape::Kind::kMesh; }
+
+Mesh shapeMesh(const LinkShape& shape, int segments) {
+  switch (shape.kind) {
+    case LinkShape::Kind::kBox:
+      return makeBox(shape.size);
+    case LinkShape::Kind::kCylinder:
+      return makeCylinder(shape.size[0], shape.size[1], segments);
+    case LinkShape::Kind::kSphere:
+      return makeSphere(shape.size[0], segments);
+    case LinkShape::Kind::kCapsule:
+      return makeCapsule(shape.size[0], shape.size[1], segments);
+    case LinkShape::Kind::kMesh:
+      break;
+  }
+  return {};
+}
+
+HandGeometry makeHandGeometry(Scene& scene, const HandModel& hand, int segments) {
+  HandGeometry geometry;
+  for (int l = 0; l < static_cast<int>(hand.links.size()); ++l) {
+    const Link& link = hand.links[l];
+    // Visuals when the link has any we can draw; otherwise its collision shapes.
+    const bool use_visuals = std::any_of(link.visuals.begin(), link.visuals.end(), drawable);
+    const auto& shapes = use_visuals ? link.visuals : link.collisions;
+    for (const LinkShape& shape : shapes) {
+      if (!drawable(shape)) {
+        ++geometry.skipped_meshes;
+        continue;
+      }
+      geometry.parts.push_back({l, scene.addMesh(shapeMesh(shape, segments)), shape.X_LS});
+    }
+  }
+  return geometry;
+}
+
+// Link poses in the world at dof values q.
+std::vector<Eigen::Isometry3d> linkPoses(const HandModel& hand, const Eigen::Isometry3d& X_WP,
+                                         const Eigen::VectorXd& q, const std::string& group) {
+  if (q.size() != hand.dofCount()) {
+    throw std::invalid_argument("hand configuration '" + group + "' has " +
+                                std::to_string(q.size()) + " values, the hand " + hand.name +
+                                " has " + std::to_string(hand.dofCount()) + " dofs");
+  }
+  HandState state(hand);
+  forwardKinematics(hand, q, state);
+  std::vector<Eigen::Isometry3d> X_WL;
+  X_WL.reserve(state.X_PL.size());
+  for (const auto& X_PL : state.X_PL) X_WL.push_back(X_WP * X_PL);
+  return X_WL;
+}
+
+// `skip[l]`: link l is already drawn at this very pose by an earlier configuration.
+void placeHand(Scene& scene, const HandGeometry& geometry,
+               const std::vector<Eigen::Isometry3d>& X_WL, const std::vector<bool>& skip,
+               const Color& color, const std::string& group) {
+  for (const auto& part : geometry.parts) {
+    if (!skip.empty() && skip[part.link]) continue;
+    MeshInstance instance;
+    instance.mesh = part.mesh;
+    instance.X_WM = (X_WL[part.link] * part.X_LS).matrix();
+    instance.color = color;
+    instance.group = group;
+    scene.instances.push_back(std::move(instance));
+  }
+}
+
+// 1, 2 or 5 times a power of ten, close to `raw`.
+double roundSpacing(double raw) {
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double step : {1.0, 2.0, 5.0}) {
+    if (raw <= step * decade * 1.5) return step * decade;
+  }
+  return 10.0 * decade;
+}
+
+}  // namespace
+
+std::string_view toString(HandConfiguration configuration) {
+  return kConfigurationNames[static_cast<int>(configuration)];
+}
+
+HandConfiguration parseHandConfiguration(std::string_view name) {
+  for (int i = 0; i < 3; ++i) {
+    if (name == kConfigurationNames[i]) return static_cast<HandConfiguration>(i);
+  }
+  throw std::invalid_argument("unknown hand configuration '" + std::string(name) +
+                              "' (known: touching, grasping, reference)");
+}
+
+Color configurationColor(HandConfiguration configuration) {
+  switch (configuration) {
+    case HandConfiguration::kTouching:
+      return {0.13f, 0.13f, 0.14f, 1.0f};
+    case HandConfiguration::kGrasping:
+      return {0.16f, 0.66f, 0.26f, 1.0f};
+    case HandConfiguration::kReference:
+      return {0.18f, 0.38f, 0.88f, 1.0f};
+  }
+  return {};
+}
+
+int addHand(Scene& scene, const HandModel& hand, const Eigen::Isometry3d& X_WP,
+            const Eigen::VectorXd& q, const Color& color, const std::string& group,
+            int shape_segments) {
+  const HandGeometry geometry = makeHandGeometry(scene, hand, shape_segments);
+  placeHand(scene, geometry, linkPoses(hand, X_WP, q, group), {}, color, group);
+  return geometry.skipped_meshes;
+}
+
+LineSet makeGroundGrid(const Bounds& bounds, double z, const Color& color) {
+  LineSet grid;
+  grid.color = color;
+  grid.affects_framing = false;
+  if (bounds.empty()) return grid;
+  const Eigen::Vector3d c = bounds.center();
+  const double half = 0.65 * std::max({bounds.upper.x() - bounds.lower.x(),
+                                       bounds.upper.y() - bounds.lower.y(), 1e-9});
+  const double spacing = roundSpacing(2.0 * half / 10.0);
+  // Lines on multiples of the spacing, so the grid reads as world coordinates.
+  const double x0 = std::floor((c.x() - half) / spacing) * spacing;
+  const double x1 = std::ceil((c.x() + half) / spacing) * spacing;
+  const double y0 = std::floor((c.y() - half) / spacing) * spacing;
+  const double y1 = std::ceil((c.y() + half) / spacing) * spacing;
+  for (double x = x0; x <= x1 + 1e-9 * spacing; x += spacing) {
+    grid.points.emplace_back(x, y0, z);
+    grid.points.emplace_back(x, y1, z);
+  }
+  for (double y = y0; y <= y1 + 1e-9 * spacing; y += spacing) {
+    grid.points.emplace_back(x0, y, z);
+    grid.points.emplace_back(x1, y, z);
+  }
+  return grid;
+}
+
+Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
+                      const GraspSolution& solution, const std::vector<double>& friction,
+                      const GraspSceneOptions& options) {
+  Scene scene;
+  scene.camera = options.camera;
+
+  // Hands first: their extent sets the scale when there is no object.
+  const HandGeometry geometry = makeHandGeometry(scene, hand, options.shape_segments);
+  std::array<bool, 3> shown = {false, false, false};
+  // Links that do not move between configurations (the palm, fingers out of contact) are
+  // drawn once, in the first configuration's colour, instead of as a muddle of blended copies.
+  std::vector<std::vector<Eigen::Isometry3d>> drawn(hand.links.size());
+  const double same_tolerance = 1e-9 * std::max(1.0, solution.X_WP.translation().norm());
+  for (HandConfiguration configuration : options.configurations) {
+    const int index = static_cast<int>(configuration);
+    if (shown[index]) continue;
+    shown[index] = true;
+    const Eigen::VectorXd& q = configuration == HandConfiguration::kTouching ? solution.q_touching
+                               : configuration == HandConfiguration::kGrasping
+                                   ? solution.q_grasping
+                                   : solution.q_reference;
+    const std::string group(toString(configuration));
+    const auto X_WL = linkPoses(hand, solution.X_WP, q, group);
+    std::vector<bool> skip(X_WL.size(), false);
+    for (std::size_t l = 0; l < X_WL.size(); ++l) {
+      for (const auto& earlier : drawn[l]) {
+        skip[l] = skip[l] ||
+                  (earlier.matrix() - X_WL[l].matrix()).cwiseAbs().maxCoeff() <= same_tolerance;
+      }
+      if (!skip[l]) drawn[l].push_back(X_WL[l]);
+    }
+    Color color = configurationColor(configuration);
+    color.a = options.configuration_alpha[index];
+    placeHand(scene, geometry, X_WL, skip, color, group);
+    scene.legend.push_back({group, color});
+  }
+
+  double scale = object ? object->boundingRadius() : sceneBounds(scene).radius();
+  if (!(scale > 0.0)) scale = 1.0;
+
+  if (object && options.show_object) {
+    MeshInstance instance;
+    instance.mesh = scene.addMesh(toMesh(object->tessellate(options.object_resolution)));
+    instance.color = options.object_color;
+    instance.color.a = options.object_alpha;
+    instance.group = "object";
+    scene.instances.push_back(instance);
+    scene.legend.push_back({"object", instance.color});
+  }
+
+  const double cone_height = options.cone_height > 0.0 ? options.cone_height : 0.45 * scale;
+  const Color contact_color{0.80f, 0.08f, 0.10f, 1.0f};
+  const Color normal_color{0.50f, 0.22f, 0.62f, 1.0f};
+  const Color force_color{0.90f, 0.30f, 0.05f, 1.0f};
+  const Color cone_color{1.00f, 0.82f, 0.15f, 0.30f};
+
+  if (options.show_contacts && !solution.contacts.empty()) {
+    for (const auto& contact : solution.contacts) {
+      scene.points.push_back({contact.point, 0.035 * scale, contact_color});
+      if (contact.normal.norm() > 0.0) {
+        scene.arrows.push_back({contact.point,
+                                contact.point + 1.3 * cone_height * contact.normal.normalized(),
+                                0.008 * scale, normal_color});
+      }
+    }
+    scene.legend.push_back({"contact, normal", normal_color});
+  }
+
+  // Inside: arrows start at the contact and point along the force on the object, cones open
+  // along -n. Outside: both mirrored through the contact point.
+  const double side = options.wrench_inside ? 1.0 : -1.0;
+  if (options.show_forces) {
+    double largest = 0.0;
+    for (const auto& contact : solution.contacts) largest = std::max(largest, contact.force.norm());
+    if (largest > 0.0) {
+      const double max_length =
+          options.max_force_length > 0.0 ? options.max_force_length : 0.7 * scale;
+      for (const auto& contact : solution.contacts) {
+        if (contact.force.norm() <= 0.0) continue;
+        const Eigen::Vector3d length = contact.force / largest * max_length;
+        if (options.wrench_inside) {
+          scene.arrows.push_back(
+              {contact.point, contact.point + length, 0.016 * scale, force_color});
+        } else {
+          scene.arrows.push_back(
+              {contact.point - length, contact.point, 0.016 * scale, force_color});
+        }
+      }
+      char label[64];
+      std::snprintf(label, sizeof label, "contact force (max %.3g N)", largest);
+      scene.legend.push_back({label, force_color});
+    }
+  }
+
+  if (options.show_cones) {
+    int cone_mesh = -1;
+    for (std::size_t c = 0; c < solution.contacts.size(); ++c) {
+      const auto& contact = solution.contacts[c];
+      if (c >= friction.size() || !(friction[c] > 0.0) || contact.normal.norm() == 0.0) continue;
+      if (cone_mesh < 0) cone_mesh = scene.addMesh(makeCone(1.0, 1.0, 48));
+      const Eigen::Vector3d axis = -side * contact.normal.normalized();
+      const double radius = cone_height * friction[c];
+      // The unit cone's apex (z = 1) goes to the contact point, its base out along `axis`.
+      Eigen::Affine3d X = Eigen::Affine3d::Identity();
+      X.linear() =
+          Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -axis).toRotationMatrix();
+      X.translation() = contact.point + cone_height * axis;
+      MeshInstance instance;
+      instance.mesh = cone_mesh;
+      instance.X_WM = X * Eigen::Scaling(radius, radius, cone_height);
+      instance.color = cone_color;
+      instance.group = "cone";
+      scene.instances.push_back(instance);
+    }
+    if (cone_mesh >= 0) scene.legend.push_back({"friction cone", cone_color});
+  }
+
+  if (options.show_palm_axes) {
+    const Eigen::Vector3d o = solution.X_WP.translation();
+    const Eigen::Matrix3d R = solution.X_WP.linear();
+    const Color axis_colors[3] = {
+        {0.85f, 0.15f, 0.15f, 1.0f}, {0.15f, 0.70f, 0.20f, 1.0f}, {0.15f, 0.30f, 0.85f, 1.0f}};
+    for (int k = 0; k < 3; ++k) {
+      scene.arrows.push_back({o, o + 0.4 * scale * R.col(k), 0.012 * scale, axis_colors[k]});
+    }
+  }
+
+  if (options.show_grid) {
+    const Bounds bounds = sceneBounds(scene);
+    if (!bounds.empty()) {
+      scene.lines.push_back(
+          makeGroundGrid(bounds, bounds.lower.z() - 0.02 * scale, {0.80f, 0.80f, 0.82f, 1.0f}));
+    }
+  }
+  if (!options.show_legend) scene.legend.clear();
+  return scene;
+}
+
+Scene buildGraspScene(const GraspProblem& problem, const GraspSolution& solution,
+                      const GraspSceneOptions& options) {
+  if (!problem.hand) throw std::invalid_argument("the grasp problem has no hand");
+  std::vector<double> friction;
+  for (const auto& contact : problem.contacts) friction.push_back(contact.friction);
+  return buildGraspScene(*problem.hand, problem.object.get(), solution, friction, options);
+}
+
+}  // namespace prehensile::render
