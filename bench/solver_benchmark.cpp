@@ -50,14 +50,15 @@ void run(const std::string& file, int starts, OptimizerMethod method, bool stage
   problem.solver.threads = threads;
   const SynthesisResult r = synthesizeGrasps(problem);
   const double per_second = r.stats.feasible / (r.stats.wall_time_ms / 1000.0);
-  std::printf("%-22s %-7s %-6s starts %4d | per start (1 thread): median %8.2f ms, p90 %8.2f ms"
-              " | feasible %5.1f %% | distinct %3d | best energy %9.4g | %d threads: %7.1f "
-              "feasible/s (%.0f ms)\n",
-              problem.name.c_str(), method == OptimizerMethod::kSlsqp ? "slsqp" : "auglag",
-              staged ? "staged" : "plain", problem.solver.starts, percentile(times, 0.5),
-              percentile(times, 0.9), 100.0 * feasible / problem.solver.starts, r.stats.distinct,
-              r.solutions.empty() ? 0.0 : r.solutions.front().energy, r.stats.threads, per_second,
-              r.stats.wall_time_ms);
+  std::printf(
+      "%-22s %-7s %-6s starts %4d | per start (1 thread): median %8.2f ms, p90 %8.2f ms"
+      " | feasible %5.1f %% | distinct %3d | best energy %9.4g | %d threads: %7.1f "
+      "feasible/s (%.0f ms)\n",
+      problem.name.c_str(), method == OptimizerMethod::kSlsqp ? "slsqp" : "auglag",
+      staged ? "staged" : "plain", problem.solver.starts, percentile(times, 0.5),
+      percentile(times, 0.9), 100.0 * feasible / problem.solver.starts, r.stats.distinct,
+      r.solutions.empty() ? 0.0 : r.solutions.front().energy, r.stats.threads, per_second,
+      r.stats.wall_time_ms);
   std::fflush(stdout);
 }
 
@@ -79,10 +80,16 @@ int main(int argc, char** argv) {
       threads = std::atoi(argv[++i]);
     } else if (a == "--method" && i + 1 < argc) {
       const std::string m = argv[++i];
-      if (m == "slsqp") methods = {OptimizerMethod::kSlsqp};
-      else if (m == "auglag") methods = {OptimizerMethod::kAuglag};
-      else if (m == "both") methods = {OptimizerMethod::kSlsqp, OptimizerMethod::kAuglag};
-      else { std::fprintf(stderr, "--method: slsqp, auglag or both\n"); return 2; }
+      if (m == "slsqp")
+        methods = {OptimizerMethod::kSlsqp};
+      else if (m == "auglag")
+        methods = {OptimizerMethod::kAuglag};
+      else if (m == "both")
+        methods = {OptimizerMethod::kSlsqp, OptimizerMethod::kAuglag};
+      else {
+        std::fprintf(stderr, "--method: slsqp, auglag or both\n");
+        return 2;
+      }
     } else if (a == "--no-staged") {
       staged = {false};
     } else if (a == "--compare-staging") {

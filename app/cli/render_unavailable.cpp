@@ -6,8 +6,7 @@
 namespace prehensile::cli {
 
 int runRender(const std::vector<std::string>&) {
-  std::fputs("prehensile-cli render: this build has no renderer (OSMesa was not found)\n",
-             stderr);
+  std::fputs("prehensile-cli render: this build has no renderer (OSMesa was not found)\n", stderr);
   return 2;
 }
 

@@ -103,9 +103,8 @@ class ProgressDisplay {
     bar.append(width - filled, '.');
     char best[32] = "-";
     if (!std::isnan(p.best_energy)) std::snprintf(best, sizeof best, "%.6g", p.best_energy);
-    std::fprintf(stderr, "%s[%s] %d/%d starts, %d feasible, best energy %s%s",
-                 tty_ ? "\r" : "", bar.c_str(), p.starts_done, p.starts_total, p.feasible, best,
-                 tty_ ? "   " : "\n");
+    std::fprintf(stderr, "%s[%s] %d/%d starts, %d feasible, best energy %s%s", tty_ ? "\r" : "",
+                 bar.c_str(), p.starts_done, p.starts_total, p.feasible, best, tty_ ? "   " : "\n");
     if (tty_ && last) std::fputc('\n', stderr);
     std::fflush(stderr);
   }
@@ -147,8 +146,7 @@ int runSolve(const std::vector<std::string>& args) {
       if (arg == "--starts") {
         int n = 0;
         if (!parseNumber(*v, n) || n < 1 || n > 1000000)
-          return usageError("--starts expects a whole number from 1 to 1000000, got '" + *v +
-                            "'");
+          return usageError("--starts expects a whole number from 1 to 1000000, got '" + *v + "'");
         a.starts = n;
       }
       if (arg == "--threads") {
@@ -159,7 +157,8 @@ int runSolve(const std::vector<std::string>& args) {
       }
       if (arg == "--seed") {
         unsigned long long s = 0;
-        if (!parseNumber(*v, s)) return usageError("--seed expects a whole number, got '" + *v + "'");
+        if (!parseNumber(*v, s))
+          return usageError("--seed expects a whole number, got '" + *v + "'");
         a.seed = s;
       }
       if (arg == "--max-seconds") {
@@ -196,8 +195,10 @@ int runSolve(const std::vector<std::string>& args) {
       }
     }
     if (problem_path.empty()) {
-      std::fprintf(stderr, "prehensile-cli solve: built-in example %s not found in the data "
-                           "folders (set PREHENSILE_DATA)\n", file);
+      std::fprintf(stderr,
+                   "prehensile-cli solve: built-in example %s not found in the data "
+                   "folders (set PREHENSILE_DATA)\n",
+                   file);
       return 2;
     }
   }
@@ -320,8 +321,8 @@ int runHands(const std::vector<std::string>& args) {
     for (const auto& file : files) {
       try {
         const HandModel hand = loadHand(file);
-        std::printf("%-22s %-8d %-8d %s\n", hand.name.c_str(), hand.fingerCount(),
-                    hand.dofCount(), file.string().c_str());
+        std::printf("%-22s %-8d %-8d %s\n", hand.name.c_str(), hand.fingerCount(), hand.dofCount(),
+                    file.string().c_str());
         ++found;
       } catch (const std::exception& e) {
         std::fprintf(stderr, "skipped %s: %s\n", file.string().c_str(), e.what());

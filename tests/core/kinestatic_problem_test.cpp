@@ -26,8 +26,7 @@ Eigen::VectorXd randomPoint(KinestaticProblem& p, std::mt19937_64& rng) {
   for (int k = 0; k < y.size(); ++k) y(k) = lb(k) + (ub(k) - lb(k)) * (0.05 + 0.9 * u(rng));
   // Keep the palm within a few object sizes, where the rows are of ordinary magnitude.
   const VariableLayout& L = p.layout();
-  for (int d = 0; d < (p.problem().hand->planar ? 2 : 3); ++d)
-    y(L.palm + d) *= 0.3;
+  for (int d = 0; d < (p.problem().hand->planar ? 2 : 3); ++d) y(L.palm + d) *= 0.3;
   // Grasping close to touching, so that forces are of ordinary size.
   for (int k = 0; k < L.dofs; ++k)
     y(L.q_grasping + k) = y(L.q_touching + k) + 0.05 * (u(rng) - 0.5);

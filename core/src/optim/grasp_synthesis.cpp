@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -40,9 +40,7 @@ class FullProgram final : public SmoothProgram {
   const VectorXd& lowerBounds() const override { return p_.lowerBounds(); }
   const VectorXd& upperBounds() const override { return p_.upperBounds(); }
   double objective(const VectorXd& y, VectorXd* g) override { return p_.objective(y, g); }
-  void equalities(const VectorXd& y, VectorXd& c, MatrixXd* j) override {
-    p_.equalities(y, c, j);
-  }
+  void equalities(const VectorXd& y, VectorXd& c, MatrixXd* j) override { p_.equalities(y, c, j); }
   void inequalities(const VectorXd& y, VectorXd& c, MatrixXd* j) override {
     p_.inequalities(y, c, j);
   }
@@ -181,8 +179,8 @@ double leastSquaresProjection(SmoothProgram& stage, VectorXd& z, int max_iterati
       J->resize(r.size(), x.size());
       J->topRows(ce.size()) = Je;
       for (int i = 0; i < ci.size(); ++i)
-        J->row(ce.size() + i) = ci(i) > 0 ? Eigen::RowVectorXd(Ji.row(i))
-                                          : Eigen::RowVectorXd::Zero(x.size());
+        J->row(ce.size() + i) =
+            ci(i) > 0 ? Eigen::RowVectorXd(Ji.row(i)) : Eigen::RowVectorXd::Zero(x.size());
     }
   };
   const VectorXd& lb = stage.lowerBounds();
@@ -192,7 +190,9 @@ double leastSquaresProjection(SmoothProgram& stage, VectorXd& z, int max_iterati
   residual(z, r, &J);
   double cost = r.squaredNorm();
   double mu = 1e-3;
-  for (int it = 0; it < max_iterations && cost > 1e-20; ++it) {
+  // Loose on purpose: SLSQP takes over from here, so a residual of 1e-5 (scaled) is enough.
+  for (int it = 0; it < max_iterations && cost > 1e-10; ++it) {
+    const double previous = cost;
     const MatrixXd H = J.transpose() * J;
     const VectorXd g = J.transpose() * r;
     bool improved = false;
@@ -212,10 +212,18 @@ double leastSquaresProjection(SmoothProgram& stage, VectorXd& z, int max_iterati
         mu *= 4;
       }
     }
-    if (!improved) break;
+    if (!improved || cost > (1 - 1e-4) * previous) break;
     residual(z, r, &J);
   }
   return std::sqrt(cost);
+}
+
+/// Largest violation of a program's constraints at z (bounds aside).
+double constraintViolation(SmoothProgram& program, const VectorXd& z) {
+  VectorXd ce, ci;
+  program.equalities(z, ce, nullptr);
+  program.inequalities(z, ci, nullptr);
+  return std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0, ci.size() ? ci.maxCoeff() : 0.0);
 }
 
 /// A number in [lo, hi] biased towards the middle (triangular), as the paper's guesses are.
@@ -318,8 +326,8 @@ class StaticsStage final : public SmoothProgram {
       Eigen::Vector2d g = Eigen::Vector2d::Zero();
       for (int a = 0; a < L.gamma_size[c]; ++a) g(a) = y(L.gamma_offset[c] + a);
       const Vector3d n_in = -P.object->evaluate(cs.patch, g).n;
-      Vector3d t1 = planar_ ? Vector3d(Vector3d::UnitZ().cross(n_in))
-                            : Vector3d(n_in.unitOrthogonal());
+      Vector3d t1 =
+          planar_ ? Vector3d(Vector3d::UnitZ().cross(n_in)) : Vector3d(n_in.unitOrthogonal());
       ct.B.resize(3, ct.h);
       ct.B.col(0) = n_in;
       if (ct.h > 1) ct.B.col(1) = t1.normalized();
@@ -406,7 +414,8 @@ class StaticsStage final : public SmoothProgram {
   void equalities(const VectorXd& z, VectorXd& c, MatrixXd* jac) override {
     const ProblemScales& S = p_.scales();
     const Eigen::Matrix<double, 6, 1> w = W_ * z + p_.problem().external_wrench;
-    std::vector<int> rows = planar_ ? std::vector<int>{0, 1, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
+    std::vector<int> rows =
+        planar_ ? std::vector<int>{0, 1, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
     c.resize(rows.size());
     if (jac) jac->resize(rows.size(), n_);
     for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -526,17 +535,17 @@ bool stagedGuess(KinestaticProblem& formulation, GraspOptimizer& optimizer,
   const double tol = 1e-6;
   KinematicStage stage(formulation, y);
   VectorXd z = stage.toZ(y);
+  const int e0 = out.evaluations;
   leastSquaresProjection(stage, z, 60, out.evaluations);
+  const int e_lm = out.evaluations - e0;
   OptimizeOptions o1 = opt;
   o1.constraint_tolerance = 1e-9;
+  // The stage's objective is a sum of squares that reaches zero for a balanced geometry.
+  o1.stop_value = 1e-14;
   const OptimizeResult r1 = optimizer.minimize(stage, z, o1);
   out.evaluations += r1.evaluations;
   out.cancelled = r1.cancelled;
-  Eigen::VectorXd ce, ci;
-  stage.equalities(r1.y, ce, nullptr);
-  stage.inequalities(r1.y, ci, nullptr);
-  const double v1 =
-      std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0, ci.size() ? ci.maxCoeff() : 0.0);
+  const double v1 = constraintViolation(stage, r1.y);
   y = stage.toY(r1.y);
   if (!P.hand->planar) {
     // Re-centre the rotation parameters on the stage's palm orientation.
@@ -547,14 +556,13 @@ bool stagedGuess(KinestaticProblem& formulation, GraspOptimizer& optimizer,
   StaticsStage statics(formulation, y);
   const OptimizeResult r2 = optimizer.minimize(statics, statics.initial(stage.lambdas(r1.y)), opt);
   out.evaluations += r2.evaluations;
-  statics.equalities(r2.y, ce, nullptr);
-  statics.inequalities(r2.y, ci, nullptr);
-  const double v2 =
-      std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0, ci.size() ? ci.maxCoeff() : 0.0);
+  const double v2 = constraintViolation(statics, r2.y);
   configurationsFromForces(formulation, statics.forces(r2.y), y);
   if (std::getenv("PREHENSILE_DEBUG_STAGES"))
-    std::fprintf(stderr, "start %d attempt %d: kinematic %.2e (obj %.3g), statics %.2e\n", index,
-                 attempt, v1, r1.objective, v2);
+    std::fprintf(stderr,
+                 "start %d attempt %d: kinematic %.2e (obj %.3g), statics %.2e; evaluations: "
+                 "least squares %d, kinematic %d, statics %d\n",
+                 index, attempt, v1, r1.objective, v2, e_lm, r1.evaluations, r2.evaluations);
   return v1 < tol && v2 < tol;
 }
 
@@ -617,8 +625,8 @@ StartOutcome runStart(KinestaticProblem& formulation, int index) {
   if (!have) out.solution = formulation.decode(randomGuess(formulation, rng));
   out.solution.iterations = out.evaluations;
   out.solution.start_index = index;
-  out.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                    .count();
+  out.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.solution.solve_time_ms = out.time_ms;
   return out;
 }
@@ -719,10 +727,9 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
       }
     }
   }
-  std::stable_sort(feasible_solutions.begin(), feasible_solutions.end(),
-                   [](const GraspSolution& a, const GraspSolution& b) {
-                     return a.energy < b.energy;
-                   });
+  std::stable_sort(
+      feasible_solutions.begin(), feasible_solutions.end(),
+      [](const GraspSolution& a, const GraspSolution& b) { return a.energy < b.energy; });
   const double length = problem.object->boundingRadius();
   for (GraspSolution& s : feasible_solutions) {
     bool duplicate = false;

@@ -21,16 +21,26 @@ using internal::skew;
 
 std::string toString(ConstraintGroup group) {
   switch (group) {
-    case ConstraintGroup::kReachability: return "reachability (1)";
-    case ConstraintGroup::kAlignment: return "normal alignment (2)";
-    case ConstraintGroup::kPenetration: return "no interpenetration (3)";
-    case ConstraintGroup::kObjectBalance: return "object equilibrium (9)";
-    case ConstraintGroup::kFrictionCone: return "friction cone (10)";
-    case ConstraintGroup::kHandBalance: return "hand equilibrium (13)";
-    case ConstraintGroup::kTorqueMax: return "torque max (15)";
-    case ConstraintGroup::kTorqueMin: return "torque min (16)";
-    case ConstraintGroup::kJointLimits: return "joint limits (4, 14)";
-    case ConstraintGroup::kSurfaceRegion: return "contact region";
+    case ConstraintGroup::kReachability:
+      return "reachability (1)";
+    case ConstraintGroup::kAlignment:
+      return "normal alignment (2)";
+    case ConstraintGroup::kPenetration:
+      return "no interpenetration (3)";
+    case ConstraintGroup::kObjectBalance:
+      return "object equilibrium (9)";
+    case ConstraintGroup::kFrictionCone:
+      return "friction cone (10)";
+    case ConstraintGroup::kHandBalance:
+      return "hand equilibrium (13)";
+    case ConstraintGroup::kTorqueMax:
+      return "torque max (15)";
+    case ConstraintGroup::kTorqueMin:
+      return "torque min (16)";
+    case ConstraintGroup::kJointLimits:
+      return "joint limits (4, 14)";
+    case ConstraintGroup::kSurfaceRegion:
+      return "contact region";
   }
   return "unknown";
 }
@@ -75,9 +85,9 @@ struct ContactData {
 
 /// World position of a link point and its derivatives.
 struct PointEval {
-  Vector3d p_P;        ///< palm frame
-  Vector3d x;          ///< world
-  MatrixXd J;          ///< 3 x m, world, dof level
+  Vector3d p_P;                   ///< palm frame
+  Vector3d x;                     ///< world
+  MatrixXd J;                     ///< 3 x m, world, dof level
   Eigen::Matrix<double, 3, 6> P;  ///< 3 x palm_size (first columns used)
 };
 
@@ -101,6 +111,7 @@ struct KinestaticProblem::Impl {
   VectorXd lb, ub;
   std::vector<ConstraintRow> eq_rows, in_rows;
   Matrix3d R_base = Matrix3d::Identity();
+  double finger_reach = 0;  ///< Longest palm-to-fingertip chain length at q = 0.
 
   // Evaluation buffers.
   HandState st_t, st_g;
@@ -221,6 +232,7 @@ KinestaticProblem::Impl::Impl(std::shared_ptr<const GraspProblem> p) : problem(s
     }
   }
   if (reach <= 0) reach = S.length;
+  finger_reach = reach;
   S.force = S.torque / reach;
   double kmean = 0;
   for (int k = 0; k < m; ++k) kmean += kq(k);
@@ -268,9 +280,14 @@ void KinestaticProblem::Impl::buildSamples() {
       switch (s.kind) {
         case LinkShape::Kind::kCylinder:
         case LinkShape::Kind::kCapsule:
-        case LinkShape::Kind::kSphere: r = std::max(r, s.size(0)); break;
-        case LinkShape::Kind::kBox: r = std::max(r, 0.5 * s.size.minCoeff()); break;
-        case LinkShape::Kind::kMesh: break;
+        case LinkShape::Kind::kSphere:
+          r = std::max(r, s.size(0));
+          break;
+        case LinkShape::Kind::kBox:
+          r = std::max(r, 0.5 * s.size.minCoeff());
+          break;
+        case LinkShape::Kind::kMesh:
+          break;
       }
     }
     return r;
@@ -349,8 +366,8 @@ void KinestaticProblem::Impl::buildRows() {
                            "contact " + fname + ", tangent " + std::to_string(d + 1), true});
   }
   for (int d = 0; d < D; ++d)
-    eq_rows.push_back({ConstraintGroup::kObjectBalance, S.force, force_unit,
-                       std::string("force ") + axes[d]});
+    eq_rows.push_back(
+        {ConstraintGroup::kObjectBalance, S.force, force_unit, std::string("force ") + axes[d]});
   for (int d = planar ? 2 : 0; d < 3; ++d)
     eq_rows.push_back({ConstraintGroup::kObjectBalance, S.force * S.length,
                        force_unit + " " + len_unit, std::string("moment ") + axes[d]});
@@ -363,8 +380,7 @@ void KinestaticProblem::Impl::buildRows() {
     const std::string fname = hand->fingers[c.finger].name;
     if (c.align)
       in_rows.push_back({ConstraintGroup::kAlignment, 1.0, "",
-                         "contact " + fname + ": fingertip normal must oppose the object's",
-                         true});
+                         "contact " + fname + ": fingertip normal must oppose the object's", true});
     in_rows.push_back({ConstraintGroup::kFrictionCone, S.force, force_unit,
                        "contact " + fname + ": normal force must push"});
     if (c.model != ContactModel::kPC)
@@ -417,22 +433,7 @@ void KinestaticProblem::Impl::buildBounds() {
     ub(L.q_grasping + k) = ub(L.q_touching + k) = qhi(k);
   }
   // Palm position: within reach of the object unless the problem bounds it.
-  double reach = 0;
-  {
-    HandState st(*hand);
-    forwardKinematics(*hand, VectorXd::Zero(m), st);
-    for (const ContactData& c : contacts) {
-      double len = 0;
-      Vector3d prev = Vector3d::Zero();
-      for (const PathJoint& pj : c.path) {
-        len += (st.origin_P[pj.joint] - prev).norm();
-        prev = st.origin_P[pj.joint];
-      }
-      len += (st.X_PL[c.tip_link] * c.p_T - prev).norm();
-      reach = std::max(reach, len);
-    }
-  }
-  const double box = object->boundingRadius() + reach;
+  const double box = object->boundingRadius() + finger_reach;
   for (int d = 0; d < (planar ? 2 : 3); ++d) {
     lb(L.palm + d) = problem->has_palm_bounds ? problem->palm_bounds.lower(d) : -box;
     ub(L.palm + d) = problem->has_palm_bounds ? problem->palm_bounds.upper(d) : box;
@@ -493,8 +494,7 @@ void KinestaticProblem::Impl::pointEval(const HandState& st, int link, const Vec
 }
 
 void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
-  if (cache_valid && (cached_grad || !grad) && y.size() == cached_y.size() && y == cached_y)
-    return;
+  if (cache_valid && (cached_grad || !grad) && y.size() == cached_y.size() && y == cached_y) return;
   palmFromY(y);
   const VectorXd qr = y.segment(L.q_reference, m);
   const VectorXd qg = y.segment(L.q_grasping, m);
@@ -660,8 +660,8 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
       dxg.middleCols(L.q_grasping, m) = eg.J;
       dxg.middleCols(L.palm, L.palm_size) = eg.P.leftCols(L.palm_size);
       for (int col = 0; col < n; ++col)
-        dsum_m.col(col) += Vector3d(dxg.col(col)).cross(f) + eg.x.cross(Vector3d(df.col(col))) +
-                           dmom.col(col);
+        dsum_m.col(col) +=
+            Vector3d(dxg.col(col)).cross(f) + eg.x.cross(Vector3d(df.col(col))) + dmom.col(col);
     }
 
     // (13) J(q_g)^T f per dof, in the palm frame: column c_j = a_j x (p - o_j).
@@ -869,12 +869,8 @@ const VariableLayout& KinestaticProblem::layout() const { return impl_->L; }
 const ProblemScales& KinestaticProblem::scales() const { return impl_->S; }
 int KinestaticProblem::variableCount() const { return impl_->L.size; }
 int KinestaticProblem::equalityCount() const { return static_cast<int>(impl_->eq_rows.size()); }
-int KinestaticProblem::inequalityCount() const {
-  return static_cast<int>(impl_->in_rows.size());
-}
-const std::vector<ConstraintRow>& KinestaticProblem::equalityRows() const {
-  return impl_->eq_rows;
-}
+int KinestaticProblem::inequalityCount() const { return static_cast<int>(impl_->in_rows.size()); }
+const std::vector<ConstraintRow>& KinestaticProblem::equalityRows() const { return impl_->eq_rows; }
 const std::vector<ConstraintRow>& KinestaticProblem::inequalityRows() const {
   return impl_->in_rows;
 }
@@ -965,7 +961,7 @@ std::vector<ConstraintViolation> KinestaticProblem::violations(const VectorXd& y
   }
   for (int r = 0; r < I.in.size(); ++r) {
     const ConstraintRow& row = I.in_rows[r];
-    consider(row.group, I.in(r), I.in(r) * row.scale,
+    consider(row.group, I.in(r), I.in(r)*row.scale,
              row.detail + (row.unit.empty() ? "" : " [" + row.unit + "]"));
   }
   for (int k = 0; k < I.L.size; ++k) {
@@ -973,9 +969,9 @@ std::vector<ConstraintViolation> KinestaticProblem::violations(const VectorXd& y
     const double v = std::max(lo, hi);
     const bool is_q = k < I.L.palm;
     const bool is_gamma = k >= I.L.gamma;
-    const ConstraintGroup g = is_gamma ? ConstraintGroup::kSurfaceRegion
-                                       : (is_q ? ConstraintGroup::kJointLimits
-                                               : ConstraintGroup::kReachability);
+    const ConstraintGroup g =
+        is_gamma ? ConstraintGroup::kSurfaceRegion
+                 : (is_q ? ConstraintGroup::kJointLimits : ConstraintGroup::kReachability);
     std::string name = "variable " + std::to_string(k);
     if (is_q) {
       const int dof = k % I.m;
@@ -1010,12 +1006,13 @@ GraspSolution KinestaticProblem::decode(const VectorXd& y) {
   s.violations = violations(y, tol);
   // max_violation in the constraint's own unit: the worst row's own value.
   double worst_scaled = maxScaledViolation(y);
-  for (const ConstraintViolation& v : s.violations) s.max_violation = std::max(s.max_violation, v.value);
+  for (const ConstraintViolation& v : s.violations)
+    s.max_violation = std::max(s.max_violation, v.value);
   if (s.violations.empty()) {
     // Report the largest residual even below tolerance, in own units.
     double v = 0;
     for (int r = 0; r < I.eq.size(); ++r) v = std::max(v, std::abs(I.eq(r)) * I.eq_rows[r].scale);
-    for (int r = 0; r < I.in.size(); ++r) v = std::max(v, I.in(r) * I.in_rows[r].scale);
+    for (int r = 0; r < I.in.size(); ++r) v = std::max(v, I.in(r)*I.in_rows[r].scale);
     s.max_violation = v;
   }
   s.feasible = worst_scaled <= tol;

@@ -2,6 +2,7 @@
 #include <nlopt.h>
 
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -57,25 +58,37 @@ void constraintCallback(unsigned m, double* result, unsigned n, const double* x,
   Eigen::Map<Eigen::VectorXd>(result, m) = d.c;
   if (grad) {
     // NLopt wants row-major m x n.
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, m,
-                                                                                       n) = d.jac;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, m, n) =
+        d.jac;
   }
 }
 
 const char* resultText(nlopt_result r) {
   switch (r) {
-    case NLOPT_SUCCESS: return "success";
-    case NLOPT_STOPVAL_REACHED: return "stopval reached";
-    case NLOPT_FTOL_REACHED: return "ftol reached";
-    case NLOPT_XTOL_REACHED: return "xtol reached";
-    case NLOPT_MAXEVAL_REACHED: return "evaluation budget reached";
-    case NLOPT_MAXTIME_REACHED: return "time budget reached";
-    case NLOPT_FAILURE: return "failure";
-    case NLOPT_INVALID_ARGS: return "invalid arguments";
-    case NLOPT_OUT_OF_MEMORY: return "out of memory";
-    case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
-    case NLOPT_FORCED_STOP: return "stopped";
-    default: break;
+    case NLOPT_SUCCESS:
+      return "success";
+    case NLOPT_STOPVAL_REACHED:
+      return "stopval reached";
+    case NLOPT_FTOL_REACHED:
+      return "ftol reached";
+    case NLOPT_XTOL_REACHED:
+      return "xtol reached";
+    case NLOPT_MAXEVAL_REACHED:
+      return "evaluation budget reached";
+    case NLOPT_MAXTIME_REACHED:
+      return "time budget reached";
+    case NLOPT_FAILURE:
+      return "failure";
+    case NLOPT_INVALID_ARGS:
+      return "invalid arguments";
+    case NLOPT_OUT_OF_MEMORY:
+      return "out of memory";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "roundoff limited";
+    case NLOPT_FORCED_STOP:
+      return "stopped";
+    default:
+      break;
   }
   return "unknown";
 }
@@ -119,6 +132,7 @@ class NloptOptimizer final : public GraspOptimizer {
     nlopt_set_xtol_rel(opt, options.xtol_rel);
     nlopt_set_ftol_rel(opt, options.ftol_rel);
     nlopt_set_maxeval(opt, options.max_evaluations);
+    if (std::isfinite(options.stop_value)) nlopt_set_stopval(opt, options.stop_value);
     if (options.max_seconds > 0) nlopt_set_maxtime(opt, options.max_seconds);
 
     std::vector<double> x(y0.data(), y0.data() + n);

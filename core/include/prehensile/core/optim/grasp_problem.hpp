@@ -18,9 +18,9 @@ namespace prehensile {
 
 /// One contact: the finger that makes it and the object region S_c it must reach.
 struct ContactSpec {
-  int finger = -1;          ///< Index into hand->fingers.
-  int patch = 0;            ///< Object patch the region lies on.
-  ParameterBox region;      ///< Sub-box of the patch domain (the whole patch by default).
+  int finger = -1;      ///< Index into hand->fingers.
+  int patch = 0;        ///< Object patch the region lies on.
+  ParameterBox region;  ///< Sub-box of the patch domain (the whole patch by default).
   ContactModel model = ContactModel::kPCWF;
   double friction = 0.5;            ///< mu
   double torsional_friction = 0.1;  ///< nu (length unit), SF only
@@ -41,30 +41,30 @@ enum class OptimizerMethod { kSlsqp, kAuglag };
 /// How to search: multi-start settings and per-start budgets.
 struct SolverSettings {
   int starts = 32;
-  int threads = 0;            ///< 0: all hardware threads.
+  int threads = 0;  ///< 0: all hardware threads.
   std::uint64_t seed = 1;
   OptimizerMethod method = OptimizerMethod::kSlsqp;
   bool staged_initialisation = true;
   /// Staged initialisation: fresh guesses a start may try until one ends feasible (each
   /// guess goes through the kinematic and statics stages, then the full problem).
   int staged_attempts = 6;
-  int max_iterations = 400;   ///< Per start, per stage.
+  int max_iterations = 400;  ///< Per start, per stage.
   double max_seconds_per_start = 5.0;
   /// Feasibility tolerance on every constraint, relative to the problem's scales
   /// (length, force, torque). 1e-7 leaves margin below the product's 1e-6 guarantee.
   double feasibility_tolerance = 1e-7;
-  int max_solutions = 50;     ///< Distinct feasible grasps kept in the result.
+  int max_solutions = 50;  ///< Distinct feasible grasps kept in the result.
 };
 
 /// A complete grasp synthesis problem.
 struct GraspProblem {
   std::string name;
-  std::filesystem::path source_path;        ///< The problem file, if read from one.
+  std::filesystem::path source_path;  ///< The problem file, if read from one.
   std::shared_ptr<const HandModel> hand;
   std::shared_ptr<const ParametricSurface> object;
-  std::vector<ContactSpec> contacts;        ///< One per finger taking part.
-  Eigen::VectorXd joint_stiffness;          ///< K_q diagonal, dof order
-  Eigen::VectorXd torque_min, torque_max;   ///< (15), (16), dof order
+  std::vector<ContactSpec> contacts;       ///< One per finger taking part.
+  Eigen::VectorXd joint_stiffness;         ///< K_q diagonal, dof order
+  Eigen::VectorXd torque_min, torque_max;  ///< (15), (16), dof order
   /// External wrench on the object (force, moment), e.g. gravity; zero in the paper.
   Eigen::Matrix<double, 6, 1> external_wrench = Eigen::Matrix<double, 6, 1>::Zero();
   bool has_palm_bounds = false;

@@ -13,7 +13,7 @@ namespace prehensile {
 /// name says otherwise.
 struct SolvedContact {
   int finger = -1;
-  int link = -1;                      ///< Tip link index in the hand.
+  int link = -1;                                  ///< Tip link index in the hand.
   Eigen::Vector3d p_T = Eigen::Vector3d::Zero();  ///< Contact point in the tip frame.
   Eigen::Vector3d n_T = Eigen::Vector3d::Zero();  ///< Outward fingertip normal, tip frame.
   Eigen::Vector2d gamma = Eigen::Vector2d::Zero();
@@ -37,17 +37,17 @@ struct GraspSolution {
   bool feasible = false;
   double energy = 0.0;         ///< (19)
   double max_violation = 0.0;  ///< Largest violation, in the constraint's own unit.
-  std::vector<ConstraintViolation> violations;  ///< Groups with violation > tolerance.
+  std::vector<ConstraintViolation> violations;             ///< Groups with violation > tolerance.
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  ///< Palm pose T_H.
   Eigen::VectorXd q_touching, q_grasping, q_reference;
-  Eigen::VectorXd torques;     ///< K_q (q_r - q_g)
-  double clearance = 0.0;      ///< FCL, at touching, fingertip contact excluded.
+  Eigen::VectorXd torques;          ///< K_q (q_r - q_g)
+  double clearance = 0.0;           ///< FCL, at touching, fingertip contact excluded.
   double clearance_grasping = 0.0;  ///< Same at grasping.
   std::vector<SolvedContact> contacts;
   int iterations = 0;
   double solve_time_ms = 0.0;
   int start_index = -1;
-  Eigen::VectorXd y;           ///< The optimiser's variables (for re-evaluation).
+  Eigen::VectorXd y;  ///< The optimiser's variables (for re-evaluation).
 };
 
 struct SynthesisStats {

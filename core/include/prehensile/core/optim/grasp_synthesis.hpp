@@ -21,7 +21,7 @@ struct SynthesisProgress {
   int starts_done = 0;
   int starts_total = 0;
   int feasible = 0;
-  double best_energy = 0.0;  ///< Of the feasible grasps so far; NaN when none.
+  double best_energy = 0.0;                    ///< Of the feasible grasps so far; NaN when none.
   const GraspSolution* latest_best = nullptr;  ///< Valid during the call only.
 };
 
@@ -48,8 +48,7 @@ StartOutcome runStart(KinestaticProblem& formulation, int index);
 /// Runs problem.solver.starts starts on problem.solver.threads threads (0: all cores).
 /// Results do not depend on the thread count.
 /// @throws std::invalid_argument when the problem is invalid.
-SynthesisResult synthesizeGrasps(const GraspProblem& problem,
-                                 const SynthesisOptions& options = {});
+SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOptions& options = {});
 
 /// Relaxes one constraint group at a time (torque min, friction, torque max, alignment) and
 /// re-solves with a few starts; for the minimum torque, bisects the largest feasible fraction.

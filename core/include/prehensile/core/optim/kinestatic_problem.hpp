@@ -18,13 +18,13 @@ namespace prehensile {
 
 /// Where each block of unknowns sits in y.
 struct VariableLayout {
-  int dofs = 0;          ///< m
-  int q_reference = 0;   ///< offset of q_r
-  int q_grasping = 0;    ///< offset of q_g
-  int q_touching = 0;    ///< offset of q_t
-  int palm = 0;          ///< offset of the palm pose: (x, y, theta) planar, (t, r) spatial
-  int palm_size = 0;     ///< 3 planar, 6 spatial
-  int gamma = 0;         ///< offset of the surface parameters
+  int dofs = 0;                   ///< m
+  int q_reference = 0;            ///< offset of q_r
+  int q_grasping = 0;             ///< offset of q_g
+  int q_touching = 0;             ///< offset of q_t
+  int palm = 0;                   ///< offset of the palm pose: (x, y, theta) planar, (t, r) spatial
+  int palm_size = 0;              ///< 3 planar, 6 spatial
+  int gamma = 0;                  ///< offset of the surface parameters
   std::vector<int> gamma_offset;  ///< per contact, into y
   std::vector<int> gamma_size;    ///< per contact
   int size = 0;
@@ -40,16 +40,16 @@ struct ProblemScales {
 
 /// Which constraint a row belongs to (for diagnosis).
 enum class ConstraintGroup {
-  kReachability,     // (1)
-  kAlignment,        // (2)
-  kPenetration,      // (3)
-  kObjectBalance,    // (9)
-  kFrictionCone,     // (10)
-  kHandBalance,      // (13)
-  kTorqueMax,        // (15)
-  kTorqueMin,        // (16)
-  kJointLimits,      // (4), (14): bounds, reported by violations()
-  kSurfaceRegion,    // gamma inside its region: bounds
+  kReachability,   // (1)
+  kAlignment,      // (2)
+  kPenetration,    // (3)
+  kObjectBalance,  // (9)
+  kFrictionCone,   // (10)
+  kHandBalance,    // (13)
+  kTorqueMax,      // (15)
+  kTorqueMin,      // (16)
+  kJointLimits,    // (4), (14): bounds, reported by violations()
+  kSurfaceRegion,  // gamma inside its region: bounds
 };
 std::string toString(ConstraintGroup group);
 

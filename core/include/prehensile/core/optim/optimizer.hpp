@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -22,10 +23,8 @@ class SmoothProgram {
   virtual const Eigen::VectorXd& lowerBounds() const = 0;
   virtual const Eigen::VectorXd& upperBounds() const = 0;
   virtual double objective(const Eigen::VectorXd& y, Eigen::VectorXd* grad) = 0;
-  virtual void equalities(const Eigen::VectorXd& y, Eigen::VectorXd& c,
-                          Eigen::MatrixXd* jac) = 0;
-  virtual void inequalities(const Eigen::VectorXd& y, Eigen::VectorXd& c,
-                            Eigen::MatrixXd* jac) = 0;
+  virtual void equalities(const Eigen::VectorXd& y, Eigen::VectorXd& c, Eigen::MatrixXd* jac) = 0;
+  virtual void inequalities(const Eigen::VectorXd& y, Eigen::VectorXd& c, Eigen::MatrixXd* jac) = 0;
 };
 
 struct OptimizeOptions {
@@ -34,6 +33,8 @@ struct OptimizeOptions {
   double xtol_rel = 1e-10;
   double ftol_rel = 1e-12;
   double constraint_tolerance = 1e-8;  ///< On the program's (scaled) rows.
+  /// Stop once the objective is at or below this (NLopt's stopval); -inf: never.
+  double stop_value = -std::numeric_limits<double>::infinity();
   const std::atomic<bool>* cancel = nullptr;  ///< Stops the run when set.
 };
 
