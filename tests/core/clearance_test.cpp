@@ -122,6 +122,92 @@ TEST(Clearance, PenetrationIsNegative) {
   const ClearanceResult r = checker.compute(stateAt(hand, 0.0), palmAt(-1, 0.95), kNoExclusion);
   EXPECT_LT(r.min_distance, 0.0);
   EXPECT_LT(r.links[0].distance, 0.0);
+  // The link's underside is at y = 0.85, the sphere's top at 1: lifting the link by 0.15
+  // separates them, and nothing shorter does.
+  EXPECT_NEAR(r.min_distance, -0.15, 1e-6);
+  EXPECT_NEAR(r.links[0].p_W_object.y(), 1.0, 1e-6);
+}
+
+TEST(Clearance, SpatialPrimitivePenetrationDepth) {
+  const HandModel hand = oneLinkHand(LinkShape::Kind::kCapsule);
+  const HandState state = stateAt(hand, 0.0);
+  {
+    // Capsule axis at z = 0.7 across an ellipsoid whose top is at z = 1: 0.4 deep.
+    const auto ellipsoid = makeParametricSurface("ellipsoid", {{"semi_axes", {3, 2, 1}}});
+    const ClearanceChecker checker(hand, *ellipsoid);
+    EXPECT_NEAR(checker.compute(state, palmAt(-1, 0, 0.7), kNoExclusion).min_distance, -0.4, 1e-6);
+  }
+  {
+    // Capped cylinder (radius 0.5, ends at z = +-1): the capsule 0.15 under its top end.
+    const auto cylinder = makeParametricSurface("cylinder", {{"radius", {0.5}}, {"length", {2}}});
+    const ClearanceChecker checker(hand, *cylinder);
+    EXPECT_NEAR(checker.compute(state, palmAt(-1, 0, 0.95), kNoExclusion).min_distance, -0.15,
+                1e-6);
+  }
+}
+
+/// The planar ellipse of the paper's Example 1.
+constexpr double kEllipseA = 0.8, kEllipseB = 0.7;
+
+/// Palm pose that puts the link's joint `gap` outside the ellipse along its outward normal
+/// at parameter g, the link pointing outward along that normal.
+Eigen::Isometry3d palmOnNormal(double g, double gap) {
+  const Eigen::Vector2d p(kEllipseA * std::cos(g), kEllipseB * std::sin(g));
+  const Eigen::Vector2d n =
+      Eigen::Vector2d(std::cos(g) / kEllipseA, std::sin(g) / kEllipseB).normalized();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() =
+      Eigen::AngleAxisd(std::atan2(n.y(), n.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() << p + gap * n, 0.0;
+  return X;
+}
+
+TEST(Clearance, PlanarEllipseExactDistance) {
+  const auto ellipse = makeParametricSurface("ellipse", {{"semi_axes", {kEllipseA, kEllipseB}}});
+  for (const auto kind : {LinkShape::Kind::kCylinder, LinkShape::Kind::kCapsule}) {
+    const HandModel hand = oneLinkHand(kind);
+    const ClearanceChecker checker(hand, *ellipse);
+    const HandState state = stateAt(hand, 0.0);
+    // The link's near end (the cylinder's flat end, the capsule's cap) is `gap` from the
+    // curve along its normal; the curve is convex, so that is the distance. Thinner than
+    // the link radius (0.1), the old extruded band (+-0.02) gave wrong answers here.
+    for (const double g : {0.3, 0.9, 2.0, 4.4}) {
+      for (const double gap : {0.03, 0.25}) {
+        const ClearanceResult r = checker.compute(state, palmOnNormal(g, gap), kNoExclusion);
+        ASSERT_EQ(r.links.size(), 1u);
+        EXPECT_NEAR(r.min_distance, gap, 1e-6) << static_cast<int>(kind) << " g " << g;
+        const Eigen::Vector3d p(kEllipseA * std::cos(g), kEllipseB * std::sin(g), 0.0);
+        EXPECT_LT((r.links[0].p_W_object - p).head<2>().norm(), 1e-6) << g;
+      }
+    }
+  }
+  // A link lying across the ellipse, 0.3 above its top.
+  const HandModel hand = oneLinkHand();
+  const ClearanceChecker checker(hand, *ellipse);
+  EXPECT_NEAR(checker.compute(stateAt(hand, 0.0), palmAt(-1, kEllipseB + 0.1 + 0.3), kNoExclusion)
+                  .min_distance,
+              0.3, 1e-6);
+}
+
+TEST(Clearance, PlanarEllipsePenetrationDepth) {
+  const auto ellipse = makeParametricSurface("ellipse", {{"semi_axes", {kEllipseA, kEllipseB}}});
+  const HandModel hand = oneLinkHand();
+  const ClearanceChecker checker(hand, *ellipse);
+  const HandState state = stateAt(hand, 0.0);
+  // The link (x from -1 to 1, radius 0.1) spans the ellipse; its underside is 0.05, then
+  // 0.3, below the top (0, 0.7): lifting it by that much is the shortest way out.
+  EXPECT_NEAR(checker.compute(state, palmAt(-1, 0.75), kNoExclusion).min_distance, -0.05, 5e-3);
+  EXPECT_NEAR(checker.compute(state, palmAt(-1, 0.5), kNoExclusion).min_distance, -0.3, 0.03);
+  // Along the normal, 0.02 deep.
+  EXPECT_NEAR(checker.compute(state, palmOnNormal(0.9, -0.02), kNoExclusion).min_distance, -0.02,
+              2e-3);
+  // A short link wholly inside, at the centre: 0.7 + 0.05 to get it out upwards.
+  HandModel small = oneLinkHand();
+  small.links[1].collisions[0].size = Eigen::Vector3d(0.05, 0.5, 0);
+  small.links[1].collisions[0].X_LS.translation() = Eigen::Vector3d(0.25, 0, 0);
+  const ClearanceChecker inner(small, *ellipse);
+  EXPECT_NEAR(inner.compute(stateAt(small, 0.0), palmAt(-0.25, 0), kNoExclusion).min_distance,
+              -0.75, 0.075);
 }
 
 TEST(Clearance, TipExclusionIgnoresTheTouchingTip) {
@@ -134,9 +220,12 @@ TEST(Clearance, TipExclusionIgnoresTheTouchingTip) {
     const HandState state = stateAt(hand, 0.0);
     const Eigen::Isometry3d X_WP = palmAt(-2.95, 0);
     EXPECT_LT(checker.compute(state, X_WP, kNoExclusion).min_distance, 0.0);
-    // Default exclusion: 0.35 * 2 = 0.7 before the contact point, so 0.65 of clearance.
+    // Default exclusion: the shared rule, max(2 * 0.1, 0.25 * 2) = 0.5 before the contact
+    // point, so 0.45 of clearance.
+    const double exclusion = defaultTipExclusion(kLinkLength, kLinkRadius);
+    EXPECT_DOUBLE_EQ(exclusion, 0.5);
     const ClearanceResult r = checker.compute(state, X_WP, requestWith(-1.0, false));
-    EXPECT_NEAR(r.min_distance, 0.65, 1e-6) << static_cast<int>(kind);
+    EXPECT_NEAR(r.min_distance, exclusion - 0.05, 1e-6) << static_cast<int>(kind);
     // An explicit radius and contact point.
     const ClearanceResult r2 =
         checker.compute(state, X_WP, requestWith(0.3, false, {Eigen::Vector3d(kLinkLength, 0, 0)}));
@@ -163,7 +252,7 @@ TEST(Clearance, TipExclusionTrimsARoundTip) {
   EXPECT_LT(checker.compute(state, X_WP, kNoExclusion).min_distance, 0.0);
   // Cut 0.3 before the contact: the largest sphere left in the cap reaches 1.7 in the link.
   EXPECT_NEAR(checker.compute(state, X_WP, requestWith(0.3, false)).min_distance, 0.25, 1e-6);
-  // The default 0.7 removes the whole sphere.
+  // The default 0.5 removes the whole sphere (1.6 to 2.0 along the link).
   EXPECT_TRUE(checker.compute(state, X_WP, requestWith(-1.0, false)).links.empty());
 }
 

@@ -11,8 +11,12 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -20,6 +24,29 @@
 #include "prehensile/core/object/ellipsoid.hpp"
 
 namespace prehensile {
+
+double linkRadius(const Link& link) {
+  double r = 0.0;
+  for (const LinkShape& s : link.collisions) {
+    switch (s.kind) {
+      case LinkShape::Kind::kCylinder:
+      case LinkShape::Kind::kCapsule:
+      case LinkShape::Kind::kSphere:
+        r = std::max(r, s.size.x());
+        break;
+      case LinkShape::Kind::kBox:
+        r = std::max(r, 0.5 * s.size.minCoeff());
+        break;
+      case LinkShape::Kind::kMesh:
+        break;
+    }
+  }
+  return r;
+}
+
+double defaultTipExclusion(double tip_length, double tip_radius) {
+  return std::max(2.0 * tip_radius, 0.25 * tip_length);
+}
 
 namespace {
 
@@ -30,6 +57,8 @@ using GeometryPtr = std::shared_ptr<fcl::CollisionGeometryd>;
 constexpr int kObjectResolution = 96;
 /// |cos| above which a shape axis counts as parallel to the phalanx direction.
 constexpr double kAlignedCos = 1.0 - 1e-9;
+/// Half height of the prism a planar mesh object is stretched to, in bounding radii.
+constexpr double kPlanarHalfHeight = 100.0;
 
 GeometryPtr finish(GeometryPtr g) {
   g->computeLocalAABB();
@@ -171,43 +200,296 @@ void cutShape(const LinkShape& shape, const Eigen::Vector3d& d_L, double c_L,
   }
 }
 
+// ---- Support functions: exact signed distance between convex shapes -------------------
+//
+// For convex sets S (a link shape) and E (the object), the signed distance (the distance
+// when apart, minus the penetration depth when overlapping) is
+//   sd = max over unit u of g(u),  g(u) = min_{s in S} u.s - max_{e in E} u.e
+//      = -h_S(-u) - h_E(u),
+// h the support functions; u points from the object to the link. A planar object is the
+// infinite prism over its curve (insideOutside ignores z), whose separating directions lie
+// in the z = 0 plane, so the maximum is over the unit circle there.
+
+/// Support function and support point of one placed FCL primitive, in the world frame.
+struct ShapeSupport {
+  enum class Kind { kSphere, kCapsule, kCylinder, kBox, kNone } kind = Kind::kNone;
+  Eigen::Vector3d dims = Eigen::Vector3d::Zero();  ///< radius, half-length / half-sides
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+
+  static ShapeSupport of(const fcl::CollisionGeometryd* g, const Eigen::Isometry3d& X_WS) {
+    ShapeSupport s;
+    s.X_WS = X_WS;
+    if (const auto* sp = dynamic_cast<const fcl::Sphered*>(g)) {
+      s.kind = Kind::kSphere;
+      s.dims.x() = sp->radius;
+    } else if (const auto* ca = dynamic_cast<const fcl::Capsuled*>(g)) {
+      s.kind = Kind::kCapsule;
+      s.dims = Eigen::Vector3d(ca->radius, 0.5 * ca->lz, 0.0);
+    } else if (const auto* cy = dynamic_cast<const fcl::Cylinderd*>(g)) {
+      s.kind = Kind::kCylinder;
+      s.dims = Eigen::Vector3d(cy->radius, 0.5 * cy->lz, 0.0);
+    } else if (const auto* bx = dynamic_cast<const fcl::Boxd*>(g)) {
+      s.kind = Kind::kBox;
+      s.dims = 0.5 * bx->side;
+    }
+    return s;
+  }
+
+  /// max over the shape of u . x (u unit, world frame).
+  double h(const Eigen::Vector3d& u) const {
+    const Eigen::Vector3d v = X_WS.linear().transpose() * u;
+    const double c = u.dot(X_WS.translation());
+    switch (kind) {
+      case Kind::kSphere:
+        return c + dims.x() * v.norm();
+      case Kind::kCapsule:
+        return c + dims.y() * std::abs(v.z()) + dims.x() * v.norm();
+      case Kind::kCylinder:
+        return c + dims.y() * std::abs(v.z()) + dims.x() * std::hypot(v.x(), v.y());
+      case Kind::kBox:
+        return c + v.cwiseAbs().dot(dims);
+      case Kind::kNone:
+        break;
+    }
+    return c;
+  }
+
+  /// A point of the shape where u . x is largest (the middle of a flat face).
+  Eigen::Vector3d point(const Eigen::Vector3d& u) const {
+    const Eigen::Vector3d v = X_WS.linear().transpose() * u;
+    auto sgn = [](double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); };
+    Eigen::Vector3d local = Eigen::Vector3d::Zero();
+    switch (kind) {
+      case Kind::kSphere:
+        if (v.norm() > 0.0) local = dims.x() * v.normalized();
+        break;
+      case Kind::kCapsule:
+        local.z() = sgn(v.z()) * dims.y();
+        if (v.norm() > 0.0) local += dims.x() * v.normalized();
+        break;
+      case Kind::kCylinder: {
+        local.z() = sgn(v.z()) * dims.y();
+        const double rho = std::hypot(v.x(), v.y());
+        if (rho > 0.0) local.head<2>() = dims.x() * v.head<2>() / rho;
+        break;
+      }
+      case Kind::kBox:
+        for (int k = 0; k < 3; ++k) local[k] = sgn(v[k]) * dims[k];
+        break;
+      case Kind::kNone:
+        break;
+    }
+    return X_WS * local;
+  }
+};
+
+/// Support function of a convex object at the origin (semi-axes for the quadrics).
+struct ObjectSupport {
+  enum class Kind { kEllipsePrism, kEllipsoid, kCylinder } kind = Kind::kEllipsoid;
+  Eigen::Vector3d dims = Eigen::Vector3d::Zero();  ///< semi-axes; cylinder: (R, H, 0)
+
+  double h(const Eigen::Vector3d& u) const {
+    switch (kind) {
+      case Kind::kEllipsePrism:  // only in-plane u are used
+        return std::hypot(dims.x() * u.x(), dims.y() * u.y());
+      case Kind::kEllipsoid:
+        return dims.cwiseProduct(u).norm();
+      case Kind::kCylinder:
+        return dims.y() * std::abs(u.z()) + dims.x() * std::hypot(u.x(), u.y());
+    }
+    return 0.0;
+  }
+
+  Eigen::Vector3d point(const Eigen::Vector3d& u) const {
+    switch (kind) {
+      case Kind::kEllipsePrism: {
+        const double hu = h(u);
+        if (hu <= 0.0) return Eigen::Vector3d::Zero();
+        return Eigen::Vector3d(dims.x() * dims.x() * u.x() / hu, dims.y() * dims.y() * u.y() / hu,
+                               0.0);
+      }
+      case Kind::kEllipsoid: {
+        const double hu = h(u);
+        if (hu <= 0.0) return Eigen::Vector3d::Zero();
+        return dims.cwiseProduct(dims).cwiseProduct(u) / hu;
+      }
+      case Kind::kCylinder: {
+        Eigen::Vector3d p(0.0, 0.0, u.z() > 0.0 ? dims.y() : (u.z() < 0.0 ? -dims.y() : 0.0));
+        const double rho = std::hypot(u.x(), u.y());
+        if (rho > 0.0) p.head<2>() = dims.x() * u.head<2>() / rho;
+        return p;
+      }
+    }
+    return Eigen::Vector3d::Zero();
+  }
+};
+
+/// Signed distance of a shape to the object and the two witness points.
+struct SignedDistance {
+  double distance = 0.0;
+  Eigen::Vector3d p_link = Eigen::Vector3d::Zero(), p_object = Eigen::Vector3d::Zero();
+};
+
+/// Directions sampled before refining the best one.
+constexpr int kCircleSamples = 720;
+constexpr int kSphereSamples = 4000;
+
+/// Witness points for the best direction u (see the comment above ShapeSupport).
+SignedDistance witness(const ShapeSupport& s, const ObjectSupport& e, const Eigen::Vector3d& u,
+                       double g, bool prism) {
+  SignedDistance r;
+  r.distance = g;
+  const Eigen::Vector3d deepest = s.point(-u);
+  r.p_object = e.point(u);
+  if (prism) r.p_object.z() = deepest.z();
+  // Apart, the object's support point is unique (strictly convex curve or surface) and the
+  // link's nearest point is g along u from it; overlapping, report the deepest link point.
+  r.p_link = g > 0.0 ? Eigen::Vector3d(r.p_object + g * u) : deepest;
+  return r;
+}
+
+/// Exact (to about 1e-12 of the size) signed distance to an ellipse's prism: a maximum
+/// over the unit circle, sampled then refined by golden-section search.
+SignedDistance planarSignedDistance(const ShapeSupport& s, const ObjectSupport& e) {
+  auto dir = [](double t) { return Eigen::Vector3d(std::cos(t), std::sin(t), 0.0); };
+  auto g = [&](double t) {
+    const Eigen::Vector3d u = dir(t);
+    return -s.h(-u) - e.h(u);
+  };
+  const double step = 2.0 * std::numbers::pi / kCircleSamples;
+  int best = 0;
+  double best_g = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kCircleSamples; ++i) {
+    const double gi = g(step * i);
+    if (gi > best_g) {
+      best_g = gi;
+      best = i;
+    }
+  }
+  double lo = step * (best - 1), hi = step * (best + 1);
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
+  double g1 = g(x1), g2 = g(x2);
+  for (int it = 0; it < 100 && hi - lo > 1e-13; ++it) {
+    if (g1 < g2) {
+      lo = x1;
+      x1 = x2;
+      g1 = g2;
+      x2 = lo + phi * (hi - lo);
+      g2 = g(x2);
+    } else {
+      hi = x2;
+      x2 = x1;
+      g2 = g1;
+      x1 = hi - phi * (hi - lo);
+      g1 = g(x1);
+    }
+  }
+  double t = 0.5 * (lo + hi), gt = g(t);
+  if (best_g > gt) {
+    t = step * best;
+    gt = best_g;
+  }
+  return witness(s, e, dir(t), gt, true);
+}
+
+/// Signed distance over the unit sphere of directions: a Fibonacci sampling, then a pattern
+/// search with a shrinking step. Used for the penetration depth of primitive pairs.
+SignedDistance spatialSignedDistance(const ShapeSupport& s, const ObjectSupport& e) {
+  auto g = [&](const Eigen::Vector3d& u) { return -s.h(-u) - e.h(u); };
+  Eigen::Vector3d best_u = Eigen::Vector3d::UnitZ();
+  double best_g = -std::numeric_limits<double>::infinity();
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < kSphereSamples; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / kSphereSamples;
+    const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Eigen::Vector3d u(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
+    const double gi = g(u);
+    if (gi > best_g) {
+      best_g = gi;
+      best_u = u;
+    }
+  }
+  for (double delta = 0.1; delta > 1e-10;) {
+    const Eigen::Vector3d a = best_u.unitOrthogonal(), b = best_u.cross(a);
+    bool moved = false;
+    for (const Eigen::Vector3d& t : std::array<Eigen::Vector3d, 4>{a, -a, b, -b}) {
+      const Eigen::Vector3d u = (best_u + delta * t).normalized();
+      const double gu = g(u);
+      if (gu > best_g) {
+        best_g = gu;
+        best_u = u;
+        moved = true;
+        break;
+      }
+    }
+    if (!moved) delta *= 0.5;
+  }
+  return witness(s, e, best_u, best_g, false);
+}
+
 }  // namespace
 
 struct ClearanceChecker::Impl {
   GeometryPtr object;
+  /// Support function of a convex primitive object (ellipse prism, ellipsoid, sphere,
+  /// cylinder): exact penetration depths; for the ellipse, exact distances too.
+  std::optional<ObjectSupport> support;
+  bool planar_exact = false;  ///< The ellipse: measured in 2-D, FCL is not used.
   /// Owned copy of the object, for the inside test of tessellated objects; null otherwise.
   std::shared_ptr<const ParametricSurface> mesh_object;
   std::vector<std::vector<PlacedShape>> link_shapes;    ///< Cached, per link.
   std::vector<std::vector<LinkShape>> link_collisions;  ///< Descriptions, for the tip cut.
   std::vector<int> tip_finger;                          ///< Finger whose tip the link is, or -1.
+  std::vector<double> link_radius;                      ///< Per link, see defaultTipExclusion.
   std::vector<Eigen::Vector3d> default_p_T;             ///< Per finger.
 
   /// Distance of one placed shape to the object; fills `lc` if smaller than lc.distance.
   void measure(const PlacedShape& shape, const Eigen::Isometry3d& X_WL, LinkClearance& lc) const {
-    const fcl::Transform3d X_WS = X_WL * shape.X_LS;
-    const fcl::Transform3d X_WO = fcl::Transform3d::Identity();
-    fcl::DistanceRequestd request;
-    request.enable_nearest_points = true;
-    request.enable_signed_distance = false;  // see the header: asserts in Debian's FCL
-    fcl::DistanceResultd result;
-    fcl::distance(shape.geometry.get(), X_WS, object.get(), X_WO, request, result);
-    double distance = result.min_distance;
-    Eigen::Vector3d p_link = result.nearest_points[0], p_object = result.nearest_points[1];
-    if (distance <= 0.0) {
-      // Colliding: FCL's distance is -1; ask collide() for a penetration depth.
-      fcl::CollisionRequestd creq(1, true);
-      fcl::CollisionResultd cres;
-      fcl::collide(shape.geometry.get(), X_WS, object.get(), X_WO, creq, cres);
-      distance = distance < 0.0 ? -1.0 : 0.0;
-      if (cres.numContacts() > 0) {
-        const fcl::Contactd& contact = cres.getContact(0);
-        if (contact.penetration_depth > 0.0) distance = -contact.penetration_depth;
-        p_link = p_object = contact.pos;
+    const Eigen::Isometry3d X_WS = X_WL * shape.X_LS;
+    double distance = 0.0;
+    Eigen::Vector3d p_link, p_object;
+    if (planar_exact) {
+      const SignedDistance sd =
+          planarSignedDistance(ShapeSupport::of(shape.geometry.get(), X_WS), *support);
+      distance = sd.distance;
+      p_link = sd.p_link;
+      p_object = sd.p_object;
+    } else {
+      const fcl::Transform3d X_WO = fcl::Transform3d::Identity();
+      fcl::DistanceRequestd request;
+      request.enable_nearest_points = true;
+      request.enable_signed_distance = false;  // see the header: asserts in Debian's FCL
+      fcl::DistanceResultd result;
+      fcl::distance(shape.geometry.get(), X_WS, object.get(), X_WO, request, result);
+      distance = result.min_distance;
+      p_link = result.nearest_points[0];
+      p_object = result.nearest_points[1];
+      if (distance <= 0.0 && support) {
+        // Colliding convex primitives: exact depth from the support functions.
+        const SignedDistance sd =
+            spatialSignedDistance(ShapeSupport::of(shape.geometry.get(), X_WS), *support);
+        distance = std::min(sd.distance, 0.0);
+        p_link = sd.p_link;
+        p_object = sd.p_object;
+      } else if (distance <= 0.0) {
+        // Colliding with a mesh: FCL's distance is -1; ask collide() for a depth estimate.
+        fcl::CollisionRequestd creq(1, true);
+        fcl::CollisionResultd cres;
+        fcl::collide(shape.geometry.get(), X_WS, object.get(), X_WO, creq, cres);
+        distance = distance < 0.0 ? -1.0 : 0.0;
+        if (cres.numContacts() > 0) {
+          const fcl::Contactd& contact = cres.getContact(0);
+          if (contact.penetration_depth > 0.0) distance = -contact.penetration_depth;
+          p_link = p_object = contact.pos;
+        }
+      } else if (mesh_object && mesh_object->insideOutside(X_WS.translation()).value < 0.0) {
+        // A tessellated object is a surface: a shape wholly inside it does not touch it.
+        // Apart from the surface, a convex shape is wholly inside or wholly outside; its
+        // centre tells which (FCL's nearest points are not reliable enough for this test).
+        // The gap to the surface is then a depth estimate.
+        distance = -distance;
       }
-    } else if (mesh_object && mesh_object->insideOutside(p_link).value < 0.0) {
-      // A tessellated object is a surface: a shape wholly inside it does not touch it. Its
-      // nearest point is then inside, and the gap to the surface is a depth estimate.
-      distance = -distance;
     }
     if (distance < lc.distance) {
       lc.distance = distance;
@@ -223,17 +505,35 @@ ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurfac
     const Eigen::Vector3d& s = e->semiAxes();
     impl_->object = e->isSphere() ? makeSphere(s.x())
                                   : finish(std::make_shared<fcl::Ellipsoidd>(s.x(), s.y(), s.z()));
+    impl_->support = ObjectSupport{ObjectSupport::Kind::kEllipsoid, s};
   } else if (const auto* c = dynamic_cast<const Cylinder*>(&object)) {
     impl_->object = makeCylinder(c->radius(), c->length());
+    impl_->support = ObjectSupport{ObjectSupport::Kind::kCylinder,
+                                   Eigen::Vector3d(c->radius(), 0.5 * c->length(), 0.0)};
+  } else if (const auto* el = dynamic_cast<const Ellipse*>(&object)) {
+    impl_->support =
+        ObjectSupport{ObjectSupport::Kind::kEllipsePrism, Eigen::Vector3d(el->a(), el->b(), 0.0)};
+    impl_->planar_exact = true;
   } else {
-    impl_->object = makeMesh(object.tessellate(kObjectResolution));
+    TriangleMesh mesh = object.tessellate(kObjectResolution);
+    if (object.planar()) {
+      // The thin band stands for a prism (insideOutside ignores z): stretch it far beyond
+      // any link's radius, else a link thicker than the band pokes through its caps.
+      double h = 0.0;
+      for (const Eigen::Vector3d& v : mesh.vertices) h = std::max(h, std::abs(v.z()));
+      const double stretch = h > 0.0 ? kPlanarHalfHeight * object.boundingRadius() / h : 1.0;
+      for (Eigen::Vector3d& v : mesh.vertices) v.z() *= stretch;
+    }
+    impl_->object = makeMesh(mesh);
     impl_->mesh_object = makeParametricSurface(object.type(), object.parameters());
   }
   const std::size_t n = hand.links.size();
   impl_->link_shapes.resize(n);
   impl_->link_collisions.resize(n);
   impl_->tip_finger.assign(n, -1);
+  impl_->link_radius.assign(n, 0.0);
   for (std::size_t l = 0; l < n; ++l) {
+    impl_->link_radius[l] = linkRadius(hand.links[l]);
     for (const LinkShape& shape : hand.links[l].collisions) {
       if (GeometryPtr g = makeLinkGeometry(shape)) {
         impl_->link_shapes[l].push_back({std::move(g), shape.X_LS});
@@ -276,8 +576,9 @@ ClearanceResult ClearanceChecker::compute(const HandState& state, const Eigen::I
                                        ? impl.default_p_T[static_cast<std::size_t>(f)]
                                        : request.p_T_contacts[static_cast<std::size_t>(f)];
       const double length = p_T.norm();
-      const double radius =
-          request.tip_exclusion_radius < 0.0 ? 0.35 * length : request.tip_exclusion_radius;
+      const double radius = request.tip_exclusion_radius < 0.0
+                                ? defaultTipExclusion(length, impl.link_radius[l])
+                                : request.tip_exclusion_radius;
       if (radius > 0.0) {
         cut.clear();
         // Phalanx direction: from the joint (link origin) to the contact point. A contact at

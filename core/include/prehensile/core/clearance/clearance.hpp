@@ -12,13 +12,33 @@
 
 namespace prehensile {
 
+/// Radius of a link's collision geometry: the largest radius of its cylinders, capsules
+/// and spheres, or half the smallest side of its boxes (meshes are not counted); 0 when it
+/// has none. It is the margin the solver's in-loop test keeps between the phalanx axis and
+/// the object, and the tip_radius of defaultTipExclusion.
+double linkRadius(const Link& link);
+
+/// The fingertip region excluded from the non-interpenetration checks, one rule for the
+/// solver's in-loop test (KinestaticProblem's phalanx samples) and for ClearanceChecker:
+/// the part of the tip link closer than this to the contact point, along the phalanx, is
+/// the fingertip pad, which touches (at q_t) or is pushed in (at q_g) by design.
+/// It is max(2 * tip_radius, 0.25 * tip_length): at least one phalanx diameter, so that the
+/// rim of a flat-ended phalanx whose contact point is the centre of its end face does not
+/// count when the finger meets the surface at an angle, and a quarter of the phalanx (joint
+/// to contact point), so that a phalanx approaching at an angle may graze the object close
+/// to its tip, as in the paper's Example 1.
+/// @param tip_length Distance from the tip link's joint (its origin) to the contact point.
+/// @param tip_radius linkRadius of the tip link.
+double defaultTipExclusion(double tip_length, double tip_radius);
+
 /// Options of a clearance query.
 struct ClearanceRequest {
   /// Contact point of each finger in its tip link frame (hand.fingers order). Geometry of the
   /// tip link closer than `tip_exclusion_radius` to that point is not counted: the fingertip
   /// is meant to touch. Empty: each finger's FingertipContact::p_T.
   std::vector<Eigen::Vector3d> p_T_contacts;
-  /// Length (hand unit). Negative: 0.35 of the tip link's length (joint to contact point).
+  /// Length (hand unit). Negative: defaultTipExclusion(|p_T|, linkRadius(tip link)), the
+  /// same region the solver's in-loop test leaves out.
   double tip_exclusion_radius = -1.0;
   bool include_palm = true;
 };
@@ -26,7 +46,9 @@ struct ClearanceRequest {
 /// Distance of one link to the object.
 struct LinkClearance {
   int link = -1;
-  double distance = 0.0;  ///< Hand length unit; negative (-1 or a depth estimate) when colliding.
+  /// Hand length unit; when colliding, minus the penetration depth (exact for the planar
+  /// ellipse and for primitive objects; an estimate, or -1, for tessellated objects).
+  double distance = 0.0;
   Eigen::Vector3d p_W_link = Eigen::Vector3d::Zero();    ///< Nearest point on the link.
   Eigen::Vector3d p_W_object = Eigen::Vector3d::Zero();  ///< Nearest point on the object.
 };
@@ -40,12 +62,23 @@ struct ClearanceResult {
 
 /// Caches the FCL geometry of one hand and one object; queries are const and thread-safe.
 ///
-/// Geometry. The object is an FCL primitive when it is one (sphere, ellipsoid, capped
-/// cylinder: exact distances); other objects (superquadric, the planar ellipse's band) are a
-/// BVHModel<OBBRSSd> of tessellate(96), an inscribed mesh, so distances to them are slightly
-/// too large (by the tessellation's sagitta). Link collision shapes of kind box, cylinder,
-/// sphere and capsule become FCL primitives; kMesh shapes are unsupported for now and
-/// ignored (they arrive with mesh loading).
+/// Geometry. Link collision shapes of kind box, cylinder, sphere and capsule become FCL
+/// primitives; kMesh shapes are unsupported for now and ignored (they arrive with mesh
+/// loading). The object:
+/// - the planar ellipse is the infinite elliptic prism over its curve (its insideOutside
+///   ignores z), and the signed distance of each convex link shape to it is computed in
+///   2-D without FCL, exactly (to about 1e-9): max over in-plane unit directions u of
+///   min_{x in shape} u.x - max_{e in ellipse} u.e, from the support functions. Positive is
+///   the distance, negative minus the penetration depth (the smallest in-plane translation
+///   that separates them). For a planar hand this is the true 2-D geometry: a cylinder
+///   lying in the plane is its rectangle, a capsule its stadium.
+/// - sphere, ellipsoid and capped cylinder are FCL primitives: exact distances when apart;
+///   when colliding, the penetration depth is computed exactly from the support functions
+///   (the same maximum over the unit sphere of directions), not taken from FCL.
+/// - other objects (superquadric) are a BVHModel<OBBRSSd> of tessellate(96), an inscribed
+///   mesh, so distances to them are slightly too large (by the tessellation's sagitta); a
+///   planar one's band is stretched to +-100 bounding radii in z so that it acts as its
+///   prism whatever the link radius.
 ///
 /// Tip exclusion. The fingertip is meant to touch, so the tip link of each finger is cut
 /// by the plane normal to the phalanx direction d = p_T / |p_T| (from the link origin, the
@@ -59,12 +92,12 @@ struct ClearanceResult {
 /// phalanx they coincide up to its radius. A tip link with nothing left is not reported.
 /// tip_exclusion_radius = 0 measures the tip link whole.
 ///
-/// Penetration. FCL is run without signed distance (Debian's libfcl asserts with it on
-/// mesh pairs); a colliding pair is then measured with fcl::collide and reported as minus
-/// the penetration depth of its first contact (a depth estimate: EPA for primitives, the
-/// deepest triangle for meshes), or -1 if collide gives no depth; both nearest points are
+/// Penetration with a tessellated object. FCL is run without signed distance (Debian's
+/// libfcl asserts with it on mesh pairs); a colliding pair is then measured with
+/// fcl::collide and reported as minus the penetration depth of its first contact (the
+/// deepest triangle, an estimate), or -1 if collide gives no depth; both nearest points are
 /// then the contact position. A shape wholly inside a tessellated object (no triangle
-/// touched) is detected with the object's insideOutside at its nearest point and reported
+/// touched) is detected with the object's insideOutside at the shape's centre and reported
 /// as minus its distance to the surface.
 class ClearanceChecker {
  public:
