@@ -15,6 +15,7 @@ endif()
 
 option(PREHENSILE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PREHENSILE_BUILD_BENCH "Build the benchmarks" ON)
+option(PREHENSILE_BUILD_GUI "Build the Qt workbench (prehensile)" ON)
 option(PREHENSILE_WERROR "Treat warnings as errors" OFF)
 option(PREHENSILE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 

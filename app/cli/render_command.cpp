@@ -212,4 +212,9 @@ int runRender(const std::vector<std::string>& args) {
   return 0;
 }
 
+namespace {
+const CommandRegistration kRender{"render", "draw a solution file to PNG (headless, OSMesa)", 20,
+                                  &runRender};
+}  // namespace
+
 }  // namespace prehensile::cli

@@ -10,4 +10,9 @@ int runRender(const std::vector<std::string>&) {
   return 2;
 }
 
+namespace {
+const CommandRegistration kRender{"render", "draw a solution file to PNG (headless, OSMesa)", 20,
+                                  &runRender};
+}  // namespace
+
 }  // namespace prehensile::cli

@@ -297,7 +297,7 @@ int runSolve(const std::vector<std::string>& args) {
       std::fprintf(stderr, "prehensile-cli solve: --render needs --out (it draws that file)\n");
       return 2;
     }
-    return runRender({a.out, "--out", a.render});
+    return runCommand("render", {a.out, "--out", a.render});
   }
   return 0;
 }
@@ -331,5 +331,11 @@ int runHands(const std::vector<std::string>& args) {
   }
   return found ? 0 : 1;
 }
+
+namespace {
+const CommandRegistration kSolve{"solve", "synthesise grasps for a problem file (or --example)",
+                                 10, &runSolve};
+const CommandRegistration kHands{"hands", "list the hands that can be used", 30, &runHands};
+}  // namespace
 
 }  // namespace prehensile::cli

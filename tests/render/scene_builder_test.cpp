@@ -122,7 +122,7 @@ TEST(GraspScene, FingertipsLandOnTheirConfigurationColour) {
 }
 
 // Example 2 of the paper: SAH (three fingers) and an ellipsoid, three configurations.
-TEST(GraspScene, SahEllipsoidRenderTime) {
+TEST(GraspScene, SahEllipsoidSceneRendersDeterministically) {
   const HandModel hand = loadShippedHand("schunk_sah");
   const GraspSolution solution = test::sahSolution(hand);
   const auto ellipsoid = makeParametricSurface("ellipsoid", {{"semi_axes", {60.0, 40.0, 20.0}}});

@@ -249,8 +249,12 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
   const VectorXd& lb = p.lowerBounds();
   const VectorXd& ub = p.upperBounds();
   VectorXd y = 0.5 * (lb + ub);
+  InitialGuess hook;
+  const bool hooked = P.initial_guess && P.initial_guess(P, rng, hook) &&
+                      hook.q_touching.size() == L.dofs;
   for (int k = 0; k < L.dofs; ++k)
-    y(L.q_touching + k) = middleBiased(rng, lb(L.q_touching + k), ub(L.q_touching + k));
+    y(L.q_touching + k) = hooked ? hook.q_touching(k)
+                                 : middleBiased(rng, lb(L.q_touching + k), ub(L.q_touching + k));
   HandState st(hand);
   forwardKinematics(hand, y.segment(L.q_touching, L.dofs), st);
   Vector3d centroid = Vector3d::Zero();
@@ -269,6 +273,7 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
   const double jitter = 0.2 * P.object->boundingRadius();
   Vector3d noise(u(rng), u(rng), hand.planar ? 0.0 : u(rng));
   X.translation() = -(X.linear() * centroid) + jitter * noise;
+  if (hooked) X = hook.X_WP;
   if (!hand.planar) p.setPalmBaseRotation(X.linear());
   p.setPalmPose(X, y);
   // Contact parameters: nearest of a few samples of the region.
@@ -289,6 +294,7 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
         best_g = g;
       }
     }
+    if (hooked && c < hook.gamma.size()) best_g = hook.gamma[c];
     for (int i = 0; i < a; ++i) y(L.gamma_offset[c] + i) = best_g(i);
   }
   y.segment(L.q_grasping, L.dofs) = y.segment(L.q_touching, L.dofs);

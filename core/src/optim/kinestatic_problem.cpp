@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "internal/rotation.hpp"
+#include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 
 namespace prehensile {
@@ -321,7 +322,7 @@ void KinestaticProblem::Impl::buildSamples() {
       // Near the contact the fingertip touches by design: stop short of it.
       double stop = 1.0;
       if (tip) {
-        const double exclusion = std::max(2.0 * radius, 0.25 * len);
+        const double exclusion = defaultTipExclusion(len, radius);
         stop = std::max(0.0, 1.0 - exclusion / len);
       }
       for (int s = 0; s <= ns; ++s) {

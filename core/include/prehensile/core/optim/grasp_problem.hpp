@@ -5,7 +5,10 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <Eigen/Geometry>
 #include <filesystem>
+#include <functional>
+#include <random>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,6 +59,23 @@ struct SolverSettings {
   int max_solutions = 50;  ///< Distinct feasible grasps kept in the result.
 };
 
+struct GraspProblem;
+
+/// A hand-specific starting point for one attempt of a start: the touching configuration,
+/// the palm pose and, optionally, each contact's surface parameters (empty: the solver picks
+/// the region point nearest the fingertip).
+struct InitialGuess {
+  Eigen::VectorXd q_touching;
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector2d> gamma;
+};
+
+/// A hand plugin's initial-guess hook: fills `guess` from the start's own RNG (so results stay
+/// reproducible) and returns true, or returns false to use the generic guess. Called from
+/// solver threads concurrently: it must not keep mutable state.
+using InitialGuessFunction =
+    std::function<bool(const GraspProblem& problem, std::mt19937_64& rng, InitialGuess& guess)>;
+
 /// A complete grasp synthesis problem.
 struct GraspProblem {
   std::string name;
@@ -72,6 +92,8 @@ struct GraspProblem {
   /// Sample points per phalanx for the in-loop interpenetration test (3).
   int phalanx_samples = 4;
   SolverSettings solver;
+  /// Optional hand-specific guesses (set from the hand's plugin); empty: generic guesses.
+  InitialGuessFunction initial_guess;
 };
 
 /// Checks a problem for nonsense (sizes, signs, regions outside the domain, a hand's finger
