@@ -28,6 +28,7 @@ struct ContactDefaults {
   bool stiffness_scalar = false;
   Pointer stiffness_at;  // Where the stiffness came from, for size errors.
   bool align_normal = false;
+  bool use_pad = false;
 };
 
 class ProblemParser {
@@ -190,10 +191,11 @@ class ProblemParser {
     if (is_contact) {
       r_.requireObject(value, at,
                        {"finger", "region", "model", "friction", "torsional_friction", "stiffness",
-                        "align_normal"});
+                        "align_normal", "fingertip"});
     } else {
       r_.requireObject(value, at,
-                       {"model", "friction", "torsional_friction", "stiffness", "align_normal"});
+                       {"model", "friction", "torsional_friction", "stiffness", "align_normal",
+                        "fingertip"});
     }
     if (value.contains("model")) {
       const std::string text = r_.string(value["model"], at / "model");
@@ -214,6 +216,12 @@ class ProblemParser {
     if (value.contains("align_normal")) {
       d.align_normal = r_.boolean(value["align_normal"], at / "align_normal");
     }
+    if (value.contains("fingertip")) {
+      const std::string text = r_.string(value["fingertip"], at / "fingertip");
+      if (text != "point" && text != "pad")
+        r_.failValue(at / "fingertip", "\"point\" or \"pad\"", value["fingertip"]);
+      d.use_pad = text == "pad";
+    }
   }
 
   ContactSpec makeContact(const ContactDefaults& d, int finger, const GraspProblem& p) {
@@ -225,6 +233,7 @@ class ProblemParser {
     s.friction = d.friction;
     s.torsional_friction = d.torsional_friction;
     s.align_normal = d.align_normal;
+    s.use_pad = d.use_pad;
     const int springs = springCount(d.model, p.hand->planar);
     if (!d.has_stiffness) {
       s.stiffness = Eigen::VectorXd::Ones(springs);
@@ -464,6 +473,7 @@ std::string serializeProblem(const GraspProblem& p) {
     c["torsional_friction"] = s.torsional_friction;
     c["stiffness"] = internal::vectorJson(s.stiffness);
     c["align_normal"] = s.align_normal;
+    c["fingertip"] = s.use_pad ? "pad" : "point";
     contacts.push_back(c);
   }
   root["contacts"] = contacts;

@@ -56,6 +56,7 @@ Json contactJson(const HandModel& hand, const SolvedContact& c) {
   j["local_point"] = internal::vector3Json(c.p_T);
   j["local_normal"] = internal::vector3Json(c.n_T);
   j["gamma"] = internal::vectorJson(c.gamma.head(std::clamp(c.gamma_size, 0, 2)));
+  if (c.beta_size > 0) j["beta"] = internal::vectorJson(c.beta.head(std::clamp(c.beta_size, 0, 2)));
   j["point"] = flat(c.point);
   j["normal"] = flat(c.normal);
   j["point_touching"] = flat(c.point_touching);
@@ -468,6 +469,12 @@ class SolutionReader {
       if (gamma.size() > 2) r_.failValue(cat / "gamma", "0 to 2 parameters", cj["gamma"]);
       sc.gamma_size = static_cast<int>(gamma.size());
       sc.gamma.head(gamma.size()) = gamma;
+      if (cj.contains("beta")) {
+        const Eigen::VectorXd beta = r_.vector(cj["beta"], cat / "beta");
+        if (beta.size() > 2) r_.failValue(cat / "beta", "0 to 2 parameters", cj["beta"]);
+        sc.beta_size = static_cast<int>(beta.size());
+        sc.beta.head(beta.size()) = beta;
+      }
       sc.point = vec3(cj, cat, "point");
       sc.normal = vec3(cj, cat, "normal");
       sc.point_touching = vec3(cj, cat, "point_touching");

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -327,13 +328,40 @@ HandModel loadHand(const fs::path& sidecar_path) {
     }
     const json& cj = sc.member(fj, "contact", prefix + ".contact");
     sc.requireObject(cj, prefix + ".contact");
-    sc.checkKeys(cj, {"point", "normal"}, prefix + ".contact.");
+    sc.checkKeys(cj, {"point", "normal", "pad"}, prefix + ".contact.");
     finger.contact.p_T =
         sc.vector3(sc.member(cj, "point", prefix + ".contact.point"), prefix + ".contact.point");
     const Eigen::Vector3d n =
         sc.vector3(sc.member(cj, "normal", prefix + ".contact.normal"), prefix + ".contact.normal");
     if (n.norm() < 1e-12) sc.fail(prefix + ".contact.normal", "has zero length");
     finger.contact.n_T = n.normalized();
+    if (cj.contains("pad")) {
+      const std::string at = prefix + ".contact.pad";
+      const json& pj = cj["pad"];
+      sc.requireObject(pj, at);
+      sc.checkKeys(pj, {"center", "radius", "axis", "max_angle_deg"}, at + ".");
+      FingertipPad& pad = finger.contact.pad;
+      pad.enabled = true;
+      pad.center_T = sc.vector3(sc.member(pj, "center", at + ".center"), at + ".center");
+      pad.radius = sc.number(sc.member(pj, "radius", at + ".radius"), at + ".radius");
+      if (!(pad.radius > 0)) sc.fail(at + ".radius", "must be positive");
+      pad.axis_T = pj.contains("axis") ? sc.vector3(pj["axis"], at + ".axis") : finger.contact.n_T;
+      if (pad.axis_T.norm() < 1e-12) sc.fail(at + ".axis", "has zero length");
+      pad.axis_T.normalize();
+      const double max_deg =
+          sc.number(sc.member(pj, "max_angle_deg", at + ".max_angle_deg"), at + ".max_angle_deg");
+      if (!(max_deg > 0 && max_deg < 90))
+        sc.fail(at + ".max_angle_deg", "must lie strictly between 0 and 90");
+      pad.max_angle = max_deg * std::numbers::pi / 180.0;
+      // Tilt directions: in the plane for planar hands (v is the plane normal, unused).
+      if (hand.planar) {
+        pad.u_T = Eigen::Vector3d::UnitZ().cross(pad.axis_T).normalized();
+        pad.v_T = Eigen::Vector3d::UnitZ();
+      } else {
+        pad.u_T = pad.axis_T.unitOrthogonal();
+        pad.v_T = pad.axis_T.cross(pad.u_T).normalized();
+      }
+    }
 
     std::vector<int> chain;
     for (int l = tip_it->second; tree.links[static_cast<std::size_t>(l)].parent_joint >= 0;) {

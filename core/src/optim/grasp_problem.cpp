@@ -56,6 +56,10 @@ void validateContact(const GraspProblem& p, int c, std::vector<int>& finger_use)
                                std::to_string(finger_use[spec.finger]));
   }
   finger_use[spec.finger] = c;
+  if (spec.use_pad && !hand.fingers[spec.finger].contact.pad.enabled) {
+    fail(base + "/fingertip", "finger '" + hand.fingers[spec.finger].name + "' of hand '" +
+                                  hand.name + "' has no pad (see contact.pad in its sidecar)");
+  }
 
   if (spec.patch < 0 || spec.patch >= object.patchCount()) {
     fail(base + "/region/patch", "object '" + object.type() + "' has " +

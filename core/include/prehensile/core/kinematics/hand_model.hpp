@@ -48,11 +48,29 @@ struct Joint {
   double upper = 0.0;
 };
 
+/// A rounded fingertip pad, in the tip link's frame: the cap of the sphere (centre, radius)
+/// around the outward axis whose normals tilt from the axis by at most max_angle. A contact
+/// anywhere on it is p(beta) = centre + radius n(beta), with
+/// n(beta) = normalize(axis + tan(beta_1) u + tan(beta_2) v), (u, v) a fixed basis
+/// perpendicular to the axis, |beta_i| <= max_angle. The tilt parametrisation is smooth
+/// through the pole (beta = 0), where polar angles would not be. Planar hands use beta_1
+/// only, with u in the plane. A capsule end is the cap of its end sphere.
+struct FingertipPad {
+  bool enabled = false;
+  Eigen::Vector3d center_T = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_T = Eigen::Vector3d::UnitX();  ///< Unit; the pole is centre + r axis.
+  double radius = 0.0;                                ///< Hand length unit.
+  double max_angle = 0.0;                             ///< rad, in (0, pi/2)
+  Eigen::Vector3d u_T = Eigen::Vector3d::UnitY();     ///< Tilt directions, unit, orthogonal.
+  Eigen::Vector3d v_T = Eigen::Vector3d::UnitZ();
+};
+
 /// The contact point and outward normal on a fingertip, in the tip link's frame
-/// (the paper's fixed contact point x_c).
+/// (the paper's fixed contact point x_c), and optionally a pad around it.
 struct FingertipContact {
   Eigen::Vector3d p_T = Eigen::Vector3d::Zero();
   Eigen::Vector3d n_T = Eigen::Vector3d::UnitX();  ///< Unit outward normal.
+  FingertipPad pad;                                ///< Used by contacts that ask for it.
 };
 
 /// One finger: a chain of joints from the palm to the tip link.

@@ -31,6 +31,9 @@ struct ContactSpec {
   /// (torque / rad, SF only). Tangential springs must be equal (isotropic tangent plane).
   Eigen::VectorXd stiffness;
   bool align_normal = false;  ///< Enforce (2).
+  /// Contact anywhere on the finger's pad (its parameters beta become unknowns) instead of
+  /// at the fixed fingertip point. Needs a hand whose finger has a pad.
+  bool use_pad = false;
 };
 
 /// Optional bounds of the palm position (world frame, hand length unit).

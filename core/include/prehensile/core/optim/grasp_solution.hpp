@@ -18,6 +18,8 @@ struct SolvedContact {
   Eigen::Vector3d n_T = Eigen::Vector3d::Zero();  ///< Outward fingertip normal, tip frame.
   Eigen::Vector2d gamma = Eigen::Vector2d::Zero();
   int gamma_size = 0;
+  Eigen::Vector2d beta = Eigen::Vector2d::Zero();  ///< Pad parameters (pad contacts only).
+  int beta_size = 0;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< s(gamma)
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< Object outward normal at s(gamma).
   Eigen::Vector3d point_touching = Eigen::Vector3d::Zero();
