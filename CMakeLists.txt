@@ -33,6 +33,8 @@ find_package(NLopt 2.7 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(assimp 5.2 REQUIRED)
+find_package(Qhull REQUIRED)
 find_package(Threads REQUIRED)
 
 # Where the shipped data (hands, objects, problems) lives; the CLI falls back to it.

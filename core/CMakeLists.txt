@@ -9,7 +9,8 @@ target_include_directories(prehensile_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(prehensile_core
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE NLopt::nlopt urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json)
+  PRIVATE NLopt::nlopt urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json assimp::assimp
+          Qhull::qhull_r ${CMAKE_DL_LIBS})
 set_target_properties(prehensile_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(prehensile_core PRIVATE
   PREHENSILE_DATA_DIR="${PREHENSILE_DATA_DIR}")

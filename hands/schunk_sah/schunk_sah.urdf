@@ -3,7 +3,9 @@
      docs/hand-format.md from Rosales et al. 2012, Example 2 (Table III). Lengths in mm.
      Palm frame: the palm front faces -x, the fingers point along +z at rest.
      Finger phalanges extend along their link x axes; the fingertip contact point is
-     (29.5, 0, 0) in *_l4. The j4 joints follow j3 (mimic). -->
+     (29.5, 0, 0) in *_l4, the pole of the rounded fingertip: the distal phalanx is a
+     10 mm cylinder ending in a 10 mm sphere centred at (19.5, 0, 0), which is also the
+     fingertip pad of the sidecar. The j4 joints follow j3 (mimic). -->
 <robot name="schunk_sah">
   <link name="palm">
     <visual><origin xyz="10.7 0 80" rpy="0 0 0"/><geometry><box size="30 90 110"/></geometry></visual>
@@ -62,10 +64,10 @@
     <mimic joint="thumb_j3" multiplier="1" offset="0"/>
   </joint>
   <link name="thumb_l4">
-    <visual><origin xyz="10.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="8.0" length="21.5"/></geometry></visual>
-    <collision><origin xyz="10.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="8.0" length="21.5"/></geometry></collision>
-    <visual><origin xyz="21.5 0 0" rpy="0 0 0"/><geometry><sphere radius="8.0"/></geometry></visual>
-    <collision><origin xyz="21.5 0 0" rpy="0 0 0"/><geometry><sphere radius="8.0"/></geometry></collision>
+    <visual><origin xyz="9.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="10.0" length="19.5"/></geometry></visual>
+    <collision><origin xyz="9.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="10.0" length="19.5"/></geometry></collision>
+    <visual><origin xyz="19.5 0 0" rpy="0 0 0"/><geometry><sphere radius="10.0"/></geometry></visual>
+    <collision><origin xyz="19.5 0 0" rpy="0 0 0"/><geometry><sphere radius="10.0"/></geometry></collision>
   </link>
   <joint name="index_base_joint" type="fixed">
     <parent link="palm"/>
@@ -112,10 +114,10 @@
     <mimic joint="index_j3" multiplier="1" offset="0"/>
   </joint>
   <link name="index_l4">
-    <visual><origin xyz="10.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="8.0" length="21.5"/></geometry></visual>
-    <collision><origin xyz="10.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="8.0" length="21.5"/></geometry></collision>
-    <visual><origin xyz="21.5 0 0" rpy="0 0 0"/><geometry><sphere radius="8.0"/></geometry></visual>
-    <collision><origin xyz="21.5 0 0" rpy="0 0 0"/><geometry><sphere radius="8.0"/></geometry></collision>
+    <visual><origin xyz="9.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="10.0" length="19.5"/></geometry></visual>
+    <collision><origin xyz="9.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="10.0" length="19.5"/></geometry></collision>
+    <visual><origin xyz="19.5 0 0" rpy="0 0 0"/><geometry><sphere radius="10.0"/></geometry></visual>
+    <collision><origin xyz="19.5 0 0" rpy="0 0 0"/><geometry><sphere radius="10.0"/></geometry></collision>
   </link>
   <joint name="middle_base_joint" type="fixed">
     <parent link="palm"/>
@@ -162,9 +164,9 @@
     <mimic joint="middle_j3" multiplier="1" offset="0"/>
   </joint>
   <link name="middle_l4">
-    <visual><origin xyz="10.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="8.0" length="21.5"/></geometry></visual>
-    <collision><origin xyz="10.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="8.0" length="21.5"/></geometry></collision>
-    <visual><origin xyz="21.5 0 0" rpy="0 0 0"/><geometry><sphere radius="8.0"/></geometry></visual>
-    <collision><origin xyz="21.5 0 0" rpy="0 0 0"/><geometry><sphere radius="8.0"/></geometry></collision>
+    <visual><origin xyz="9.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="10.0" length="19.5"/></geometry></visual>
+    <collision><origin xyz="9.75 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="10.0" length="19.5"/></geometry></collision>
+    <visual><origin xyz="19.5 0 0" rpy="0 0 0"/><geometry><sphere radius="10.0"/></geometry></visual>
+    <collision><origin xyz="19.5 0 0" rpy="0 0 0"/><geometry><sphere radius="10.0"/></geometry></collision>
   </link>
 </robot>
