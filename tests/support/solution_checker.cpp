@@ -204,14 +204,27 @@ struct Object {
   std::string type;
   Vector3d axes = Vector3d::Ones();  // Semi-axes (c unused for planar).
   bool planar = false;
+  bool cylinder = false;  // radius axes[0], length 2 axes[2], axis z, centred
+  int patch = 0;          // cylinder: 0 side (angle, z), 1 top, 2 bottom cap
 
   Vector3d point(const VectorXd& g) const {
+    if (cylinder) {
+      if (patch == 0) return Vector3d(axes[0] * std::cos(g[0]), axes[0] * std::sin(g[0]), g[1]);
+      // Caps: the elliptical square-to-disc map of [-1, 1]^2.
+      const double u = g[0], v = g[1];
+      return Vector3d(axes[0] * u * std::sqrt(1 - 0.5 * v * v),
+                      axes[0] * v * std::sqrt(1 - 0.5 * u * u), patch == 1 ? axes[2] : -axes[2]);
+    }
     if (planar) return Vector3d(axes[0] * std::cos(g[0]), axes[1] * std::sin(g[0]), 0.0);
     return Vector3d(axes[0] * std::cos(g[0]) * std::sin(g[1]),
                     axes[1] * std::sin(g[0]) * std::sin(g[1]), axes[2] * std::cos(g[1]));
   }
   // Gradient of (x/a)^2 + (y/b)^2 (+ (z/c)^2), normalised.
   Vector3d normal(const Vector3d& p) const {
+    if (cylinder) {
+      if (patch == 0) return Vector3d(p[0], p[1], 0.0).normalized();
+      return Vector3d(0, 0, patch == 1 ? 1.0 : -1.0);
+    }
     Vector3d n(p[0] / (axes[0] * axes[0]), p[1] / (axes[1] * axes[1]),
                planar ? 0.0 : p[2] / (axes[2] * axes[2]));
     return n.normalized();
@@ -219,12 +232,19 @@ struct Object {
   // Approximate signed distance: (scaled radius - 1) times the smallest semi-axis, a lower
   // bound of the true distance's magnitude sign-correct everywhere.
   double outside(const Vector3d& p) const {
+    if (cylinder) {
+      // Outside when beyond the side or beyond a cap: the larger of the two margins.
+      return std::max(std::hypot(p[0], p[1]) - axes[0], std::abs(p[2]) - axes[2]);
+    }
     double r2 = std::pow(p[0] / axes[0], 2) + std::pow(p[1] / axes[1], 2);
     if (!planar) r2 += std::pow(p[2] / axes[2], 2);
     const double min_axis = planar ? std::min(axes[0], axes[1]) : axes.minCoeff();
     return (std::sqrt(r2) - 1.0) * min_axis;
   }
-  double scale() const { return planar ? std::max(axes[0], axes[1]) : axes.maxCoeff(); }
+  double scale() const {
+    if (cylinder) return std::max(axes[0], axes[2]);
+    return planar ? std::max(axes[0], axes[1]) : axes.maxCoeff();
+  }
   int parameters() const { return planar ? 1 : 2; }
 };
 
@@ -244,6 +264,11 @@ Object readObject(const json& o) {
     obj.axes = vec(field(o, "semi_axes", "/object"), "/object/semi_axes", 3);
   } else if (obj.type == "sphere") {
     obj.axes = Vector3d::Constant(vec(field(o, "radius", "/object"), "/object/radius", 1)[0]);
+  } else if (obj.type == "cylinder") {
+    obj.cylinder = true;
+    const double r = vec(field(o, "radius", "/object"), "/object/radius", 1)[0];
+    const double len = vec(field(o, "length", "/object"), "/object/length", 1)[0];
+    obj.axes = Vector3d(r, r, 0.5 * len);
   } else {
     throw FileError("object type " + obj.type + " is not known to the checker");
   }
@@ -394,6 +419,10 @@ class Checker {
       const Isometry3d X_t = X_WP_ * kin_->pose(link, q_t, &origins_t);
       for (Vector3d& o : origins_t) o = X_WP_ * o;
       const Vector3d x_t = X_t * p_L;
+      const json& regions = field(doc_, "problem", "").value("regions", json::array());
+      object_.patch = ci < regions.size() && regions[ci].contains("patch")
+                          ? regions[ci]["patch"].get<int>()
+                          : 0;
       const Vector3d s_gamma = object_.point(gamma);
       const Vector3d n_gamma = object_.normal(s_gamma);
       expect("reachability (1)", (x_t - point).norm(), tol_L, who + ": |FK(q_t) - point|");

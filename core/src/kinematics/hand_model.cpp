@@ -350,8 +350,8 @@ HandModel loadHand(const fs::path& sidecar_path) {
       pad.axis_T.normalize();
       const double max_deg =
           sc.number(sc.member(pj, "max_angle_deg", at + ".max_angle_deg"), at + ".max_angle_deg");
-      if (!(max_deg > 0 && max_deg < 90))
-        sc.fail(at + ".max_angle_deg", "must lie strictly between 0 and 90");
+      if (!(max_deg >= 0 && max_deg < 90))
+        sc.fail(at + ".max_angle_deg", "must lie in [0, 90)");
       pad.max_angle = max_deg * std::numbers::pi / 180.0;
       // Tilt directions: in the plane for planar hands (v is the plane normal, unused).
       if (hand.planar) {

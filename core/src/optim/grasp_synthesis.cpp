@@ -250,11 +250,11 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
   const VectorXd& ub = p.upperBounds();
   VectorXd y = 0.5 * (lb + ub);
   InitialGuess hook;
-  const bool hooked = P.initial_guess && P.initial_guess(P, rng, hook) &&
-                      hook.q_touching.size() == L.dofs;
+  const bool hooked =
+      P.initial_guess && P.initial_guess(P, rng, hook) && hook.q_touching.size() == L.dofs;
   for (int k = 0; k < L.dofs; ++k)
-    y(L.q_touching + k) = hooked ? hook.q_touching(k)
-                                 : middleBiased(rng, lb(L.q_touching + k), ub(L.q_touching + k));
+    y(L.q_touching + k) =
+        hooked ? hook.q_touching(k) : middleBiased(rng, lb(L.q_touching + k), ub(L.q_touching + k));
   HandState st(hand);
   forwardKinematics(hand, y.segment(L.q_touching, L.dofs), st);
   Vector3d centroid = Vector3d::Zero();
@@ -297,6 +297,13 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
     if (hooked && c < hook.gamma.size()) best_g = hook.gamma[c];
     for (int i = 0; i < a; ++i) y(L.gamma_offset[c] + i) = best_g(i);
   }
+  // Pad parameters last, and only for pads of some extent, so that a problem without pads
+  // draws exactly the same guesses.
+  for (std::size_t c = 0; c < P.contacts.size(); ++c)
+    for (int b = 0; b < L.beta_size[c]; ++b) {
+      const int k = L.beta_offset[c] + b;
+      if (ub(k) > lb(k)) y(k) = middleBiased(rng, lb(k), ub(k));
+    }
   y.segment(L.q_grasping, L.dofs) = y.segment(L.q_touching, L.dofs);
   y.segment(L.q_reference, L.dofs) = y.segment(L.q_touching, L.dofs);
   return y;
@@ -338,9 +345,10 @@ class StaticsStage final : public SmoothProgram {
       ct.B.col(0) = n_in;
       if (ct.h > 1) ct.B.col(1) = t1.normalized();
       if (ct.h > 2) ct.B.col(2) = n_in.cross(t1).normalized();
-      ct.x = X * (st.X_PL[f.tip_link] * f.contact.p_T);
+      const Vector3d p_T = p.contactPointInTip(y, c);
+      ct.x = X * (st.X_PL[f.tip_link] * p_T);
       MatrixXd J(3, m_);
-      pointJacobian(hand, st, f.tip_link, f.contact.p_T, J);
+      pointJacobian(hand, st, f.tip_link, p_T, J);
       ct.J = X.linear() * J;
       for (int k = 0; k < m_; ++k)
         if (ct.J.col(k).squaredNorm() > 0) active_[k] = true;
@@ -507,7 +515,7 @@ void configurationsFromForces(KinestaticProblem& p, const std::vector<Vector3d>&
   for (std::size_t c = 0; c < P.contacts.size(); ++c) {
     const ContactSpec& cs = P.contacts[c];
     const Finger& f = hand.fingers[cs.finger];
-    pointJacobian(hand, st, f.tip_link, f.contact.p_T, J);
+    pointJacobian(hand, st, f.tip_link, p.contactPointInTip(y, static_cast<int>(c)), J);
     J = X.linear() * J;
     Eigen::Vector2d g = Eigen::Vector2d::Zero();
     for (int a = 0; a < L.gamma_size[c]; ++a) g(a) = y(L.gamma_offset[c] + a);
@@ -762,7 +770,10 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
     const ClearanceChecker checker(*problem.hand, *problem.object);
     HandState st(*problem.hand);
     auto clearanceOf = [&](GraspSolution& s) {
-      const ClearanceRequest request;
+      // Exclude each fingertip around its actual contact point (the pad point for pads).
+      ClearanceRequest request;
+      for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
+      for (const SolvedContact& c : s.contacts) request.p_T_contacts[c.finger] = c.p_T;
       forwardKinematics(*problem.hand, s.q_touching, st);
       s.clearance = checker.compute(st, s.X_WP, request).min_distance;
       forwardKinematics(*problem.hand, s.q_grasping, st);

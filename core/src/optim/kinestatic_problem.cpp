@@ -81,7 +81,20 @@ struct ContactData {
   ContactModel model = ContactModel::kPCWF;
   double kn = 1, kt = 1, ktheta = 0, mu = 0.5, nu = 0.1;
   bool align = false;
+  bool use_pad = false;
+  FingertipPad pad;
   std::vector<PathJoint> path;  ///< revolute joints root -> tip
+};
+
+/// The contact point, outward normal and tangents on the fingertip, in the tip frame, with
+/// their derivatives with respect to the pad parameters beta (zero for a fixed point).
+struct TipGeometry {
+  Vector3d p, n;
+  std::array<Vector3d, 2> t;  ///< span the tangent plane at p (not unit in general)
+  Eigen::Matrix<double, 3, 2> dp = Eigen::Matrix<double, 3, 2>::Zero();
+  Eigen::Matrix<double, 3, 2> dn = Eigen::Matrix<double, 3, 2>::Zero();
+  std::array<Eigen::Matrix<double, 3, 2>, 2> dt{Eigen::Matrix<double, 3, 2>::Zero(),
+                                                Eigen::Matrix<double, 3, 2>::Zero()};
 };
 
 /// World position of a link point and its derivatives.
@@ -135,6 +148,7 @@ struct KinestaticProblem::Impl {
   void buildBounds();
   void evaluate(const VectorXd& y, bool grad);
   void palmFromY(const VectorXd& y);
+  TipGeometry tipGeometry(std::size_t contact, const VectorXd& y) const;
   void pointEval(const HandState& st, int link, const Vector3d& p_L, bool grad,
                  PointEval& out) const;
   /// d(R v_P)/d palm columns for a palm-frame vector v_P (rotation part only).
@@ -180,13 +194,15 @@ KinestaticProblem::Impl::Impl(std::shared_ptr<const GraspProblem> p) : problem(s
     c.patch = cs.patch;
     c.p_T = f.contact.p_T;
     c.n_T = f.contact.n_T.normalized();
+    // Tangents of the fixed normal (the pad's axis for a pad, its normal at the pole).
+    const Vector3d n0 = cs.use_pad && f.contact.pad.enabled ? f.contact.pad.axis_T : c.n_T;
     if (planar) {
-      c.u_T[0] = Vector3d::UnitZ().cross(c.n_T).normalized();
+      c.u_T[0] = Vector3d::UnitZ().cross(n0).normalized();
       c.u_T[1] = Vector3d::UnitZ();
     } else {
-      Vector3d a = std::abs(c.n_T.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
-      c.u_T[0] = c.n_T.cross(a).normalized();
-      c.u_T[1] = c.n_T.cross(c.u_T[0]).normalized();
+      Vector3d a = std::abs(n0.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
+      c.u_T[0] = n0.cross(a).normalized();
+      c.u_T[1] = n0.cross(c.u_T[0]).normalized();
     }
     c.model = cs.model;
     c.kn = cs.stiffness(0);
@@ -195,6 +211,8 @@ KinestaticProblem::Impl::Impl(std::shared_ptr<const GraspProblem> p) : problem(s
     c.mu = cs.friction;
     c.nu = cs.torsional_friction;
     c.align = cs.align_normal;
+    c.use_pad = cs.use_pad && f.contact.pad.enabled;
+    c.pad = f.contact.pad;
     c.path = link_path[c.tip_link];
     for (const PathJoint& pj : c.path) dof_active[pj.dof] = true;
     contacts.push_back(c);
@@ -268,6 +286,14 @@ void KinestaticProblem::Impl::buildLayout() {
     L.gamma_offset.push_back(off);
     L.gamma_size.push_back(a);
     off += a;
+  }
+  L.beta = off;
+  for (const ContactData& c : contacts) {
+    // A pad of no extent is a fixed point at its pole: no unknowns.
+    const int b = c.use_pad && c.pad.max_angle > 0 ? (planar ? 1 : 2) : 0;
+    L.beta_offset.push_back(off);
+    L.beta_size.push_back(b);
+    off += b;
   }
   L.size = off;
 }
@@ -443,6 +469,11 @@ void KinestaticProblem::Impl::buildBounds() {
     lb(L.palm + L.palm_size - n_rot + r) = -std::numbers::pi;
     ub(L.palm + L.palm_size - n_rot + r) = std::numbers::pi;
   }
+  for (std::size_t c = 0; c < contacts.size(); ++c)
+    for (int b = 0; b < L.beta_size[c]; ++b) {
+      lb(L.beta_offset[c] + b) = -contacts[c].pad.max_angle;
+      ub(L.beta_offset[c] + b) = contacts[c].pad.max_angle;
+    }
   for (std::size_t c = 0; c < contacts.size(); ++c) {
     const ParameterBox& box_c = problem->contacts[c].region;
     for (int a = 0; a < L.gamma_size[c]; ++a) {
@@ -450,6 +481,44 @@ void KinestaticProblem::Impl::buildBounds() {
       ub(L.gamma_offset[c] + a) = box_c.upper(a);
     }
   }
+}
+
+TipGeometry KinestaticProblem::Impl::tipGeometry(std::size_t ci, const VectorXd& y) const {
+  const ContactData& c = contacts[ci];
+  TipGeometry g;
+  if (!c.use_pad) {
+    g.p = c.p_T;
+    g.n = c.n_T;
+    g.t = c.u_T;
+    return g;
+  }
+  if (L.beta_size[ci] == 0) {
+    g.p = c.pad.center_T + c.pad.radius * c.pad.axis_T;
+    g.n = c.pad.axis_T;
+    g.t = c.u_T;  // tangents of the fixed-point model: equal when the pole is that point
+    return g;
+  }
+  // n(beta) = m / |m|, m = axis + tan(b1) u + tan(b2) v; p = centre + r n.
+  const int nb = L.beta_size[ci];
+  const double b1 = y(L.beta_offset[ci]);
+  const double b2 = nb > 1 ? y(L.beta_offset[ci] + 1) : 0.0;
+  const Vector3d m = c.pad.axis_T + std::tan(b1) * c.pad.u_T + std::tan(b2) * c.pad.v_T;
+  const double len = m.norm();
+  g.n = m / len;
+  g.p = c.pad.center_T + c.pad.radius * g.n;
+  const Matrix3d P = (Matrix3d::Identity() - g.n * g.n.transpose()) / len;
+  const double s1 = 1.0 / std::cos(b1), s2 = 1.0 / std::cos(b2);
+  g.dn.col(0) = P * (s1 * s1 * c.pad.u_T);
+  if (nb > 1) g.dn.col(1) = P * (s2 * s2 * c.pad.v_T);
+  g.dp = c.pad.radius * g.dn;
+  // Tangents: u and v projected on the tangent plane, t = w - (w . n) n.
+  const std::array<Vector3d, 2> w{c.pad.u_T, c.pad.v_T};
+  for (int k = 0; k < 2; ++k) {
+    g.t[k] = w[k] - w[k].dot(g.n) * g.n;
+    for (int b = 0; b < nb; ++b)
+      g.dt[k].col(b) = -(w[k].dot(g.dn.col(b))) * g.n - w[k].dot(g.n) * g.dn.col(b);
+  }
+  return g;
 }
 
 void KinestaticProblem::Impl::palmFromY(const VectorXd& y) {
@@ -551,9 +620,17 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
     Eigen::Vector2d gamma = Eigen::Vector2d::Zero();
     for (int a = 0; a < ga; ++a) gamma(a) = y(go + a);
     const SurfacePoint sp = object->evaluate(c.patch, gamma);
+    const TipGeometry tg = tipGeometry(ci, y);
+    const int bo = L.beta_offset[ci];
+    const int nb = L.beta_size[ci];
 
-    pointEval(st_t, c.tip_link, c.p_T, grad, et);
-    pointEval(st_g, c.tip_link, c.p_T, grad, eg);
+    pointEval(st_t, c.tip_link, tg.p, grad, et);
+    pointEval(st_g, c.tip_link, tg.p, grad, eg);
+    // Fingertip frames at touching and grasping, in the world.
+    const Matrix3d Rt = R * st_t.X_PL[c.tip_link].linear();
+    const Matrix3d Rg = R * st_g.X_PL[c.tip_link].linear();
+    // Pad point motion per beta: the same finger-surface point at touching and grasping.
+    const Eigen::Matrix<double, 3, 2> Bt = Rt * tg.dp, Bg = Rg * tg.dp;
 
     // (1) reachability.
     for (int d = 0; d < D; ++d) {
@@ -563,12 +640,11 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
         row.segment(L.q_touching, m) = et.J.row(d) / S.length;
         row.segment(L.palm, L.palm_size) = et.P.row(d).head(L.palm_size) / S.length;
         for (int a = 0; a < ga; ++a) row(go + a) = -sp.dp(d, a) / S.length;
+        for (int b = 0; b < nb; ++b) row(bo + b) = Bt(d, b) / S.length;
       }
       ++ie;
     }
 
-    // Fingertip axes at touching, in the world.
-    const Matrix3d Rt = R * st_t.X_PL[c.tip_link].linear();
     // Angular Jacobian columns at touching (world, dof level).
     MatrixXd Jw_t;
     if (grad) {
@@ -576,14 +652,16 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
       for (const PathJoint& pj : c.path)
         Jw_t.col(pj.dof) += pj.multiplier * (R * st_t.axis_P[pj.joint]);
     }
-    // Derivative rows of n_obj . v for v = R_t v_T (fixed in the tip).
-    auto dotRow = [&](const Vector3d& v_T, Eigen::RowVectorXd& g) {
+    // Derivative rows of n_obj . v for v = R_t v_T(beta), a tip vector.
+    auto dotRow = [&](const Vector3d& v_T, const Eigen::Matrix<double, 3, 2>& dv_T,
+                      Eigen::RowVectorXd& g) {
       const Vector3d v = Rt * v_T;
       g.setZero(n);
       for (int k = 0; k < m; ++k) g(L.q_touching + k) = sp.n.dot(Vector3d(Jw_t.col(k)).cross(v));
       const Vector3d v_P = st_t.X_PL[c.tip_link].linear() * v_T;
       for (int i = 0; i < n_rot; ++i) g(rot0 + i) = sp.n.dot(dR[i] * v_P);
       for (int a = 0; a < ga; ++a) g(go + a) = sp.dn.col(a).dot(v);
+      for (int b = 0; b < nb; ++b) g(bo + b) = sp.n.dot(Rt * dv_T.col(b));
     };
 
     // (2) alignment: the object normal is orthogonal to the tip's tangent axes, and opposes
@@ -591,15 +669,15 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
     if (c.align) {
       Eigen::RowVectorXd g;
       for (int d = 0; d < D - 1; ++d) {
-        eq(ie) = sp.n.dot(Rt * c.u_T[d]);
+        eq(ie) = sp.n.dot(Rt * tg.t[d]);
         if (grad) {
-          dotRow(c.u_T[d], g);
+          dotRow(tg.t[d], tg.dt[d], g);
           eq_jac.row(ie) = g;
         }
         ++ie;
       }
-      ConeRow r{sp.n.dot(Rt * c.n_T) + 0.5, Eigen::RowVectorXd()};
-      if (grad) dotRow(c.n_T, r.grad);
+      ConeRow r{sp.n.dot(Rt * tg.n) + 0.5, Eigen::RowVectorXd()};
+      if (grad) dotRow(tg.n, tg.dn, r.grad);
       align_ineq_rows.push_back(std::move(r));
     }
 
@@ -618,6 +696,7 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
           K * (eg.P.leftCols(L.palm_size) - et.P.leftCols(L.palm_size));
       const Matrix3d dfdn = (c.kn - c.kt) * (n_in * d.transpose() + nd * Matrix3d::Identity());
       for (int a = 0; a < ga; ++a) df.col(go + a) = dfdn * (-sp.dn.col(a));
+      for (int b = 0; b < nb; ++b) df.col(bo + b) = K * (Bg.col(b) - Bt.col(b));
     }
 
     // SF torsion: m = ktheta * s * axis, s = axis . (u_t x u_g) ~ sin(twist).
@@ -627,7 +706,6 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
     if (c.model == ContactModel::kSF) {
       const Vector3d axis = planar ? Vector3d::UnitZ() : Vector3d(sp.n);
       const Vector3d uT = planar ? c.n_T : c.u_T[0];
-      const Matrix3d Rg = R * st_g.X_PL[c.tip_link].linear();
       const Vector3d ut = Rt * uT, ug = Rg * uT;
       const Vector3d cr = ut.cross(ug);
       const double s = axis.dot(cr);
@@ -660,6 +738,7 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
       MatrixXd dxg = MatrixXd::Zero(3, n);
       dxg.middleCols(L.q_grasping, m) = eg.J;
       dxg.middleCols(L.palm, L.palm_size) = eg.P.leftCols(L.palm_size);
+      for (int b = 0; b < nb; ++b) dxg.col(bo + b) = Bg.col(b);
       for (int col = 0; col < n; ++col)
         dsum_m.col(col) +=
             Vector3d(dxg.col(col)).cross(f) + eg.x.cross(Vector3d(df.col(col))) + dmom.col(col);
@@ -696,6 +775,11 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
             double v = dc.dot(f_P);
             if (i < j) v += aj[i].cross(aj[j]).dot(m_P);
             row(L.q_grasping + pi.dof) += pj.multiplier * pi.multiplier * v;
+          }
+          // The pad point moves along the phalanx surface: dc_j/dbeta = a_j x (R_PL dp).
+          for (int b = 0; b < nb; ++b) {
+            const Vector3d dp_P = st_g.X_PL[c.tip_link].linear() * tg.dp.col(b);
+            row(bo + b) += pj.multiplier * aj[j].cross(dp_P).dot(f_P);
           }
         }
       }
@@ -990,6 +1074,10 @@ std::vector<ConstraintViolation> KinestaticProblem::violations(const VectorXd& y
   return out;
 }
 
+Vector3d KinestaticProblem::contactPointInTip(const VectorXd& y, int contact) const {
+  return impl_->tipGeometry(static_cast<std::size_t>(contact), y).p;
+}
+
 GraspSolution KinestaticProblem::decode(const VectorXd& y) {
   Impl& I = *impl_;
   I.evaluate(y, false);
@@ -1024,15 +1112,18 @@ GraspSolution KinestaticProblem::decode(const VectorXd& y) {
     SolvedContact sc;
     sc.finger = c.finger;
     sc.link = c.tip_link;
-    sc.p_T = c.p_T;
-    sc.n_T = c.n_T;
+    const TipGeometry tg = I.tipGeometry(ci, y);
+    sc.p_T = tg.p;
+    sc.n_T = tg.n;
+    sc.beta_size = I.L.beta_size[ci];
+    for (int b = 0; b < sc.beta_size; ++b) sc.beta(b) = y(I.L.beta_offset[ci] + b);
     sc.gamma_size = I.L.gamma_size[ci];
     for (int a = 0; a < sc.gamma_size; ++a) sc.gamma(a) = y(I.L.gamma_offset[ci] + a);
     const SurfacePoint sp = I.object->evaluate(c.patch, sc.gamma);
     sc.point = sp.p;
     sc.normal = sp.n;
-    I.pointEval(I.st_t, c.tip_link, c.p_T, false, et);
-    I.pointEval(I.st_g, c.tip_link, c.p_T, false, eg);
+    I.pointEval(I.st_t, c.tip_link, tg.p, false, et);
+    I.pointEval(I.st_g, c.tip_link, tg.p, false, eg);
     sc.point_touching = et.x;
     sc.point_grasping = eg.x;
     const Vector3d n_in = -sp.n;

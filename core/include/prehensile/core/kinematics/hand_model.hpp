@@ -60,7 +60,7 @@ struct FingertipPad {
   Eigen::Vector3d center_T = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_T = Eigen::Vector3d::UnitX();  ///< Unit; the pole is centre + r axis.
   double radius = 0.0;                                ///< Hand length unit.
-  double max_angle = 0.0;                             ///< rad, in (0, pi/2)
+  double max_angle = 0.0;                             ///< rad, in [0, pi/2); 0: the pole only
   Eigen::Vector3d u_T = Eigen::Vector3d::UnitY();     ///< Tilt directions, unit, orthogonal.
   Eigen::Vector3d v_T = Eigen::Vector3d::UnitZ();
 };

@@ -27,6 +27,9 @@ struct VariableLayout {
   int gamma = 0;                  ///< offset of the surface parameters
   std::vector<int> gamma_offset;  ///< per contact, into y
   std::vector<int> gamma_size;    ///< per contact
+  int beta = 0;                   ///< offset of the fingertip pad parameters
+  std::vector<int> beta_offset;   ///< per contact, into y
+  std::vector<int> beta_size;     ///< per contact: 0 (fixed point), 1 planar or 2 spatial pad
   int size = 0;
 };
 
@@ -63,7 +66,8 @@ struct ConstraintRow {
   bool touching_only = false;
 };
 
-/// The nonlinear program. Evaluation keeps buffers, so an instance serves one thread;
+/// The nonlinear program. With fingertip pads, y also holds each pad contact's parameters
+/// beta (after gamma): (1), (2), the spring law, (9) and (13) use the pad point p(beta). Evaluation keeps buffers, so an instance serves one thread;
 /// make one per thread from the same GraspProblem (construction is cheap).
 class KinestaticProblem {
  public:
@@ -107,6 +111,9 @@ class KinestaticProblem {
   double maxScaledViolation(const Eigen::VectorXd& y);
   /// Every violated group (scaled violation > tolerance), worst first, in own units.
   std::vector<ConstraintViolation> violations(const Eigen::VectorXd& y, double tolerance);
+  /// The contact point of `contact` in its tip link frame (the pad point p(beta) for pads).
+  Eigen::Vector3d contactPointInTip(const Eigen::VectorXd& y, int contact) const;
+
   /// Decodes y into a solution: configurations, palm pose, contacts, forces, torques, energy,
   /// feasibility (against problem().solver.feasibility_tolerance). Clearance is left at 0.
   GraspSolution decode(const Eigen::VectorXd& y);
