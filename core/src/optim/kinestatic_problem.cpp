@@ -128,6 +128,12 @@ struct KinestaticProblem::Impl {
   double finger_reach = 0;  ///< Longest palm-to-fingertip chain length at q = 0.
 
   // Evaluation buffers.
+  struct Workspace {
+    VectorXd qr, qg, qt;
+    MatrixXd dsum_f, dsum_m, djtf, Jw_t, df, dmom, dxg, dfP, dmP, dft;
+    std::vector<Vector3d> cj, aj;
+    PointEval et, eg;
+  } ws;
   HandState st_t, st_g;
   VectorXd cached_y;
   bool cached_grad = false;
@@ -566,9 +572,14 @@ void KinestaticProblem::Impl::pointEval(const HandState& st, int link, const Vec
 void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
   if (cache_valid && (cached_grad || !grad) && y.size() == cached_y.size() && y == cached_y) return;
   palmFromY(y);
-  const VectorXd qr = y.segment(L.q_reference, m);
-  const VectorXd qg = y.segment(L.q_grasping, m);
-  const VectorXd qt = y.segment(L.q_touching, m);
+  // Buffers live in the workspace: an evaluation allocates nothing once sizes are set.
+  Workspace& w = ws;
+  VectorXd& qr = w.qr;
+  VectorXd& qg = w.qg;
+  VectorXd& qt = w.qt;
+  qr = y.segment(L.q_reference, m);
+  qg = y.segment(L.q_grasping, m);
+  qt = y.segment(L.q_touching, m);
   forwardKinematics(*hand, qt, st_t);
   forwardKinematics(*hand, qg, st_g);
   const int n = L.size;
@@ -594,14 +605,15 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
   // Sums for the object balance (9).
   Vector3d sum_f = problem->external_wrench.head<3>();
   Vector3d sum_m = problem->external_wrench.tail<3>();
-  MatrixXd dsum_f, dsum_m;
+  MatrixXd& dsum_f = w.dsum_f;
+  MatrixXd& dsum_m = w.dsum_m;
   if (grad) {
     dsum_f.setZero(3, n);
     dsum_m.setZero(3, n);
   }
   // Per-dof J^T f accumulators for (13).
   VectorXd jtf = VectorXd::Zero(m);
-  MatrixXd djtf;
+  MatrixXd& djtf = w.djtf;
   if (grad) djtf.setZero(m, n);
 
   // Friction rows are emitted after all equalities; collect them per contact here.
@@ -612,7 +624,8 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
   std::vector<ConeRow> cone_rows;
   std::vector<ConeRow> align_ineq_rows;
 
-  PointEval et, eg;
+  PointEval& et = w.et;
+  PointEval& eg = w.eg;
   for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
     const ContactData& c = contacts[ci];
     const int go = L.gamma_offset[ci];
@@ -646,7 +659,7 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
     }
 
     // Angular Jacobian columns at touching (world, dof level).
-    MatrixXd Jw_t;
+    MatrixXd& Jw_t = w.Jw_t;
     if (grad) {
       Jw_t.setZero(3, m);
       for (const PathJoint& pj : c.path)
@@ -687,7 +700,7 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
     const double nd = n_in.dot(d);
     const Vector3d f = c.kt * d + (c.kn - c.kt) * nd * n_in;
     const Matrix3d K = c.kt * Matrix3d::Identity() + (c.kn - c.kt) * n_in * n_in.transpose();
-    MatrixXd df;  // 3 x n
+    MatrixXd& df = w.df;  // 3 x n
     if (grad) {
       df.setZero(3, n);
       df.middleCols(L.q_grasping, m) = K * eg.J;
@@ -701,7 +714,7 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
 
     // SF torsion: m = ktheta * s * axis, s = axis . (u_t x u_g) ~ sin(twist).
     Vector3d mom = Vector3d::Zero();
-    MatrixXd dmom;
+    MatrixXd& dmom = w.dmom;
     if (grad) dmom.setZero(3, n);
     if (c.model == ContactModel::kSF) {
       const Vector3d axis = planar ? Vector3d::UnitZ() : Vector3d(sp.n);
@@ -735,7 +748,8 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
     sum_m += eg.x.cross(f) + mom;
     if (grad) {
       dsum_f += df;
-      MatrixXd dxg = MatrixXd::Zero(3, n);
+      MatrixXd& dxg = w.dxg;
+      dxg.setZero(3, n);
       dxg.middleCols(L.q_grasping, m) = eg.J;
       dxg.middleCols(L.palm, L.palm_size) = eg.P.leftCols(L.palm_size);
       for (int b = 0; b < nb; ++b) dxg.col(bo + b) = Bg.col(b);
@@ -749,7 +763,10 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
       const Vector3d f_P = R.transpose() * f;
       const Vector3d m_P = R.transpose() * mom;
       const int np = static_cast<int>(c.path.size());
-      std::vector<Vector3d> cj(np), aj(np);
+      std::vector<Vector3d>& cj = w.cj;
+      std::vector<Vector3d>& aj = w.aj;
+      cj.resize(np);
+      aj.resize(np);
       for (int j = 0; j < np; ++j) {
         aj[j] = st_g.axis_P[c.path[j].joint];
         cj[j] = aj[j].cross(eg.p_P - st_g.origin_P[c.path[j].joint]);
@@ -757,8 +774,10 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
       }
       if (grad) {
         // d f_P = R^T df + dR^T f (palm rotation).
-        MatrixXd dfP = R.transpose() * df;
-        MatrixXd dmP = R.transpose() * dmom;
+        MatrixXd& dfP = w.dfP;
+        MatrixXd& dmP = w.dmP;
+        dfP.noalias() = R.transpose() * df;
+        dmP.noalias() = R.transpose() * dmom;
         for (int i = 0; i < n_rot; ++i) {
           dfP.col(rot0 + i) += dR[i].transpose() * f;
           dmP.col(rot0 + i) += dR[i].transpose() * mom;
@@ -811,7 +830,9 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
         }
         ConeRow cone{value / S.force, Eigen::RowVectorXd()};
         if (grad) {
-          MatrixXd dft = df - n_in * dfn;
+          MatrixXd& dft = w.dft;
+          dft = df;
+          dft.noalias() -= n_in * dfn;
           for (int a = 0; a < ga; ++a) dft.col(go + a) -= fn * (-sp.dn.col(a));
           Eigen::RowVectorXd dftn = (ft.transpose() * dft) / ftn;
           if (c.model == ContactModel::kSF) {
