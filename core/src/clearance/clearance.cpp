@@ -22,6 +22,7 @@
 
 #include "prehensile/core/object/cylinder.hpp"
 #include "prehensile/core/object/ellipsoid.hpp"
+#include "prehensile/core/object/mesh_surface.hpp"
 
 namespace prehensile {
 
@@ -76,20 +77,21 @@ GeometryPtr makeCapsule(double r, double length) {
 }
 GeometryPtr makeSphere(double r) { return finish(std::make_shared<fcl::Sphered>(r)); }
 
-GeometryPtr makeMesh(const TriangleMesh& mesh) {
+GeometryPtr makeMesh(const std::vector<Eigen::Vector3d>& vertices,
+                     const std::vector<Eigen::Vector3i>& faces) {
   auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  model->beginModel(static_cast<int>(mesh.triangles.size()),
-                    static_cast<int>(mesh.vertices.size()));
+  model->beginModel(static_cast<int>(faces.size()), static_cast<int>(vertices.size()));
   std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh.triangles.size());
-  for (const Eigen::Vector3i& t : mesh.triangles) {
+  triangles.reserve(faces.size());
+  for (const Eigen::Vector3i& t : faces) {
     triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
                            static_cast<std::size_t>(t[2]));
   }
-  model->addSubModel(mesh.vertices, triangles);
+  model->addSubModel(vertices, triangles);
   model->endModel();
   return finish(model);
 }
+GeometryPtr makeMesh(const TriangleMesh& mesh) { return makeMesh(mesh.vertices, mesh.triangles); }
 
 /// A link shape as FCL geometry plus its pose in the link frame.
 struct PlacedShape {
@@ -428,6 +430,90 @@ SignedDistance spatialSignedDistance(const ShapeSupport& s, const ObjectSupport&
   return witness(s, e, best_u, best_g, false);
 }
 
+/// Signed distance of two convex link shapes from their support functions (the same search
+/// over the unit sphere as spatialSignedDistance): for colliding hand pairs.
+SignedDistance shapePairSignedDistance(const ShapeSupport& a, const ShapeSupport& b) {
+  // u points from b to a: g(u) = min_{x in a} u.x - max_{y in b} u.y.
+  auto g = [&](const Eigen::Vector3d& u) { return -a.h(-u) - b.h(u); };
+  Eigen::Vector3d best_u = Eigen::Vector3d::UnitZ();
+  double best_g = -std::numeric_limits<double>::infinity();
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  constexpr int kSamples = 1000;  // hand pairs are many; the refinement below does the rest
+  for (int i = 0; i < kSamples; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / kSamples;
+    const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Eigen::Vector3d u(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
+    const double gi = g(u);
+    if (gi > best_g) {
+      best_g = gi;
+      best_u = u;
+    }
+  }
+  for (double delta = 0.1; delta > 1e-9;) {
+    const Eigen::Vector3d p = best_u.unitOrthogonal(), q = best_u.cross(p);
+    bool moved = false;
+    for (const Eigen::Vector3d& t : std::array<Eigen::Vector3d, 4>{p, -p, q, -q}) {
+      const Eigen::Vector3d u = (best_u + delta * t).normalized();
+      const double gu = g(u);
+      if (gu > best_g) {
+        best_g = gu;
+        best_u = u;
+        moved = true;
+        break;
+      }
+    }
+    if (!moved) delta *= 0.5;
+  }
+  SignedDistance r;
+  r.distance = best_g;
+  r.p_link = a.point(-best_u);
+  r.p_object = b.point(best_u);
+  return r;
+}
+
+/// Depth estimate of a link shape in a mesh object from the mesh's signed distance: the
+/// largest (core radius - signed distance) over the shape's core points; 0 or negative when
+/// the core stays clear by more than its radius. Also gives the deepest core point.
+double meshDepthEstimate(const ShapeSupport& s, const MeshDistanceField& field,
+                         Eigen::Vector3d& deepest, Eigen::Vector3d& surface) {
+  double depth = -std::numeric_limits<double>::infinity();
+  auto sample = [&](const Eigen::Vector3d& local, double radius) {
+    const Eigen::Vector3d x = s.X_WS * local;
+    const MeshClosestPoint c = field.closest(x);
+    const double d = radius - c.distance;
+    if (d > depth) {
+      depth = d;
+      deepest = x;
+      surface = c.point;
+    }
+  };
+  constexpr int kAxisSamples = 16;
+  switch (s.kind) {
+    case ShapeSupport::Kind::kSphere:
+      sample(Eigen::Vector3d::Zero(), s.dims.x());
+      break;
+    case ShapeSupport::Kind::kCapsule:
+    case ShapeSupport::Kind::kCylinder:
+      for (int i = 0; i <= kAxisSamples; ++i) {
+        const double z = s.dims.y() * (2.0 * i / kAxisSamples - 1.0);
+        sample(Eigen::Vector3d(0.0, 0.0, z), s.dims.x());
+      }
+      break;
+    case ShapeSupport::Kind::kBox:
+      for (int i = 0; i <= 4; ++i)
+        for (int j = 0; j <= 4; ++j)
+          for (int k = 0; k <= 4; ++k) {
+            const Eigen::Vector3d f(i / 2.0 - 1.0, j / 2.0 - 1.0, k / 2.0 - 1.0);
+            sample(s.dims.cwiseProduct(f), 0.0);
+          }
+      break;
+    case ShapeSupport::Kind::kNone:
+      sample(Eigen::Vector3d::Zero(), 0.0);
+      break;
+  }
+  return depth;
+}
+
 }  // namespace
 
 struct ClearanceChecker::Impl {
@@ -438,6 +524,14 @@ struct ClearanceChecker::Impl {
   bool planar_exact = false;  ///< The ellipse: measured in 2-D, FCL is not used.
   /// Owned copy of the object, for the inside test of tessellated objects; null otherwise.
   std::shared_ptr<const ParametricSurface> mesh_object;
+  /// Mesh objects: the mesh's signed distance, for the sign and depth (see the header).
+  std::shared_ptr<const MeshDistanceField> mesh_field;
+  /// Hand pairs to measure (see the header), whole link shapes.
+  struct HandPair {
+    LinkPairClearance::Kind kind;
+    int a, b;
+  };
+  std::vector<HandPair> hand_pairs;
   std::vector<std::vector<PlacedShape>> link_shapes;    ///< Cached, per link.
   std::vector<std::vector<LinkShape>> link_collisions;  ///< Descriptions, for the tip cut.
   std::vector<int> tip_finger;                          ///< Finger whose tip the link is, or -1.
@@ -448,7 +542,7 @@ struct ClearanceChecker::Impl {
   void measure(const PlacedShape& shape, const Eigen::Isometry3d& X_WL, LinkClearance& lc) const {
     const Eigen::Isometry3d X_WS = X_WL * shape.X_LS;
     double distance = 0.0;
-    Eigen::Vector3d p_link, p_object;
+    Eigen::Vector3d p_link = Eigen::Vector3d::Zero(), p_object = Eigen::Vector3d::Zero();
     if (planar_exact) {
       const SignedDistance sd =
           planarSignedDistance(ShapeSupport::of(shape.geometry.get(), X_WS), *support);
@@ -465,7 +559,18 @@ struct ClearanceChecker::Impl {
       distance = result.min_distance;
       p_link = result.nearest_points[0];
       p_object = result.nearest_points[1];
-      if (distance <= 0.0 && support) {
+      if (mesh_field) {
+        // Colliding, or apart but possibly wholly inside: the mesh's own inside test decides.
+        const ShapeSupport ss = ShapeSupport::of(shape.geometry.get(), X_WS);
+        if (distance <= 0.0 || mesh_field->signedDistance(X_WS.translation()).value < 0.0) {
+          Eigen::Vector3d deepest = X_WS.translation(), surface = X_WS.translation();
+          const double depth = meshDepthEstimate(ss, *mesh_field, deepest, surface);
+          // FCL saw contact: at least touching, whatever the estimate says.
+          distance = -std::max(depth, 0.0);
+          p_link = deepest;
+          p_object = surface;
+        }
+      } else if (distance <= 0.0 && support) {
         // Colliding convex primitives: exact depth from the support functions.
         const SignedDistance sd =
             spatialSignedDistance(ShapeSupport::of(shape.geometry.get(), X_WS), *support);
@@ -497,6 +602,43 @@ struct ClearanceChecker::Impl {
       lc.p_W_object = p_object;
     }
   }
+
+  /// Smallest signed distance between the whole shapes of two links.
+  LinkPairClearance pairDistance(const HandPair& pair, const HandState& state,
+                                 const Eigen::Isometry3d& X_WP) const {
+    LinkPairClearance r;
+    r.kind = pair.kind;
+    r.link_a = pair.a;
+    r.link_b = pair.b;
+    r.distance = std::numeric_limits<double>::infinity();
+    const Eigen::Isometry3d X_WA = X_WP * state.X_PL[static_cast<std::size_t>(pair.a)];
+    const Eigen::Isometry3d X_WB = X_WP * state.X_PL[static_cast<std::size_t>(pair.b)];
+    for (const PlacedShape& sa : link_shapes[static_cast<std::size_t>(pair.a)]) {
+      for (const PlacedShape& sb : link_shapes[static_cast<std::size_t>(pair.b)]) {
+        const Eigen::Isometry3d A = X_WA * sa.X_LS, B = X_WB * sb.X_LS;
+        fcl::DistanceRequestd request;
+        request.enable_nearest_points = true;
+        fcl::DistanceResultd result;
+        fcl::distance(sa.geometry.get(), A, sb.geometry.get(), B, request, result);
+        double d = result.min_distance;
+        Eigen::Vector3d pa = result.nearest_points[0], pb = result.nearest_points[1];
+        if (d <= 0.0) {
+          // FCL reports -1 when colliding: the depth from the support functions.
+          const SignedDistance sd = shapePairSignedDistance(ShapeSupport::of(sa.geometry.get(), A),
+                                                            ShapeSupport::of(sb.geometry.get(), B));
+          d = std::min(sd.distance, 0.0);
+          pa = sd.p_link;
+          pb = sd.p_object;
+        }
+        if (d < r.distance) {
+          r.distance = d;
+          r.p_W_a = pa;
+          r.p_W_b = pb;
+        }
+      }
+    }
+    return r;
+  }
 };
 
 ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurface& object)
@@ -514,6 +656,9 @@ ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurfac
     impl_->support =
         ObjectSupport{ObjectSupport::Kind::kEllipsePrism, Eigen::Vector3d(el->a(), el->b(), 0.0)};
     impl_->planar_exact = true;
+  } else if (const auto* m = dynamic_cast<const MeshSurface*>(&object)) {
+    impl_->mesh_field = m->field();
+    impl_->object = makeMesh(m->field()->mesh().vertices, m->field()->mesh().triangles);
   } else {
     TriangleMesh mesh = object.tessellate(kObjectResolution);
     if (object.planar()) {
@@ -545,6 +690,34 @@ ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurfac
     const int tip = hand.fingers[static_cast<std::size_t>(f)].tip_link;
     if (tip >= 0 && tip < static_cast<int>(n)) impl_->tip_finger[static_cast<std::size_t>(tip)] = f;
     impl_->default_p_T.push_back(hand.fingers[static_cast<std::size_t>(f)].contact.p_T);
+  }
+  // Hand pairs: finger links with geometry, per finger, in chain order.
+  std::vector<std::vector<int>> finger_links(static_cast<std::size_t>(hand.fingerCount()));
+  for (int f = 0; f < hand.fingerCount(); ++f) {
+    for (int l : hand.fingers[static_cast<std::size_t>(f)].links) {
+      if (l > 0 && l < static_cast<int>(n) &&
+          !impl_->link_shapes[static_cast<std::size_t>(l)].empty())
+        finger_links[static_cast<std::size_t>(f)].push_back(l);
+    }
+  }
+  std::vector<Impl::HandPair> candidates;
+  for (std::size_t f = 0; f < finger_links.size(); ++f) {
+    for (std::size_t g = f + 1; g < finger_links.size(); ++g)
+      for (int a : finger_links[f])
+        for (int b : finger_links[g])
+          candidates.push_back({LinkPairClearance::Kind::kFingerFinger, a, b});
+    if (!impl_->link_shapes[0].empty()) {
+      for (std::size_t k = 1; k < finger_links[f].size(); ++k)
+        candidates.push_back({LinkPairClearance::Kind::kFingerPalm, finger_links[f][k], 0});
+    }
+  }
+  HandState zero(hand);
+  const Eigen::VectorXd q0 =
+      Eigen::VectorXd::Zero(hand.dofCount()).cwiseMax(hand.dof_lower).cwiseMin(hand.dof_upper);
+  forwardKinematics(hand, q0, zero);
+  for (const Impl::HandPair& p : candidates) {
+    if (impl_->pairDistance(p, zero, Eigen::Isometry3d::Identity()).distance > 0.0)
+      impl_->hand_pairs.push_back(p);
   }
 }
 
@@ -602,6 +775,18 @@ ClearanceResult ClearanceChecker::compute(const HandState& state, const Eigen::I
       result.closest_link = lc.link;
     }
     result.links.push_back(lc);
+  }
+  result.min_finger_finger = std::numeric_limits<double>::infinity();
+  result.min_finger_palm = std::numeric_limits<double>::infinity();
+  if (request.include_hand_pairs) {
+    for (const Impl::HandPair& p : impl.hand_pairs) {
+      if (p.kind == LinkPairClearance::Kind::kFingerPalm && !request.include_palm) continue;
+      const LinkPairClearance pc = impl.pairDistance(p, state, X_WP);
+      double& m = p.kind == LinkPairClearance::Kind::kFingerFinger ? result.min_finger_finger
+                                                                   : result.min_finger_palm;
+      m = std::min(m, pc.distance);
+      result.hand_pairs.push_back(pc);
+    }
   }
   return result;
 }

@@ -41,6 +41,8 @@ struct ClearanceRequest {
   /// same region the solver's in-loop test leaves out.
   double tip_exclusion_radius = -1.0;
   bool include_palm = true;
+  /// Also measure finger-finger and finger-palm pairs (ClearanceResult::hand_pairs).
+  bool include_hand_pairs = true;
 };
 
 /// Distance of one link to the object.
@@ -53,11 +55,27 @@ struct LinkClearance {
   Eigen::Vector3d p_W_object = Eigen::Vector3d::Zero();  ///< Nearest point on the object.
 };
 
+/// Distance between two links of the hand (whole links: no tip exclusion).
+struct LinkPairClearance {
+  enum class Kind { kFingerFinger, kFingerPalm };
+  Kind kind = Kind::kFingerFinger;
+  int link_a = -1, link_b = -1;  ///< link_b is the palm (0) for kFingerPalm.
+  /// Hand length unit; when colliding, minus the penetration depth (exact for the convex
+  /// primitives the hands use, from their support functions).
+  double distance = 0.0;
+  Eigen::Vector3d p_W_a = Eigen::Vector3d::Zero(), p_W_b = Eigen::Vector3d::Zero();
+};
+
 /// Result of a clearance query.
 struct ClearanceResult {
-  double min_distance = 0.0;  ///< Smallest LinkClearance::distance.
+  double min_distance = 0.0;  ///< Smallest LinkClearance::distance (hand vs object).
   int closest_link = -1;
   std::vector<LinkClearance> links;  ///< Every link that has collision geometry.
+  /// Hand self-clearance (request.include_hand_pairs): smallest distance between links of
+  /// different fingers, and between a finger link and the palm; +infinity when none.
+  double min_finger_finger = 0.0;
+  double min_finger_palm = 0.0;
+  std::vector<LinkPairClearance> hand_pairs;  ///< Every pair measured.
 };
 
 /// Caches the FCL geometry of one hand and one object; queries are const and thread-safe.
@@ -92,6 +110,18 @@ struct ClearanceResult {
 /// phalanx they coincide up to its radius. A tip link with nothing left is not reported.
 /// tip_exclusion_radius = 0 measures the tip link whole.
 ///
+/// Mesh objects (MeshSurface) are a BVHModel<OBBRSSd> of the mesh itself. FCL gives exact
+/// distances when apart; the sign and the depth come from the mesh's own signed distance
+/// (MeshDistanceField), not from FCL: a shape FCL reports colliding, or whose centre is
+/// inside, gets minus max over points of its core (sphere centre, capsule or cylinder axis,
+/// box interior grid) of (core radius - signed distance), an estimate of the depth that is
+/// exact for a sphere or capsule against a locally flat surface.
+///
+/// Hand pairs. Links of different fingers are measured against each other, and finger links
+/// against the palm except each finger's first link with geometry (it is mounted on the
+/// palm). Pairs already overlapping at the hand's zero configuration (clamped to its
+/// limits) are skipped: they overlap by construction, not by the grasp.
+///
 /// Penetration with a tessellated object. FCL is run without signed distance (Debian's
 /// libfcl asserts with it on mesh pairs); a colliding pair is then measured with
 /// fcl::collide and reported as minus the penetration depth of its first contact (the
@@ -104,6 +134,7 @@ class ClearanceChecker {
   /// Builds the geometry once. The object is copied (through makeParametricSurface) where
   /// the checker needs it later, so it need not outlive the checker.
   /// @throws std::invalid_argument if the object cannot be copied by makeParametricSurface.
+  /// A MeshSurface shares its mesh with the checker instead of being copied.
   ClearanceChecker(const HandModel& hand, const ParametricSurface& object);
   ~ClearanceChecker();
   ClearanceChecker(const ClearanceChecker&) = delete;

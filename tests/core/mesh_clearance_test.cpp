@@ -1,0 +1,207 @@
+// FCL clearance against mesh objects; hand self-clearance; the case the paper's test misses.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <random>
+
+#include "prehensile/core/clearance/clearance.hpp"
+#include "prehensile/core/kinematics/forward_kinematics.hpp"
+#include "prehensile/core/kinematics/hand_model.hpp"
+#include "prehensile/core/object/mesh.hpp"
+#include "prehensile/core/object/mesh_surface.hpp"
+
+namespace prehensile {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kRoot = PREHENSILE_DATA_DIR;
+
+HandModel sah() { return loadHand(kRoot / "hands/schunk_sah/schunk_sah.hand.json"); }
+
+std::shared_ptr<const MeshSurface> mug() {
+  MeshObjectSpec spec;
+  spec.file = kRoot / "objects/mug/mug.stl";
+  spec.regions = {{"wall", {0, -32, 45}, 15.0}};
+  return loadMeshSurface(spec);
+}
+
+Eigen::VectorXd randomQ(const HandModel& hand, std::mt19937& rng) {
+  Eigen::VectorXd q(hand.dofCount());
+  for (int i = 0; i < hand.dofCount(); ++i)
+    q(i) = std::uniform_real_distribution<double>(hand.dof_lower(i), hand.dof_upper(i))(rng);
+  return q;
+}
+
+Eigen::Matrix3d randomRotation(std::mt19937& rng) {
+  std::normal_distribution<double> n;
+  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+}
+
+TEST(MeshClearance, AgreesWithParametricEllipsoid) {
+  // A fine ellipsoid mesh and the FCL ellipsoid primitive give the same clearances (to the
+  // mesh's sagitta) wherever the hand is apart from the object.
+  const HandModel hand = sah();
+  auto e = makeParametricSurface("ellipsoid", {{"semi_axes", {60, 40, 20}}});
+  Mesh m;
+  const TriangleMesh t = e->tessellate(256);
+  m.vertices = t.vertices;
+  m.triangles = t.triangles;
+  repairMesh(m, 1e-9);
+  auto field = std::make_shared<const MeshDistanceField>(std::move(m));
+  const MeshSurface mesh(field, MeshObjectSpec{"", "ellipsoid", 1.0, {{"a", {60, 0, 0}, 5}}});
+  const ClearanceChecker exact(hand, *e), meshed(hand, mesh);
+  HandState st(hand);
+  std::mt19937 rng(11);
+  int compared = 0;
+  for (int k = 0; k < 40; ++k) {
+    forwardKinematics(hand, randomQ(hand, rng), st);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = randomRotation(rng);
+    X.translation() = Eigen::Vector3d(std::uniform_real_distribution<double>(-80, 80)(rng),
+                                      std::uniform_real_distribution<double>(-80, 80)(rng), 60);
+    const ClearanceResult a = exact.compute(st, X), b = meshed.compute(st, X);
+    ASSERT_EQ(a.links.size(), b.links.size());
+    for (std::size_t l = 0; l < a.links.size(); ++l) {
+      if (a.links[l].distance < 1.0) continue;  // penetration depths are estimates on meshes
+      EXPECT_NEAR(a.links[l].distance, b.links[l].distance, 0.05);
+      ++compared;
+    }
+    if (a.min_distance < -2.0) {
+      EXPECT_LT(b.min_distance, 0.0) << "penetration missed";
+    }
+  }
+  EXPECT_GT(compared, 100);
+}
+
+TEST(MeshClearance, PhalanxThroughHandleCaughtWhereJointOriginTestPasses) {
+  // The paper's test (3): every joint origin of the finger on the outer side of the tangent
+  // plane at its contact. It tests points, so a phalanx whose axis passes just outside the
+  // plane while its body (radius about 8 mm) cuts the object passes it, as does one crossing
+  // the mug's handle, which stands outside the tangent planes of the wall next to it.
+  // Search: the index fingertip touches the mug wall next to the handle; keep configurations
+  // whose joint origins all pass the plane test but whose phalanges (tip excluded) FCL finds
+  // in the mug.
+  const HandModel hand = sah();
+  const auto object = mug();
+  const ClearanceChecker checker(hand, *object);
+  const int index = hand.findFinger("index");
+  ASSERT_GE(index, 0);
+  const Finger& finger = hand.fingers[static_cast<std::size_t>(index)];
+  const double theta = 30.0 * std::numbers::pi / 180;  // the handle is at 0 deg (+x)
+  const Eigen::Vector3d c(32 * std::cos(theta), 32 * std::sin(theta), 42);
+  const Eigen::Vector3d n(std::cos(theta), std::sin(theta), 0);
+  HandState st(hand);
+  std::mt19937 rng(5);
+  int caught = 0;
+  for (int k = 0; k < 10000 && caught == 0; ++k) {
+    forwardKinematics(hand, randomQ(hand, rng), st);
+    const Eigen::Isometry3d X_PT = st.X_PL[static_cast<std::size_t>(finger.tip_link)];
+    const Eigen::Vector3d tip_P = X_PT * finger.contact.p_T;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = randomRotation(rng);
+    X.translation() = c - X.linear() * tip_P;
+    // Fingertip pointing into the wall, as alignment (2) would have it.
+    if ((X.linear() * X_PT.linear() * finger.contact.n_T).dot(-n) < 0.7) continue;
+    bool plane_test = true;
+    for (int l : finger.links) {
+      if ((X * st.X_PL[static_cast<std::size_t>(l)].translation() - c).dot(n) < 0.0)
+        plane_test = false;
+    }
+    if (!plane_test) continue;
+    ClearanceRequest request;
+    request.include_palm = false;
+    const ClearanceResult r = checker.compute(st, X, request);
+    for (const LinkClearance& lc : r.links) {
+      bool on_index = false;
+      for (int l : finger.links) on_index |= l == lc.link;
+      // The joint origins are outside but the phalanx, thick around its axis, is not.
+      if (on_index && lc.distance < -1.0 && lc.link != finger.tip_link) ++caught;
+    }
+  }
+  EXPECT_GT(caught, 0) << "no configuration found where the plane test misses a cut";
+}
+
+TEST(MeshClearance, HandPairs) {
+  const HandModel hand = sah();
+  const auto object = mug();
+  const ClearanceChecker checker(hand, *object);
+  HandState st(hand);
+  forwardKinematics(hand, Eigen::VectorXd::Zero(hand.dofCount()), st);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0, 0, 300);
+  const ClearanceResult r = checker.compute(st, X);
+  EXPECT_FALSE(r.hand_pairs.empty());
+  EXPECT_GT(r.min_finger_finger, 0.0);
+  EXPECT_TRUE(std::isfinite(r.min_finger_finger));
+  double lowest = 1e300;
+  for (const LinkPairClearance& p : r.hand_pairs)
+    if (p.kind == LinkPairClearance::Kind::kFingerFinger) lowest = std::min(lowest, p.distance);
+  EXPECT_DOUBLE_EQ(lowest, r.min_finger_finger);
+  // Some reachable configuration makes two fingers collide, and it is reported negative.
+  std::mt19937 rng(2);
+  double worst = 1e300;
+  for (int k = 0; k < 3000 && worst >= 0.0; ++k) {
+    forwardKinematics(hand, randomQ(hand, rng), st);
+    worst = std::min(worst, checker.compute(st, X).min_finger_finger);
+  }
+  EXPECT_LT(worst, 0.0);
+  ClearanceRequest off;
+  off.include_hand_pairs = false;
+  EXPECT_TRUE(checker.compute(st, X, off).hand_pairs.empty());
+}
+
+TEST(MeshClearance, QueryCostOn100kTriangles) {
+  // A 100k-triangle blob-like sphere mesh; one full-hand clearance query, for the report.
+  const HandModel hand = sah();
+  auto e = makeParametricSurface("ellipsoid", {{"semi_axes", {50, 45, 40}}});
+  Mesh m;
+  const TriangleMesh t = e->tessellate(316);  // about 100k triangles
+  m.vertices = t.vertices;
+  m.triangles = t.triangles;
+  repairMesh(m, 1e-9);
+  const std::size_t triangles = m.triangles.size();
+  auto field = std::make_shared<const MeshDistanceField>(std::move(m));
+  const MeshSurface mesh(field, MeshObjectSpec{"", "ellipsoid", 1.0, {{"a", {50, 0, 0}, 5}}});
+  const auto t0 = std::chrono::steady_clock::now();
+  const ClearanceChecker checker(hand, mesh);
+  const double build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  HandState st(hand);
+  std::mt19937 rng(4);
+  const int queries = 40;
+  // Hand poses around the object, 0 to 30 mm off its surface: the post-check's situation.
+  double object_ms = 0.0, pairs_ms = 0.0, sdf_us = 0.0;
+  ClearanceRequest object_only;
+  object_only.include_hand_pairs = false;
+  for (int k = 0; k < queries; ++k) {
+    forwardKinematics(hand, randomQ(hand, rng), st);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = randomRotation(rng);
+    X.translation() = Eigen::Vector3d(0, 0, 130 + k * 0.75);
+    const auto a = std::chrono::steady_clock::now();
+    const ClearanceResult r = checker.compute(st, X, object_only);
+    const auto b = std::chrono::steady_clock::now();
+    (void)checker.compute(st, X);
+    const auto c = std::chrono::steady_clock::now();
+    object_ms += std::chrono::duration<double, std::milli>(b - a).count();
+    pairs_ms += std::chrono::duration<double, std::milli>((c - b) - (b - a)).count();
+    EXPECT_FALSE(r.links.empty());
+    for (int i = 0; i < 100; ++i)
+      (void)mesh.insideOutside(Eigen::Vector3d(i * 0.5, 10, 45 + 0.1 * k));
+    sdf_us +=
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c).count() /
+        100;
+  }
+  std::printf(
+      "[ mesh     ] %zu triangles: checker build %.1f ms; one clearance query: %.3f ms "
+      "hand vs object (%zu links), %.3f ms more for hand pairs; insideOutside %.2f us\n",
+      triangles, build_ms, object_ms / queries, hand.links.size(), pairs_ms / queries,
+      sdf_us / queries);
+}
+
+}  // namespace
+}  // namespace prehensile
