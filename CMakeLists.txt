@@ -42,6 +42,7 @@ set(PREHENSILE_DATA_DIR "${CMAKE_SOURCE_DIR}")
 
 add_subdirectory(core)
 add_subdirectory(render)
+add_subdirectory(plugins)
 add_subdirectory(app)
 
 if(PREHENSILE_BUILD_TESTS)

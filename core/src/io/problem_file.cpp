@@ -7,6 +7,8 @@
 #include <utility>
 
 #include "internal/json_helpers.hpp"
+#include "prehensile/core/object/mesh_surface.hpp"
+#include "prehensile/core/plugin/hand_registry.hpp"
 
 namespace prehensile {
 namespace {
@@ -130,7 +132,8 @@ class ProblemParser {
 
   void readHand(const Json& value, GraspProblem& p) {
     const Pointer at = Pointer("/hand");
-    const fs::path rel = fs::path(r_.string(value, at));
+    const std::string text = r_.string(value, at);
+    const fs::path rel = fs::path(text);
     std::vector<fs::path> candidates;
     if (rel.is_absolute()) {
       candidates.push_back(rel);
@@ -146,17 +149,43 @@ class ProblemParser {
         break;
       }
     }
+    // A bare name that is not a file is a hand id: a compiled plugin or a data-only hand.
+    const bool id_like =
+        !text.empty() && text.find('/') == std::string::npos && !text.ends_with(".json");
+    if (found.empty() && id_like) {
+      const plugin::HandRegistry& registry = plugin::processHandRegistry();
+      if (const plugin::HandEntry* e = registry.find(text)) {
+        useRegistryHand(*e, p);
+        return;
+      }
+      std::string ids;
+      for (const auto& e : registry.hands()) ids += (ids.empty() ? "" : ", ") + e.id;
+      r_.fail(at,
+              "a hand id (" + (ids.empty() ? std::string("none found") : ids) +
+                  ") or a hand sidecar file",
+              value.dump() + ", which is neither (see prehensile-cli hands)");
+    }
     if (found.empty()) {
       std::string where;
       for (const auto& c : candidates) where += (where.empty() ? "" : ", ") + c.string();
-      r_.fail(at, "an existing hand sidecar file (looked for " + where + ")",
+      r_.fail(at, "an existing hand sidecar file (looked for " + where + ") or a hand id",
               value.dump() + ", which was not found");
     }
+    const fs::path sidecar = fs::absolute(found).lexically_normal();
     try {
-      p.hand = std::make_shared<const HandModel>(loadHand(fs::absolute(found).lexically_normal()));
+      p.hand = std::make_shared<const HandModel>(loadHand(sidecar));
     } catch (const std::exception& e) {
       r_.failMessage(at, std::string("cannot load the hand: ") + e.what());
     }
+    // The sidecar of a compiled plugin's hand: the plugin's hooks come with it.
+    if (const plugin::HandEntry* e = plugin::processHandRegistry().findBySidecar(sidecar);
+        e && e->source == plugin::HandSource::kPlugin)
+      useRegistryHand(*e, p);
+  }
+
+  static void useRegistryHand(const plugin::HandEntry& e, GraspProblem& p) {
+    p.hand = e.hand;
+    p.initial_guess = e.initial_guess;
   }
 
   void readObject(const Json& value, GraspProblem& p) {
@@ -164,6 +193,10 @@ class ProblemParser {
     if (!value.is_object()) r_.failValue(at, "an object with a \"type\"", value);
     const std::string type = r_.string(
         r_.member(value, at, "type", "the object type such as \"ellipsoid\""), at / "type");
+    if (type == "mesh") {
+      readMeshObject(value, at, p);
+      return;
+    }
     std::vector<std::pair<std::string, std::vector<double>>> dims;
     for (const auto& item : value.items()) {
       if (item.key() == "type") continue;
@@ -182,6 +215,88 @@ class ProblemParser {
       r_.failMessage(where, msg);
     }
     if (!p.object) r_.failMessage(at / "type", "unknown object type " + Json(type).dump());
+  }
+
+  // {"type": "mesh", "file": F, "scale": s | "unit": u, "regions": [{"name", "center",
+  // "radius"}, ...]}: see docs/objects.md. Lengths of regions are in the hand's unit.
+  void readMeshObject(const Json& value, const Pointer& at, GraspProblem& p) {
+    r_.requireObject(value, at, {"type", "file", "scale", "unit", "regions"});
+    MeshObjectSpec spec;
+    spec.file_text =
+        r_.string(r_.member(value, at, "file", "the path of a mesh file"), at / "file");
+    const fs::path rel(spec.file_text);
+    std::vector<fs::path> candidates;
+    if (rel.is_absolute()) {
+      candidates.push_back(rel);
+    } else {
+      candidates.push_back(origin_.parent_path() / rel);
+      for (const auto& dir : search_.data_dirs) candidates.push_back(dir / rel);
+    }
+    for (const auto& c : candidates) {
+      std::error_code ec;
+      if (fs::is_regular_file(c, ec)) {
+        spec.file = fs::absolute(c).lexically_normal();
+        break;
+      }
+    }
+    if (spec.file.empty()) {
+      std::string where;
+      for (const auto& c : candidates) where += (where.empty() ? "" : ", ") + c.string();
+      r_.fail(at / "file", "an existing mesh file (looked for " + where + ")",
+              value["file"].dump() + ", which was not found");
+    }
+    if (value.contains("scale") && value.contains("unit")) {
+      r_.failMessage(at / "unit", "give \"scale\" or \"unit\", not both");
+    }
+    if (value.contains("scale")) {
+      spec.scale = r_.number(value["scale"], at / "scale");
+      if (!(spec.scale > 0.0)) r_.fail(at / "scale", "a positive number", Json(spec.scale).dump());
+    } else if (value.contains("unit")) {
+      const std::string unit = r_.string(value["unit"], at / "unit");
+      const auto file_unit = lengthUnitInMetres(unit);
+      if (!file_unit)
+        r_.failValue(at / "unit", "\"m\", \"cm\", \"mm\", \"um\", \"in\" or \"ft\"", value["unit"]);
+      const auto hand_unit = lengthUnitInMetres(p.hand->length_unit);
+      if (!hand_unit) {
+        r_.failMessage(at / "unit", "the hand's length unit \"" + p.hand->length_unit +
+                                        "\" is not one a mesh unit converts to; give \"scale\"");
+      }
+      spec.scale = *file_unit / *hand_unit;
+    }
+    const Json& regions = r_.member(
+        value, at, "regions", "an array of contact regions {\"center\": [x, y, z], \"radius\": r}");
+    if (!regions.is_array() || regions.empty()) {
+      r_.failValue(at / "regions", "a non-empty array of contact regions", regions);
+    }
+    for (std::size_t i = 0; i < regions.size(); ++i) {
+      const Pointer rat = at / "regions" / i;
+      r_.requireObject(regions[i], rat, {"name", "center", "radius"});
+      MeshRegion region;
+      region.name = regions[i].contains("name") ? r_.string(regions[i]["name"], rat / "name")
+                                                : "region" + std::to_string(i);
+      region.center =
+          r_.vector(r_.member(regions[i], rat, "center", "[x, y, z]"), rat / "center", 3);
+      region.radius =
+          r_.number(r_.member(regions[i], rat, "radius", "a positive length"), rat / "radius");
+      if (!(region.radius > 0.0))
+        r_.fail(rat / "radius", "a positive length", Json(region.radius).dump());
+      spec.regions.push_back(region);
+    }
+    try {
+      p.object = loadMeshSurface(spec);
+    } catch (const MeshError& e) {
+      r_.failMessage(at / "file", e.what());
+    } catch (const std::exception& e) {
+      // Region errors start with "region N" or "region 'name'": point at that region.
+      Pointer where = at / "regions";
+      const std::string msg = e.what();
+      for (std::size_t i = 0; i < spec.regions.size(); ++i) {
+        if (msg.rfind("region '" + spec.regions[i].name + "'", 0) == 0 ||
+            msg.rfind("region " + std::to_string(i) + " ", 0) == 0)
+          where = at / "regions" / i;
+      }
+      r_.failMessage(where, msg);
+    }
   }
 
   // Reads model, friction, torsional_friction, stiffness, align_normal (and, for a contact,
@@ -452,7 +567,18 @@ std::string serializeProblem(const GraspProblem& p) {
 
   Json object;
   object["type"] = p.object->type();
+  if (const auto* mesh = dynamic_cast<const MeshSurface*>(p.object.get())) {
+    // The resolved path, so that the file reads back from wherever it is written.
+    object["file"] = mesh->spec().file.string();
+    object["scale"] = mesh->spec().scale;
+    object["regions"] = Json::array();
+    for (const MeshRegion& r : mesh->spec().regions) {
+      object["regions"].push_back(
+          {{"name", r.name}, {"center", internal::vectorJson(r.center)}, {"radius", r.radius}});
+    }
+  }
   for (const auto& [key, values] : p.object->parameters()) {
+    if (object.contains(key)) continue;  // written above
     object[key] = values.size() == 1
                       ? internal::numberJson(values[0])
                       : internal::vectorJson(Eigen::Map<const Eigen::VectorXd>(

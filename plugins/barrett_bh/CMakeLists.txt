@@ -1,0 +1,1 @@
+prehensile_add_hand_plugin(prehensile_hand_barrett_bh SOURCES barrett_bh_plugin.cpp)

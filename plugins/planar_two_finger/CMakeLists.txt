@@ -1,0 +1,1 @@
+prehensile_add_hand_plugin(prehensile_hand_planar_two_finger SOURCES planar_two_finger_plugin.cpp)

@@ -1,0 +1,1 @@
+prehensile_add_hand_plugin(prehensile_hand_schunk_sah SOURCES schunk_sah_plugin.cpp)

@@ -1,0 +1,248 @@
+// Hand plugins: the shipped plugins load and solve their problems, data-only hands are listed,
+// broken plugins (built in this test tree) are rejected with a clear message and no crash,
+// and the template, built here as an out-of-tree plugin, loads and solves.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "prehensile/core/io/problem_file.hpp"
+#include "prehensile/core/io/solution_file.hpp"
+#include "prehensile/core/optim/grasp_synthesis.hpp"
+#include "prehensile/core/plugin/hand_registry.hpp"
+#include "support/solution_checker.hpp"
+
+namespace prehensile::plugin {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kRoot = PREHENSILE_DATA_DIR;
+const fs::path kBuildPlugins = PLUGIN_BUILD_DIR;
+const fs::path kBroken = PLUGIN_BROKEN_DIR;
+const fs::path kOutOfTree = PLUGIN_OOT_DIR;
+const fs::path kTestData = PLUGIN_TEST_DATA_DIR;
+
+fs::path pluginFile(const fs::path& dir, const std::string& target) {
+  return dir / ("lib" + target + ".so");
+}
+
+PluginError rejection(const std::string& target) {
+  const PluginLoadResult r = loadHandPlugin(pluginFile(kBroken, target), {kRoot});
+  EXPECT_FALSE(r) << target << " was accepted";
+  return r.error;
+}
+
+void expectContains(const std::string& text, const std::string& part) {
+  EXPECT_NE(text.find(part), std::string::npos) << "'" << part << "' not in: " << text;
+}
+
+// Solves with a few starts and re-checks the kept grasps with the independent checker.
+void expectSolves(GraspProblem problem, int starts, const std::string& name) {
+  problem.solver.starts = starts;
+  problem.solver.seed = 7;
+  SynthesisOptions options;
+  options.diagnose_infeasible = false;
+  const SynthesisResult result = synthesizeGrasps(problem, options);
+  ASSERT_GT(result.stats.feasible, 0) << name << ": no feasible grasp in " << starts << " starts";
+  const fs::path out = fs::path(testing::TempDir()) / (name + "-solution.json");
+  writeFileAtomically(out, serializeSolution(problem, result, kRoot));
+  const auto failures = checker::checkSolutionFile(out, kRoot);
+  EXPECT_TRUE(failures.empty()) << checker::formatFailures(failures);
+}
+
+HandRegistry shippedRegistry() { return HandRegistry::scan({{kBuildPlugins}, {kRoot}}); }
+
+TEST(HandRegistry, ListsTheThreeCompiledPluginsAndTheDataOnlyHands) {
+  const HandRegistry r = shippedRegistry();
+  for (const PluginError& e : r.errors()) ADD_FAILURE() << e.message;
+  struct Expected {
+    const char* id;
+    HandSource source;
+    int fingers, dofs;
+  };
+  for (const Expected& want : {Expected{"planar_two_finger", HandSource::kPlugin, 2, 4},
+                               Expected{"schunk_sah", HandSource::kPlugin, 3, 10},
+                               Expected{"barrett_bh", HandSource::kPlugin, 3, 7},
+                               Expected{"barrett_bh_inner", HandSource::kData, 3, 7}}) {
+    const HandEntry* e = r.find(want.id);
+    ASSERT_NE(e, nullptr) << want.id;
+    EXPECT_EQ(e->source, want.source) << want.id;
+    EXPECT_EQ(e->hand->fingerCount(), want.fingers) << want.id;
+    EXPECT_EQ(e->hand->dofCount(), want.dofs) << want.id;
+  }
+  // A plugin's sidecar is that plugin's hand, not listed a second time as data.
+  int sah = 0;
+  for (const HandEntry& e : r.hands()) sah += e.hand->name == "schunk_sah";
+  EXPECT_EQ(sah, 1);
+  // The SAH's own guess is opt-in (PREHENSILE_SAH_STAGED_GUESS=1): it did not beat the generic one.
+  EXPECT_FALSE(r.find("schunk_sah")->initial_guess);
+  EXPECT_FALSE(r.find("schunk_sah")->postures.empty());
+}
+
+TEST(ShippedHands, PlanarTwoFingerSolvesExample1) {
+  GraspProblem p = readProblemFile(kRoot / "resources/problems/example1.json", {{kRoot}});
+  EXPECT_EQ(p.hand->sidecar_path, shippedRegistry().find("planar_two_finger")->hand->sidecar_path);
+  expectSolves(p, 4, "planar");
+}
+
+TEST(ShippedHands, SchunkSahByIdSolvesExample2) {
+  // The paper's problem, naming the hand by its plugin id instead of the sidecar path.
+  std::string text = R"({"format": "prehensile-problem/1", "hand": "schunk_sah",
+    "object": {"type": "ellipsoid", "semi_axes": [60, 40, 20]},
+    "contact_defaults": {"model": "PCWF", "friction": 0.25, "stiffness": [5, 5, 5],
+                         "align_normal": true},
+    "contacts": [{"finger": "thumb"}, {"finger": "index"}, {"finger": "middle"}],
+    "joint_stiffness": {"thumb_j0": 400, "thumb_j1": 300, "thumb_j2": 200, "thumb_j3": 100,
+      "index_j1": 300, "index_j2": 200, "index_j3": 100,
+      "middle_j1": 300, "middle_j2": 200, "middle_j3": 100},
+    "torque_limits": {"min": 10, "max": 1000}})";
+  const GraspProblem p = parseProblem(text, kRoot / "resources/problems/sah_by_id.json", {{kRoot}});
+  EXPECT_EQ(p.hand->name, "schunk_sah");
+  expectSolves(p, 4, "sah");
+}
+
+TEST(ShippedHands, BarrettSolvesItsSphere) {
+  const GraspProblem p =
+      readProblemFile(kRoot / "resources/problems/barrett_sphere.json", {{kRoot}});
+  EXPECT_EQ(p.hand->name, "barrett_bh");
+  expectSolves(p, 6, "barrett");
+}
+
+TEST(ShippedHands, SahInitialGuessIsInsideTheLimitsAndReproducible) {
+  setenv("PREHENSILE_SAH_STAGED_GUESS", "1", 1);
+  const HandRegistry registry = shippedRegistry();
+  unsetenv("PREHENSILE_SAH_STAGED_GUESS");
+  GraspProblem p = readProblemFile(kRoot / "resources/problems/example2.json", {{kRoot}});
+  const HandEntry* sah = registry.find("schunk_sah");
+  ASSERT_TRUE(sah && sah->initial_guess);
+  std::mt19937_64 a(3), b(3);
+  InitialGuess ga, gb;
+  ASSERT_TRUE(sah->initial_guess(p, a, ga));
+  ASSERT_TRUE(sah->initial_guess(p, b, gb));
+  EXPECT_EQ(ga.q_touching, gb.q_touching);
+  ASSERT_EQ(ga.q_touching.size(), p.hand->dofCount());
+  for (int k = 0; k < p.hand->dofCount(); ++k) {
+    EXPECT_GE(ga.q_touching(k), p.hand->dof_lower(k));
+    EXPECT_LE(ga.q_touching(k), p.hand->dof_upper(k));
+  }
+  EXPECT_GT(ga.q_touching(0), 1.3) << "thumb rotation should be near 90 deg";
+  EXPECT_EQ(ga.gamma.size(), p.contacts.size());
+  // And it solves, when asked for.
+  p.initial_guess = sah->initial_guess;
+  expectSolves(p, 4, "sah-guess");
+}
+
+TEST(PluginLoader, RejectsAFileThatIsNotASharedLibrary) {
+  const PluginError e = rejection("not_a_plugin");
+  EXPECT_EQ(e.kind, PluginErrorKind::kNotAPlugin);
+  expectContains(e.message, "libnot_a_plugin.so: not a loadable shared library");
+}
+
+TEST(PluginLoader, RejectsALibraryWithoutTheEntryPoint) {
+  const PluginError e = rejection("test_plugin_no_entry");
+  EXPECT_EQ(e.kind, PluginErrorKind::kMissingEntryPoint);
+  expectContains(e.message, "no prehensile_hand_plugin_entry symbol");
+}
+
+TEST(PluginLoader, RejectsAnotherApiVersionWithoutCallingIt) {
+  const PluginError e = rejection("test_plugin_wrong_api");
+  EXPECT_EQ(e.kind, PluginErrorKind::kApiVersionMismatch);
+  expectContains(e.message, "built for hand plugin API version 999, this program loads version 1");
+}
+
+TEST(PluginLoader, RejectsAnotherAbi) {
+  const PluginError e = rejection("test_plugin_abi_mismatch");
+  EXPECT_EQ(e.kind, PluginErrorKind::kAbiMismatch);
+  expectContains(e.message, "sizeof(HandModel)");
+}
+
+TEST(PluginLoader, ReportsAFactoryThatThrows) {
+  const PluginError e = rejection("test_plugin_throws");
+  EXPECT_EQ(e.kind, PluginErrorKind::kFactoryThrew);
+  expectContains(e.message, "plugin 'throws' failed to build its hand: calibration file");
+}
+
+TEST(PluginLoader, ReportsASidecarNamingALinkTheUrdfLacks) {
+  const PluginError e = rejection("test_plugin_ghost_link");
+  EXPECT_EQ(e.kind, PluginErrorKind::kFactoryThrew);
+  expectContains(e.message, "fingers[0].tip_link: link 'f1_l9' is not in ghost_link.urdf");
+}
+
+TEST(PluginLoader, RejectsAnInvalidHandModel) {
+  const PluginError e = rejection("test_plugin_invalid_hand");
+  EXPECT_EQ(e.kind, PluginErrorKind::kInvalidHand);
+  expectContains(e.message, "built an invalid hand: the hand has no links");
+}
+
+TEST(PluginLoader, RejectsADataOnlyHandNamingAMissingLink) {
+  const HandRegistry r = HandRegistry::scan({{}, {kTestData}});
+  ASSERT_EQ(r.errors().size(), 1u);
+  EXPECT_EQ(r.errors()[0].kind, PluginErrorKind::kBadSidecar);
+  expectContains(r.errors()[0].message, "link 'f1_l9' is not in ghost_link.urdf");
+  EXPECT_TRUE(r.hands().empty());
+}
+
+TEST(HandRegistry, KeepsWorkingBesideBrokenPlugins) {
+  const HandRegistry r = HandRegistry::scan({{kBroken, kBuildPlugins}, {kTestData, kRoot}});
+  EXPECT_EQ(r.errors().size(), 8u);  // 7 broken files in kBroken, the ghost sidecar
+  for (const PluginError& e : r.errors()) EXPECT_FALSE(e.message.empty());
+  EXPECT_NE(r.find("schunk_sah"), nullptr);
+  EXPECT_NE(r.find("barrett_bh_inner"), nullptr);
+  EXPECT_EQ(r.find("throws"), nullptr);
+}
+
+TEST(HandRegistry, FirstHandOfAnIdWins) {
+  // The build folder twice under two spellings: scanned once, no duplicate errors.
+  const HandRegistry r = HandRegistry::scan({{kBuildPlugins, kBuildPlugins / "."}, {kRoot}});
+  EXPECT_TRUE(r.errors().empty());
+  EXPECT_EQ(r.hands().size(), 4u);  // the three plugins and barrett_bh_inner
+}
+
+TEST(OutOfTreePlugin, TemplateLoadsAndSolves) {
+  const PluginLoadResult loaded = loadHandPlugin(pluginFile(kOutOfTree, "my_hand_plugin"), {kRoot});
+  ASSERT_TRUE(loaded) << loaded.error.message;
+  EXPECT_EQ(loaded.entry->id, "my_hand");
+  EXPECT_TRUE(loaded.entry->initial_guess);
+  // Through a problem file naming it by id, as a user would after --plugin-path.
+  addPluginDir(kOutOfTree);
+  const GraspProblem p = readProblemFile(kTestData / "problems/my_hand_ellipse.json", {{kRoot}});
+  EXPECT_EQ(p.hand->name, "my_hand");
+  EXPECT_TRUE(p.initial_guess);
+  expectSolves(p, 8, "template");
+}
+
+TEST(ProblemFile, UnknownHandIdListsTheKnownOnes) {
+  try {
+    parseProblem(R"({"format": "prehensile-problem/1", "hand": "no_such_hand",
+                     "object": {"type": "sphere", "radius": 1}})",
+                 kTestData / "problems/x.json", {{kRoot}});
+    FAIL() << "accepted an unknown hand id";
+  } catch (const std::exception& e) {
+    expectContains(e.what(), "/hand");
+    expectContains(e.what(), "schunk_sah");
+    expectContains(e.what(), "no_such_hand");
+  }
+}
+
+TEST(Cli, HandsListsPluginsAndDataHands) {
+  const std::string command =
+      std::string(PREHENSILE_CLI) + " hands --plugin-path " + kOutOfTree.string() + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  EXPECT_EQ(pclose(pipe), 0) << out;
+  for (const char* row :
+       {"planar_two_finger    plugin  2        4", "schunk_sah           plugin  3        10",
+        "barrett_bh           plugin  3        7", "barrett_bh_inner     data    3        7",
+        "my_hand              plugin  2        4"})
+    expectContains(out, row);
+}
+
+}  // namespace
+}  // namespace prehensile::plugin
