@@ -18,9 +18,11 @@
 
 #include "commands.hpp"
 #include "data_paths.hpp"
+#include "prehensile/core/analysis/quality_file.hpp"
 #include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
+#include "prehensile/core/plugin/hand_registry.hpp"
 
 namespace prehensile::cli {
 namespace {
@@ -41,6 +43,9 @@ const char* kSolveHelp =
     "  --max-seconds X      time budget per start\n"
     "  --render PNG         also draw the best grasp (needs the renderer)\n"
     "  --quiet              no progress display\n"
+    "  --rank-by MEASURE    order of the written solutions (default energy): energy,\n"
+    "                       epsilon, volume, min-singular-value, stiffness, robustness\n"
+    "  --plugin-path DIR    also load hand plugins from DIR (may be repeated)\n"
     "\n"
     "exit status: 0 a feasible grasp was found, 1 none was found (the file then holds the\n"
     "best attempt and the violated constraints), 2 bad input.\n";
@@ -56,6 +61,7 @@ struct SolveArgs {
   std::optional<double> max_seconds;
   bool staged = true;
   bool quiet = false;
+  QualityMeasure rank_by = QualityMeasure::kEnergy;
 };
 
 int usageError(const std::string& message) {
@@ -134,15 +140,26 @@ int runSolve(const std::vector<std::string>& args) {
       a.quiet = true;
     } else if (arg == "--no-staged") {
       a.staged = false;
+    } else if (arg == "--plugin-path") {
+      const auto v = value(arg.c_str());
+      if (!v) return usageError(arg + " needs a value");
+      plugin::addPluginDir(*v);
     } else if (arg == "--out" || arg == "--example" || arg == "--render" || arg == "--method" ||
                arg == "--starts" || arg == "--threads" || arg == "--seed" ||
-               arg == "--max-seconds") {
+               arg == "--max-seconds" || arg == "--rank-by") {
       const auto v = value(arg.c_str());
       if (!v) return usageError(arg + " needs a value");
       if (arg == "--out") a.out = *v;
       if (arg == "--example") a.example = *v;
       if (arg == "--render") a.render = *v;
       if (arg == "--method") a.method = *v;
+      if (arg == "--rank-by") {
+        const auto m = parseQualityMeasure(*v);
+        if (!m)
+          return usageError("--rank-by expects one of " + qualityMeasureNames() + ", got '" + *v +
+                            "'");
+        a.rank_by = *m;
+      }
       if (arg == "--starts") {
         int n = 0;
         if (!parseNumber(*v, n) || n < 1 || n > 1000000)
@@ -256,7 +273,13 @@ int runSolve(const std::vector<std::string>& args) {
 
   if (!a.out.empty()) {
     try {
-      writeFileAtomically(a.out, serializeSolution(problem, result, dirs.back()));
+      // Every written solution carries its quality measures, ranked as asked.
+      const RankedSolutionText ranked =
+          serializeRankedSolution(problem, result, a.rank_by, QualityOptions{}, dirs.back());
+      writeFileAtomically(a.out, ranked.json);
+      if (!a.quiet)
+        std::fprintf(stderr, "quality measures of %d solutions in %.1f ms (ranked by %s)\n",
+                     ranked.measured, ranked.quality_ms, std::string(toString(a.rank_by)).c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "prehensile-cli solve: %s\n", e.what());
       return 2;
@@ -302,40 +325,9 @@ int runSolve(const std::vector<std::string>& args) {
   return 0;
 }
 
-int runHands(const std::vector<std::string>& args) {
-  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-    std::puts("usage: prehensile-cli hands\n\nLists the hands found in the data folders.");
-    return 0;
-  }
-  int found = 0;
-  std::printf("%-22s %-8s %-8s %s\n", "id", "fingers", "dofs", "source");
-  for (const auto& dir : dataDirs()) {
-    const auto hands = dir / "hands";
-    if (!std::filesystem::is_directory(hands)) continue;
-    std::vector<std::filesystem::path> files;
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(hands)) {
-      const std::string name = entry.path().filename().string();
-      if (name.size() > 10 && name.ends_with(".hand.json")) files.push_back(entry.path());
-    }
-    std::sort(files.begin(), files.end());
-    for (const auto& file : files) {
-      try {
-        const HandModel hand = loadHand(file);
-        std::printf("%-22s %-8d %-8d %s\n", hand.name.c_str(), hand.fingerCount(), hand.dofCount(),
-                    file.string().c_str());
-        ++found;
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "skipped %s: %s\n", file.string().c_str(), e.what());
-      }
-    }
-  }
-  return found ? 0 : 1;
-}
-
 namespace {
 const CommandRegistration kSolve{"solve", "synthesise grasps for a problem file (or --example)",
                                  10, &runSolve};
-const CommandRegistration kHands{"hands", "list the hands that can be used", 30, &runHands};
 }  // namespace
 
 }  // namespace prehensile::cli

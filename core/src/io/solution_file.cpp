@@ -5,13 +5,17 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 
+#include "analysis/quality_json.hpp"
 #include "internal/json_helpers.hpp"
+#include "prehensile/core/analysis/quality_file.hpp"
 
 namespace prehensile {
 namespace {
@@ -66,7 +70,14 @@ Json contactJson(const HandModel& hand, const SolvedContact& c) {
   return j;
 }
 
-Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool best_infeasible) {
+// One written solution's measures: computed, or why they could not be.
+struct QualityEntry {
+  std::optional<GraspQuality> quality;
+  std::string error;
+};
+
+Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool best_infeasible,
+                  const QualityEntry& quality) {
   Json j;
   j["rank"] = rank;
   j["feasible"] = s.feasible;
@@ -92,6 +103,8 @@ Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool 
   j["solve_time_ms"] = internal::numberJson(s.solve_time_ms);
   j["start_index"] = s.start_index;
   j["best_infeasible"] = best_infeasible;
+  if (quality.quality) j["quality"] = analysis::qualityJson(*quality.quality);
+  if (!quality.error.empty()) j["quality_error"] = quality.error;
   return j;
 }
 
@@ -134,9 +147,23 @@ Json problemJson(const GraspProblem& p) {
   return j;
 }
 
-}  // namespace
+QualityEntry measure(const GraspProblem& problem, const GraspSolution& s,
+                     const QualityOptions& options) {
+  QualityEntry e;
+  try {
+    e.quality = computeGraspQuality(problem, s, options);
+  } catch (const std::exception& ex) {
+    // A grasp the analysis cannot measure is still a grasp: write it, say why.
+    e.error = ex.what();
+  }
+  return e;
+}
 
-std::string serializeSolution(const GraspProblem& problem, const SynthesisResult& result,
+// The document with solutions in `order` (indices into result.solutions) and their measures.
+std::string serializeDocument(const GraspProblem& problem, const SynthesisResult& result,
+                              const std::vector<std::size_t>& order,
+                              const std::vector<QualityEntry>& quality,
+                              const QualityEntry& best_quality,
                               const std::filesystem::path& repository_root) {
   if (!problem.hand || !problem.object) {
     throw std::invalid_argument("serializeSolution: the problem has no hand or object");
@@ -161,22 +188,17 @@ std::string serializeSolution(const GraspProblem& problem, const SynthesisResult
   root["object"] = object;
   root["problem"] = problemJson(problem);
 
-  // Feasible first by energy (stable, so equal energies keep the solver's order), then any
-  // infeasible entries, then the best infeasible attempt.
-  std::vector<const GraspSolution*> order;
-  for (const auto& s : result.solutions) order.push_back(&s);
-  std::stable_sort(order.begin(), order.end(), [](const GraspSolution* a, const GraspSolution* b) {
-    if (a->feasible != b->feasible) return a->feasible;
-    return a->feasible && a->energy < b->energy;
-  });
+  // In the ranking's order (feasible first), then the best infeasible attempt.
   Json solutions = Json::array();
-  for (const GraspSolution* s : order) {
-    solutions.push_back(solutionJson(hand, *s, static_cast<int>(solutions.size()), false));
+  for (const std::size_t i : order) {
+    solutions.push_back(solutionJson(hand, result.solutions[i], static_cast<int>(solutions.size()),
+                                     false, quality[i]));
   }
   if (result.has_best_infeasible) {
     GraspSolution best = result.best_infeasible;
     best.feasible = false;
-    solutions.push_back(solutionJson(hand, best, static_cast<int>(solutions.size()), true));
+    solutions.push_back(
+        solutionJson(hand, best, static_cast<int>(solutions.size()), true, best_quality));
   }
   root["solutions"] = solutions;
   if (result.diagnosis.ran) {
@@ -195,6 +217,62 @@ std::string serializeSolution(const GraspProblem& problem, const SynthesisResult
       {"threads", st.threads},    {"seed", st.seed},
       {"cancelled", st.cancelled}};
   return internal::prettyJson(root);
+}
+
+struct MeasuredResult {
+  std::vector<QualityEntry> quality;
+  std::vector<std::optional<GraspQuality>> known;
+  QualityEntry best;
+  int measured = 0;
+};
+
+MeasuredResult measureAll(const GraspProblem& problem, const SynthesisResult& result,
+                          const QualityOptions& options) {
+  MeasuredResult m;
+  for (const GraspSolution& s : result.solutions) {
+    m.quality.push_back(measure(problem, s, options));
+    m.known.push_back(m.quality.back().quality);
+    m.measured += m.known.back().has_value();
+  }
+  if (result.has_best_infeasible) {
+    m.best = measure(problem, result.best_infeasible, options);
+    m.measured += m.best.quality.has_value();
+  }
+  return m;
+}
+
+}  // namespace
+
+std::string serializeSolution(const GraspProblem& problem, const SynthesisResult& result,
+                              const std::filesystem::path& repository_root) {
+  if (!problem.hand || !problem.object) {
+    throw std::invalid_argument("serializeSolution: the problem has no hand or object");
+  }
+  // Best (lowest energy) first, as the contract says; the default measures ride along.
+  const MeasuredResult m = measureAll(problem, result, QualityOptions{});
+  return serializeDocument(problem, result,
+                           rankSolutions(result.solutions, m.known, QualityMeasure::kEnergy),
+                           m.quality, m.best, repository_root);
+}
+
+RankedSolutionText serializeRankedSolution(const GraspProblem& problem,
+                                           const SynthesisResult& result, QualityMeasure rank_by,
+                                           const QualityOptions& options,
+                                           const std::filesystem::path& repository_root) {
+  if (!problem.hand || !problem.object) {
+    throw std::invalid_argument("serializeSolution: the problem has no hand or object");
+  }
+  QualityOptions used = options;
+  if (rank_by == QualityMeasure::kRobustness) used.robustness = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  const MeasuredResult m = measureAll(problem, result, used);
+  RankedSolutionText out;
+  out.quality_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out.measured = m.measured;
+  out.json = serializeDocument(problem, result, rankSolutions(result.solutions, m.known, rank_by),
+                               m.quality, m.best, repository_root);
+  return out;
 }
 
 void writeFileAtomically(const std::filesystem::path& path, const std::string& text) {
@@ -535,6 +613,29 @@ class SolutionReader {
 
 SolutionDocument readSolutionFile(const std::filesystem::path& path) {
   return SolutionReader(path).read();
+}
+
+SolutionQualities readSolutionQualities(const std::filesystem::path& path) {
+  const JsonReader r(path.string());
+  const Json root = internal::parseJsonText(internal::readTextFile(path), r.origin());
+  const Pointer top;
+  if (!root.is_object()) r.failValue(top, "an object", root);
+  const Json& solutions = r.member(root, top, "solutions", "an array of solutions");
+  if (!solutions.is_array()) r.failValue(top / "solutions", "an array", solutions);
+  SolutionQualities out;
+  for (std::size_t i = 0; i < solutions.size(); ++i) {
+    const Json& s = solutions[i];
+    const Pointer at = top / "solutions" / i;
+    if (!s.is_object()) r.failValue(at, "a solution object", s);
+    std::optional<GraspQuality> q;
+    if (s.contains("quality")) q = analysis::readQualityJson(s["quality"], at / "quality", r);
+    if (s.value("best_infeasible", false)) {
+      out.best_infeasible = q;
+    } else {
+      out.solutions.push_back(q);
+    }
+  }
+  return out;
 }
 
 }  // namespace prehensile
