@@ -8,3 +8,7 @@ target_compile_definitions(core_tests PRIVATE PREHENSILE_DATA_DIR="${PREHENSILE_
   PREHENSILE_CLI="$<TARGET_FILE:prehensile-cli>")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_subdirectory(render)
+if(PREHENSILE_BUILD_GUI AND TARGET prehensile_gui)
+  add_subdirectory(gui)
+endif()
+add_subdirectory(plugins)

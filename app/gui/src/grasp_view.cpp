@@ -1,0 +1,236 @@
+#include "grasp_view.hpp"
+
+#include <QFont>
+#include <QFontMetrics>
+#include <QMouseEvent>
+#include <QOpenGLContext>
+#include <QPainter>
+#include <QSurfaceFormat>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "prehensile/render/gl_scene_renderer.hpp"
+
+namespace prehensile::gui {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+}
+
+namespace {
+
+// Paints the legend box at the top-left of `painter`'s device; returns its size.
+QSize paintLegend(QPainter* painter, const std::vector<render::LegendEntry>& legend) {
+  if (legend.empty()) return {};
+  const QFontMetrics metrics(QFont{});
+  const int line = metrics.height() + 4;
+  int text_width = 0;
+  for (const auto& entry : legend) {
+    text_width =
+        std::max(text_width, metrics.horizontalAdvance(QString::fromStdString(entry.label)));
+  }
+  const QSize size(text_width + 40, line * int(legend.size()) + 10);
+  if (!painter) return size;
+  painter->setRenderHint(QPainter::Antialiasing);
+  painter->setFont(QFont{});
+  painter->setPen(QColor(190, 190, 190));
+  painter->setBrush(QColor(255, 255, 255, 225));
+  painter->drawRoundedRect(QRectF(0.5, 0.5, size.width() - 1, size.height() - 1), 4, 4);
+  int y = 5;
+  for (const auto& entry : legend) {
+    const auto& c = entry.color;
+    painter->setPen(QColor(120, 120, 120));
+    painter->setBrush(QColor::fromRgbF(c.r, c.g, c.b));
+    painter->drawRect(8, y + (line - 12) / 2, 14, 12);
+    painter->setPen(QColor(30, 30, 30));
+    painter->drawText(QRect(30, y, text_width + 6, line), Qt::AlignVCenter,
+                      QString::fromStdString(entry.label));
+    y += line;
+  }
+  return size;
+}
+
+class LegendOverlay : public QWidget {
+ public:
+  explicit LegendOverlay(QWidget* parent) : QWidget(parent) {
+    setAttribute(Qt::WA_TransparentForMouseEvents);
+  }
+  void setLegend(std::vector<render::LegendEntry> legend) {
+    legend_ = std::move(legend);
+    resize(paintLegend(nullptr, legend_));
+    setVisible(!legend_.empty());
+    update();
+  }
+
+ protected:
+  void paintEvent(QPaintEvent*) override {
+    QPainter painter(this);
+    paintLegend(&painter, legend_);
+  }
+
+ private:
+  std::vector<render::LegendEntry> legend_;
+};
+
+}  // namespace
+
+GraspView::GraspView(QWidget* parent) : QOpenGLWidget(parent) {
+  // The renderer needs GL 3.3 core; multisampling comes from the widget's framebuffer.
+  QSurfaceFormat format;
+  format.setVersion(3, 3);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  format.setSamples(4);
+  setFormat(format);
+  setMinimumSize(320, 240);
+  setFocusPolicy(Qt::StrongFocus);
+  legend_ = new LegendOverlay(this);
+  legend_->move(8, 8);
+  legend_->hide();
+}
+
+GraspView::~GraspView() {
+  // GL objects must be deleted with their context current.
+  makeCurrent();
+  renderer_.reset();
+  doneCurrent();
+}
+
+Eigen::Vector3d GraspView::forward() const {
+  const double y = yaw_deg_ * kDeg, p = pitch_deg_ * kDeg;
+  return -Eigen::Vector3d(std::cos(p) * std::cos(y), std::cos(p) * std::sin(y), std::sin(p));
+}
+
+Eigen::Vector3d GraspView::up() const {
+  // The derivative of the eye direction by pitch: perpendicular to forward and continuous
+  // through the poles, so the top view has a defined up.
+  const double y = yaw_deg_ * kDeg, p = pitch_deg_ * kDeg;
+  return Eigen::Vector3d(-std::sin(p) * std::cos(y), -std::sin(p) * std::sin(y), std::cos(p));
+}
+
+render::Camera GraspView::camera() const {
+  render::Camera c;
+  c.target = target_;
+  c.eye = target_ - distance_ * forward();
+  c.up = up();
+  c.fov_y_deg = fov_y_deg_;
+  return c;  // clip distances 0: the renderer fits them to the scene
+}
+
+void GraspView::setScene(render::Scene scene, bool refit) {
+  scene_ = std::move(scene);
+  updateLegend();
+  if (refit) {
+    fitToScene();
+  } else {
+    scene_.camera.pose = camera();
+    update();
+  }
+}
+
+void GraspView::fitToScene() {
+  const auto points = render::framingPoints(scene_);
+  if (!points.empty()) {
+    const double aspect = height() > 0 ? double(width()) / height() : 4.0 / 3.0;
+    const render::Camera c = render::framePoints(points, forward(), up(), fov_y_deg_, aspect, 1.08);
+    target_ = c.target;
+    distance_ = (c.eye - c.target).norm();
+  }
+  scene_.camera.pose = camera();
+  update();
+}
+
+void GraspView::setViewPreset(render::ViewPreset preset) {
+  Eigen::Vector3d f, u;
+  render::presetDirection(preset, f, u);
+  pitch_deg_ = std::asin(std::clamp(-f.z(), -1.0, 1.0)) / kDeg;
+  if (std::abs(f.z()) > 0.999) {
+    // Straight down: the yaw is fixed by the picture's up (+y for "top").
+    yaw_deg_ = std::atan2(-u.y(), -u.x()) / kDeg;
+  } else {
+    yaw_deg_ = std::atan2(-f.y(), -f.x()) / kDeg;
+  }
+  fitToScene();
+}
+
+void GraspView::initializeGL() {
+  try {
+    QOpenGLContext* context = QOpenGLContext::currentContext();
+    renderer_ = std::make_unique<render::GlSceneRenderer>([context](const char* name) {
+      return reinterpret_cast<void*>(context->getProcAddress(name));
+    });
+    description_ = QString::fromStdString(renderer_->description());
+  } catch (const std::exception& e) {
+    description_ = QString::fromStdString(e.what());
+    emit rendererFailed(tr("The 3D view cannot draw: %1").arg(description_));
+  }
+}
+
+void GraspView::paintGL() {
+  const qreal ratio = devicePixelRatioF();
+  const int w = std::max(1, int(std::lround(width() * ratio)));
+  const int h = std::max(1, int(std::lround(height() * ratio)));
+  if (!renderer_ || scene_.meshes.empty()) {
+    QPainter painter(this);
+    painter.fillRect(rect(), Qt::white);
+    painter.drawText(rect(), Qt::AlignCenter,
+                     renderer_ ? tr("Open or set up a problem") : description_);
+    return;
+  }
+  scene_.camera.pose = camera();
+  try {
+    renderer_->draw(scene_, w, h, defaultFramebufferObject());
+  } catch (const std::exception& e) {
+    renderer_.reset();
+    description_ = QString::fromStdString(e.what());
+    emit rendererFailed(tr("The 3D view failed: %1").arg(description_));
+    return;
+  }
+}
+
+void GraspView::updateLegend() { static_cast<LegendOverlay*>(legend_)->setLegend(scene_.legend); }
+
+QImage GraspView::grabImage() {
+  QImage image = grabFramebuffer();
+  if (image.isNull()) return image;
+  QPainter painter(&image);
+  painter.translate(8, 8);
+  paintLegend(&painter, scene_.legend);
+  return image;
+}
+
+void GraspView::mousePressEvent(QMouseEvent* event) { last_mouse_ = event->position().toPoint(); }
+
+void GraspView::mouseMoveEvent(QMouseEvent* event) {
+  const QPoint p = event->position().toPoint();
+  const QPoint d = p - last_mouse_;
+  last_mouse_ = p;
+  if (event->buttons() & Qt::LeftButton && !(event->modifiers() & Qt::ShiftModifier)) {
+    yaw_deg_ -= 0.4 * d.x();
+    pitch_deg_ = std::clamp(pitch_deg_ + 0.4 * d.y(), -89.9, 89.9);
+  } else if (event->buttons() & (Qt::RightButton | Qt::MiddleButton | Qt::LeftButton)) {
+    // Pan in the view plane, scaled so the point under the cursor follows it.
+    const double per_pixel =
+        2.0 * distance_ * std::tan(0.5 * fov_y_deg_ * kDeg) / std::max(1, height());
+    const Eigen::Vector3d right = forward().cross(up()).normalized();
+    target_ += per_pixel * (-d.x() * right + d.y() * up());
+  } else {
+    return;
+  }
+  update();
+}
+
+void GraspView::wheelEvent(QWheelEvent* event) {
+  // angleDelta for mouse wheels, pixelDelta for touchpads.
+  const double steps = event->angleDelta().y() != 0 ? event->angleDelta().y() / 120.0
+                                                    : event->pixelDelta().y() / 40.0;
+  distance_ *= std::pow(0.85, steps);
+  distance_ = std::max(distance_, 1e-6);
+  update();
+}
+
+void GraspView::mouseDoubleClickEvent(QMouseEvent*) { fitToScene(); }
+
+}  // namespace prehensile::gui

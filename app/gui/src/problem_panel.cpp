@@ -1,0 +1,557 @@
+#include "problem_panel.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QLocale>
+#include <QRegularExpression>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "hand_catalog.hpp"
+#include "prehensile/core/contact/contact_model.hpp"
+#include "prehensile/core/kinematics/hand_model.hpp"
+
+namespace prehensile::gui {
+
+QString formatNumber(double v) { return QString::number(v, 'g', QLocale::FloatingPointShortest); }
+
+namespace {
+
+const char* const kObjectTypes[] = {"ellipse", "ellipsoid", "sphere", "cylinder", "superquadric"};
+const char* const kModels[] = {"PC", "PCWF", "SF"};
+
+QString formatList(const double* v, int n) {
+  QStringList parts;
+  for (int i = 0; i < n; ++i) parts << formatNumber(v[i]);
+  return parts.join(' ');
+}
+
+std::optional<std::vector<double>> parseList(const QString& text) {
+  std::vector<double> values;
+  for (const QString& part : text.split(QRegularExpression("[\\s,;]+"), Qt::SkipEmptyParts)) {
+    bool ok = false;
+    const double v = part.toDouble(&ok);
+    if (!ok || !std::isfinite(v)) return std::nullopt;
+    values.push_back(v);
+  }
+  return values;
+}
+
+QString text(const QTableWidget* table, int row, int column) {
+  const QTableWidgetItem* item = table->item(row, column);
+  return item ? item->text() : QString();
+}
+
+bool checked(const QTableWidget* table, int row, int column) {
+  const QTableWidgetItem* item = table->item(row, column);
+  return item && item->checkState() == Qt::Checked;
+}
+
+QTableWidgetItem* textItem(const QString& text, bool editable = true) {
+  auto* item = new QTableWidgetItem(text);
+  if (!editable) item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+  return item;
+}
+
+QTableWidgetItem* checkItem(bool on, const QString& text = {}) {
+  auto* item = new QTableWidgetItem(text);
+  item->setFlags((item->flags() | Qt::ItemIsUserCheckable) & ~Qt::ItemIsEditable);
+  item->setCheckState(on ? Qt::Checked : Qt::Unchecked);
+  return item;
+}
+
+// Marks a cell as refused (red, message as tooltip) or clears it.
+void markCell(QTableWidget* table, int row, int column, const QString& message) {
+  QTableWidgetItem* item = table->item(row, column);
+  if (!item) return;
+  item->setBackground(message.isEmpty() ? QBrush() : QBrush(QColor(255, 205, 205)));
+  item->setToolTip(message);
+}
+
+double unitsPerMetre(const std::string& unit) {
+  if (unit == "mm") return 1000.0;
+  if (unit == "cm") return 100.0;
+  return 1.0;
+}
+
+QLabel* errorLabel() {
+  auto* label = new QLabel;
+  label->setStyleSheet("color: #b00020;");
+  label->setWordWrap(true);
+  label->setVisible(false);
+  return label;
+}
+
+}  // namespace
+
+GraspProblem ProblemPanel::defaultProblem(std::shared_ptr<const HandModel> hand) {
+  GraspProblem p;
+  p.name = hand->name;
+  const double k = unitsPerMetre(hand->length_unit);
+  // The paper's objects, scaled to the hand's unit: a planar hand gets Example 1's ellipse
+  // (0.8 x 0.7 cm), a spatial one Example 2's ellipsoid (60 x 40 x 20 mm).
+  p.object =
+      hand->planar
+          ? makeParametricSurface("ellipse", {{"semi_axes", {0.008 * k, 0.007 * k}}})
+          : makeParametricSurface("ellipsoid", {{"semi_axes", {0.06 * k, 0.04 * k, 0.02 * k}}});
+  for (int f = 0; f < hand->fingerCount(); ++f) {
+    ContactSpec c;
+    c.finger = f;
+    c.region = p.object->domain(0);
+    c.stiffness = Eigen::VectorXd::Ones(springCount(c.model, hand->planar));
+    p.contacts.push_back(c);
+  }
+  p.joint_stiffness = hand->default_joint_stiffness;
+  p.torque_min = hand->default_torque_min;
+  p.torque_max = hand->default_torque_max;
+  p.hand = std::move(hand);
+  return p;
+}
+
+ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
+    : QWidget(parent), catalog_(catalog) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+
+  auto* hand_box = new QGroupBox(tr("Hand"));
+  auto* hand_layout = new QVBoxLayout(hand_box);
+  hand_combo_ = new QComboBox;
+  hand_combo_->setObjectName("handCombo");
+  hand_info_ = new QLabel;
+  hand_info_->setStyleSheet("color: #555;");
+  hand_layout->addWidget(hand_combo_);
+  hand_layout->addWidget(hand_info_);
+  layout->addWidget(hand_box);
+
+  auto* object_box = new QGroupBox(tr("Object"));
+  auto* object_layout = new QVBoxLayout(object_box);
+  object_type_ = new QComboBox;
+  object_type_->setObjectName("objectType");
+  for (const char* type : kObjectTypes) object_type_->addItem(type);
+  dims_form_ = new QFormLayout;
+  object_error_ = errorLabel();
+  object_layout->addWidget(object_type_);
+  object_layout->addLayout(dims_form_);
+  object_layout->addWidget(object_error_);
+  layout->addWidget(object_box);
+
+  auto* contact_box = new QGroupBox(tr("Contacts (one row per finger)"));
+  auto* contact_layout = new QVBoxLayout(contact_box);
+  contacts_ = new QTableWidget(0, 9);
+  contacts_->setObjectName("contactTable");
+  contacts_->verticalHeader()->hide();
+  contacts_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  contacts_->setToolTip(
+      tr("Region: surface parameter ranges (lower, upper), or tick 'whole' for the whole patch"));
+  contacts_->setMinimumHeight(150);
+  contact_error_ = errorLabel();
+  contact_layout->addWidget(contacts_);
+  contact_layout->addWidget(contact_error_);
+  layout->addWidget(contact_box, 1);
+
+  auto* joint_box = new QGroupBox(tr("Joint springs and torque limits"));
+  auto* joint_layout = new QVBoxLayout(joint_box);
+  joints_ = new QTableWidget(0, 4);
+  joints_->setObjectName("jointTable");
+  joints_->verticalHeader()->hide();
+  joints_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  joints_->setMinimumHeight(260);
+  joint_error_ = errorLabel();
+  joint_layout->addWidget(joints_);
+  joint_layout->addWidget(joint_error_);
+  layout->addWidget(joint_box, 2);
+
+  auto* search_box = new QGroupBox(tr("Search"));
+  auto* search_layout = new QHBoxLayout(search_box);
+  starts_ = new QSpinBox;
+  starts_->setRange(1, 100000);
+  threads_ = new QSpinBox;
+  threads_->setRange(0, 256);
+  threads_->setSpecialValueText(tr("all cores"));
+  seed_ = new QSpinBox;
+  seed_->setRange(0, std::numeric_limits<int>::max());
+  search_layout->addWidget(new QLabel(tr("Starts")));
+  search_layout->addWidget(starts_);
+  search_layout->addWidget(new QLabel(tr("Threads")));
+  search_layout->addWidget(threads_);
+  search_layout->addWidget(new QLabel(tr("Seed")));
+  search_layout->addWidget(seed_);
+  layout->addWidget(search_box);
+
+  problem_error_ = errorLabel();
+  layout->addWidget(problem_error_);
+
+  fillHandCombo();
+  connect(hand_combo_, &QComboBox::currentIndexChanged, this, [this] { handChosen(); });
+  connect(object_type_, &QComboBox::currentIndexChanged, this, [this] { objectTypeChosen(); });
+  connect(contacts_, &QTableWidget::itemChanged, this, [this] { rebuild(tr("Edit contacts")); });
+  connect(joints_, &QTableWidget::itemChanged, this,
+          [this] { rebuild(tr("Edit joint springs and limits")); });
+  for (QSpinBox* spin : {starts_, threads_, seed_}) {
+    connect(spin, &QSpinBox::valueChanged, this, [this] { rebuild(tr("Edit search settings")); });
+  }
+}
+
+void ProblemPanel::fillHandCombo() {
+  const bool was = filling_;
+  filling_ = true;
+  hand_combo_->clear();
+  for (const HandEntry& e : catalog_.entries()) {
+    hand_combo_->addItem(QString::fromStdString(e.name), QString::fromStdString(e.sidecar_path));
+  }
+  filling_ = was;
+}
+
+void ProblemPanel::setProblem(const GraspProblem& problem) {
+  filling_ = true;
+  problem_ = problem;
+  const HandModel& hand = *problem.hand;
+  int index = hand_combo_->findData(QString::fromStdString(hand.sidecar_path.string()));
+  if (index < 0) {
+    const int found = catalog_.find(hand.sidecar_path);
+    if (found >= 0) {
+      index = found;
+    } else {
+      // A hand outside the data folders (named by a problem file): offer it too.
+      hand_combo_->addItem(QString::fromStdString(hand.name) + tr(" (from file)"),
+                           QString::fromStdString(hand.sidecar_path.string()));
+      index = hand_combo_->count() - 1;
+    }
+  }
+  hand_combo_->setCurrentIndex(index);
+  hand_info_->setText(tr("%1 fingers, %2 dofs, %3 hand, lengths in %4")
+                          .arg(hand.fingerCount())
+                          .arg(hand.dofCount())
+                          .arg(hand.planar ? tr("planar") : tr("spatial"))
+                          .arg(QString::fromStdString(hand.length_unit)));
+  fillObject();
+  fillContacts();
+  fillJoints();
+  starts_->setValue(problem.solver.starts);
+  threads_->setValue(problem.solver.threads);
+  seed_->setValue(static_cast<int>(
+      std::min<std::uint64_t>(problem.solver.seed, std::numeric_limits<int>::max())));
+  filling_ = false;
+  errors_.clear();
+  for (QLabel* label : {object_error_, contact_error_, joint_error_, problem_error_}) {
+    setFieldErrors(label, {});
+  }
+  emit validityChanged(true);
+}
+
+void ProblemPanel::fillObject() {
+  object_type_->setCurrentText(QString::fromStdString(problem_.object->type()));
+  while (dims_form_->rowCount() > 0) dims_form_->removeRow(0);
+  dims_.clear();
+  const QString unit = QString::fromStdString(problem_.hand->length_unit);
+  for (const auto& [name, values] : problem_.object->parameters()) {
+    auto* edit = new QLineEdit(formatList(values.data(), int(values.size())));
+    edit->setObjectName(QString::fromStdString("dim_" + name));
+    const bool lengths = name != "exponents";
+    dims_form_->addRow(QString::fromStdString(name) + (lengths ? " [" + unit + "]" : QString()),
+                       edit);
+    connect(edit, &QLineEdit::editingFinished, this, [this, edit] {
+      if (edit->isModified()) {
+        edit->setModified(false);
+        rebuild(tr("Edit object dimensions"));
+      }
+    });
+    dims_.emplace_back(name, edit);
+  }
+}
+
+void ProblemPanel::fillContacts() {
+  const HandModel& hand = *problem_.hand;
+  const int dims = problem_.object->parameterCount();
+  const QString unit = QString::fromStdString(hand.length_unit);
+  contacts_->clear();
+  contacts_->setRowCount(hand.fingerCount());
+  contacts_->setHorizontalHeaderLabels({tr("Finger"), tr("Model"), tr("μ"), tr("Align n"),
+                                        tr("Whole"), tr("Patch"), tr("Region lower"),
+                                        tr("Region upper"), tr("Stiffness [N/%1]").arg(unit)});
+  row_base_.assign(hand.fingerCount(), ContactSpec{});
+  for (int f = 0; f < hand.fingerCount(); ++f) {
+    const ContactSpec* used = nullptr;
+    for (const ContactSpec& c : problem_.contacts) used = c.finger == f ? &c : used;
+    ContactSpec spec;
+    if (used) {
+      spec = *used;
+    } else {
+      // An unused finger starts from the first contact's settings.
+      spec = problem_.contacts.empty() ? ContactSpec{} : problem_.contacts.front();
+      spec.finger = f;
+      spec.patch = 0;
+      spec.region = problem_.object->domain(0);
+      spec.use_pad = false;
+    }
+    row_base_[f] = spec;
+    const ParameterBox domain = problem_.object->domain(spec.patch);
+    const bool whole = (spec.region.lower - domain.lower).head(dims).isZero(0.0) &&
+                       (spec.region.upper - domain.upper).head(dims).isZero(0.0);
+    contacts_->setItem(f, kUse,
+                       checkItem(used != nullptr, QString::fromStdString(hand.fingers[f].name)));
+    auto* model = new QComboBox;
+    for (const char* m : kModels) model->addItem(m);
+    model->setCurrentText(QString::fromStdString(std::string(toString(spec.model))));
+    connect(model, &QComboBox::currentIndexChanged, this,
+            [this] { rebuild(tr("Change contact model")); });
+    contacts_->setCellWidget(f, kModel, model);
+    contacts_->setItem(f, kFriction, textItem(formatNumber(spec.friction)));
+    contacts_->setItem(f, kAlign, checkItem(spec.align_normal));
+    contacts_->setItem(f, kWhole, checkItem(whole));
+    contacts_->setItem(f, kPatch, textItem(QString::number(spec.patch)));
+    contacts_->setItem(f, kLower, textItem(formatList(spec.region.lower.data(), dims), !whole));
+    contacts_->setItem(f, kUpper, textItem(formatList(spec.region.upper.data(), dims), !whole));
+    contacts_->setItem(f, kStiffness,
+                       textItem(formatList(spec.stiffness.data(), int(spec.stiffness.size()))));
+  }
+}
+
+void ProblemPanel::fillJoints() {
+  const HandModel& hand = *problem_.hand;
+  const QString unit = QString::fromStdString(hand.length_unit);
+  joints_->clear();
+  joints_->setRowCount(hand.dofCount());
+  joints_->setHorizontalHeaderLabels({tr("Joint"), tr("K_q [N·%1/rad]").arg(unit),
+                                      tr("τ min [N·%1]").arg(unit), tr("τ max [N·%1]").arg(unit)});
+  for (int d = 0; d < hand.dofCount(); ++d) {
+    joints_->setItem(d, 0, textItem(QString::fromStdString(hand.dof_names[d]), false));
+    joints_->setItem(d, kJointStiffness, textItem(formatNumber(problem_.joint_stiffness[d])));
+    joints_->setItem(d, kTorqueMin, textItem(formatNumber(problem_.torque_min[d])));
+    joints_->setItem(d, kTorqueMax, textItem(formatNumber(problem_.torque_max[d])));
+  }
+}
+
+void ProblemPanel::handChosen() {
+  if (filling_) return;
+  const QString path = hand_combo_->currentData().toString();
+  std::shared_ptr<const HandModel> hand;
+  try {
+    const int index = catalog_.find(path.toStdString());
+    hand = index >= 0 ? catalog_.load(index)
+                      : std::make_shared<const HandModel>(loadHand(path.toStdString()));
+  } catch (const std::exception& e) {
+    setFieldErrors(problem_error_, {QString::fromStdString(e.what())});
+    return;
+  }
+  const GraspProblem before = problem_;
+  GraspProblem after = defaultProblem(hand);
+  after.solver = before.solver;
+  setProblem(after);
+  emit edited(tr("Choose hand %1").arg(QString::fromStdString(hand->name)), before, problem_);
+}
+
+void ProblemPanel::objectTypeChosen() {
+  if (filling_) return;
+  const std::string type = object_type_->currentText().toStdString();
+  const double r = problem_.object->boundingRadius();
+  std::vector<std::pair<std::string, std::vector<double>>> dims;
+  if (type == "ellipse") dims = {{"semi_axes", {r, 0.8 * r}}};
+  if (type == "ellipsoid") dims = {{"semi_axes", {r, 0.67 * r, 0.33 * r}}};
+  if (type == "sphere") dims = {{"radius", {0.5 * r}}};
+  if (type == "cylinder") dims = {{"radius", {0.4 * r}}, {"length", {r}}};
+  if (type == "superquadric") dims = {{"semi_axes", {r, 0.67 * r, 0.5 * r}}, {"exponents", {1, 1}}};
+  std::shared_ptr<const ParametricSurface> object;
+  try {
+    object = makeParametricSurface(type, dims);
+  } catch (const std::exception& e) {
+    setFieldErrors(object_error_, {QString::fromStdString(e.what())});
+    return;
+  }
+  if (object->planar() != problem_.hand->planar) {
+    setFieldErrors(object_error_, {tr("A %1 hand needs a %2 object")
+                                       .arg(problem_.hand->planar ? "planar" : "spatial")
+                                       .arg(problem_.hand->planar ? "planar" : "spatial")});
+    filling_ = true;
+    object_type_->setCurrentText(QString::fromStdString(problem_.object->type()));
+    filling_ = false;
+    return;
+  }
+  const GraspProblem before = problem_;
+  GraspProblem after = problem_;
+  after.object = object;
+  // Regions belong to the old parametrisation: every contact takes the new whole patch 0.
+  for (ContactSpec& c : after.contacts) {
+    c.patch = 0;
+    c.region = object->domain(0);
+  }
+  setProblem(after);
+  emit edited(tr("Change object to %1").arg(QString::fromStdString(type)), before, problem_);
+}
+
+void ProblemPanel::setFieldErrors(QLabel* label, const QStringList& messages) {
+  label->setText(messages.join('\n'));
+  label->setVisible(!messages.isEmpty());
+}
+
+void ProblemPanel::rebuild(const QString& what) {
+  if (filling_) return;
+  filling_ = true;  // marking cells changes items, which must not re-enter
+  GraspProblem p = problem_;
+  const HandModel& hand = *p.hand;
+  QStringList object_errors, contact_errors, joint_errors;
+
+  // Object.
+  std::vector<std::pair<std::string, std::vector<double>>> dims;
+  for (const auto& [name, edit] : dims_) {
+    const auto values = parseList(edit->text());
+    if (!values || values->empty()) {
+      object_errors << tr("%1: expected numbers").arg(QString::fromStdString(name));
+    } else {
+      dims.emplace_back(name, *values);
+    }
+  }
+  if (object_errors.isEmpty() && dims != p.object->parameters()) {
+    try {
+      p.object = makeParametricSurface(p.object->type(), dims);
+    } catch (const std::exception& e) {
+      object_errors << QString::fromStdString(e.what());
+    }
+  }
+  const int pdims = p.object->parameterCount();
+
+  // Contacts.
+  p.contacts.clear();
+  for (int f = 0; f < contacts_->rowCount(); ++f) {
+    const QString finger = QString::fromStdString(hand.fingers[f].name);
+    ContactSpec c = row_base_[f];
+    for (int col = kFriction; col <= kStiffness; ++col) markCell(contacts_, f, col, {});
+    auto refuse = [&](int col, const QString& message) {
+      markCell(contacts_, f, col, message);
+      contact_errors << finger + ": " + message;
+    };
+    const auto* model_box = qobject_cast<QComboBox*>(contacts_->cellWidget(f, kModel));
+    c.model = parseContactModel(model_box->currentText().toStdString()).value_or(c.model);
+    bool ok = false;
+    c.friction = text(contacts_, f, kFriction).toDouble(&ok);
+    if (!ok || !(c.friction > 0.0)) refuse(kFriction, tr("friction must be a number > 0"));
+    c.align_normal = checked(contacts_, f, kAlign);
+    c.patch = text(contacts_, f, kPatch).toInt(&ok);
+    if (!ok || c.patch < 0 || c.patch >= p.object->patchCount()) {
+      refuse(kPatch, tr("patch must be 0 to %1").arg(p.object->patchCount() - 1));
+      c.patch = 0;
+    }
+    const ParameterBox domain = p.object->domain(c.patch);
+    const bool whole = checked(contacts_, f, kWhole);
+    for (int col : {kLower, kUpper}) {
+      QTableWidgetItem* item = contacts_->item(f, col);
+      item->setFlags(whole ? item->flags() & ~Qt::ItemIsEditable
+                           : item->flags() | Qt::ItemIsEditable);
+    }
+    if (whole) {
+      c.region = domain;
+      contacts_->item(f, kLower)->setText(formatList(domain.lower.data(), pdims));
+      contacts_->item(f, kUpper)->setText(formatList(domain.upper.data(), pdims));
+    } else {
+      const auto lower = parseList(text(contacts_, f, kLower));
+      const auto upper = parseList(text(contacts_, f, kUpper));
+      const QString need = tr("%n parameter(s)", "", pdims);
+      if (!lower || int(lower->size()) != pdims) refuse(kLower, tr("lower needs %1").arg(need));
+      if (!upper || int(upper->size()) != pdims) refuse(kUpper, tr("upper needs %1").arg(need));
+      if (lower && upper && int(lower->size()) == pdims && int(upper->size()) == pdims) {
+        c.region = ParameterBox{};
+        for (int i = 0; i < pdims; ++i) {
+          c.region.lower[i] = (*lower)[i];
+          c.region.upper[i] = (*upper)[i];
+        }
+        if (!domain.contains(c.region, pdims)) {
+          refuse(kLower, tr("region must lie in the patch domain [%1] to [%2] with lower <= upper")
+                             .arg(formatList(domain.lower.data(), pdims))
+                             .arg(formatList(domain.upper.data(), pdims)));
+        }
+      }
+    }
+    const int springs = springCount(c.model, hand.planar);
+    const auto stiffness = parseList(text(contacts_, f, kStiffness));
+    if (!stiffness || stiffness->empty()) {
+      refuse(kStiffness, tr("stiffness: expected %1 numbers > 0").arg(springs));
+    } else {
+      // A model change keeps the normal spring and fills the others from it.
+      std::vector<double> k = *stiffness;
+      if (int(k.size()) != springs) {
+        k.resize(springs, k.front());
+        contacts_->item(f, kStiffness)->setText(formatList(k.data(), springs));
+      }
+      c.stiffness = Eigen::Map<const Eigen::VectorXd>(k.data(), springs);
+      if (!(c.stiffness.minCoeff() > 0.0)) refuse(kStiffness, tr("stiffness must be > 0"));
+      if (!hand.planar && springs >= 3 && c.stiffness[1] != c.stiffness[2]) {
+        refuse(kStiffness, tr("the two tangential springs must be equal"));
+      }
+    }
+    if (checked(contacts_, f, kUse)) p.contacts.push_back(c);
+  }
+  if (p.contacts.empty()) contact_errors << tr("at least one finger must make a contact");
+
+  // Joints.
+  for (int d = 0; d < joints_->rowCount(); ++d) {
+    const QString joint = QString::fromStdString(hand.dof_names[d]);
+    double values[3] = {0, 0, 0};
+    bool all_ok = true;
+    for (int col = kJointStiffness; col <= kTorqueMax; ++col) {
+      markCell(joints_, d, col, {});
+      bool ok = false;
+      values[col - 1] = text(joints_, d, col).toDouble(&ok);
+      if (!ok || !std::isfinite(values[col - 1])) {
+        markCell(joints_, d, col, tr("not a number"));
+        joint_errors << joint + ": " + tr("not a number");
+        all_ok = false;
+      }
+    }
+    if (!all_ok) continue;
+    auto refuse = [&](int col, const QString& message) {
+      markCell(joints_, d, col, message);
+      joint_errors << joint + ": " + message;
+    };
+    if (!(values[0] > 0.0)) refuse(kJointStiffness, tr("stiffness must be > 0"));
+    if (values[1] < 0.0) refuse(kTorqueMin, tr("τ min must be >= 0"));
+    if (values[2] <= 0.0) refuse(kTorqueMax, tr("τ max must be > 0"));
+    if (values[1] > values[2]) {
+      refuse(kTorqueMin, tr("τ min %1 is above τ max %2").arg(values[1]).arg(values[2]));
+    }
+    p.joint_stiffness[d] = values[0];
+    p.torque_min[d] = values[1];
+    p.torque_max[d] = values[2];
+  }
+
+  p.solver.starts = starts_->value();
+  p.solver.threads = threads_->value();
+  p.solver.seed = static_cast<std::uint64_t>(seed_->value());
+
+  QStringList problem_errors;
+  if (object_errors.isEmpty() && contact_errors.isEmpty() && joint_errors.isEmpty()) {
+    try {
+      validate(p);  // the final word: what the solver itself would refuse
+    } catch (const std::exception& e) {
+      problem_errors << QString::fromStdString(e.what());
+    }
+  }
+  setFieldErrors(object_error_, object_errors);
+  setFieldErrors(contact_error_, contact_errors);
+  setFieldErrors(joint_error_, joint_errors);
+  setFieldErrors(problem_error_, problem_errors);
+  errors_ = object_errors + contact_errors + joint_errors + problem_errors;
+  filling_ = false;
+  emit validityChanged(errors_.isEmpty());
+  if (!errors_.isEmpty()) return;
+  const GraspProblem before = problem_;
+  const bool object_changed = p.object != before.object;
+  problem_ = std::move(p);
+  if (object_changed) {
+    // New dimensions move the patch domains: refresh the whole-surface regions shown.
+    filling_ = true;
+    fillContacts();
+    filling_ = false;
+  }
+  emit edited(what, before, problem_);
+}
+
+}  // namespace prehensile::gui

@@ -1,0 +1,270 @@
+#include "results_panel.hpp"
+
+#include <QCheckBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QTextBrowser>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "prehensile/core/kinematics/hand_model.hpp"
+#include "session.hpp"
+
+namespace prehensile::gui {
+
+namespace {
+
+enum Column { kRank, kEnergy, kViolation, kClearance, kTorque, kFeasible, kStart, kColumns };
+
+QTableWidgetItem* numberItem(double v) {
+  auto* item = new QTableWidgetItem;
+  item->setData(Qt::DisplayRole, v);  // a double, so the column sorts numerically
+  item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+  item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+  return item;
+}
+
+QString num(double v, int precision = 4) { return QString::number(v, 'g', precision); }
+
+QString vec3(const Eigen::Vector3d& v) {
+  return QString("(%1, %2, %3)").arg(num(v.x())).arg(num(v.y())).arg(num(v.z()));
+}
+
+const char* const kTight = "<span style='color:#b36b00'>";
+const char* const kBad = "<span style='color:#b00020'><b>";
+
+}  // namespace
+
+QString graspDetailsHtml(const GraspProblem& problem, const GraspSolution& s) {
+  const HandModel& hand = *problem.hand;
+  const QString unit = QString::fromStdString(hand.length_unit);
+  QString html;
+  html += QString(
+              "<b>%1</b>, energy %2 N·%3, max violation %4, clearance %5 %3 (touching), "
+              "%6 %3 (grasping), start %7, %8 iterations<br>")
+              .arg(s.feasible ? "Feasible" : "<span style='color:#b00020'>Infeasible</span>")
+              .arg(num(s.energy, 6))
+              .arg(unit)
+              .arg(num(s.max_violation, 3))
+              .arg(num(s.clearance, 4))
+              .arg(num(s.clearance_grasping, 4))
+              .arg(s.start_index)
+              .arg(s.iterations);
+  html += QString("Palm at %1 %2<br>").arg(vec3(s.X_WP.translation())).arg(unit);
+
+  html += QString(
+              "<table border=0 cellspacing=0 cellpadding=2><tr><th align=left>joint</th>"
+              "<th>q touching</th><th>q grasping</th><th>q reference</th><th>τ [N·%1]</th>"
+              "<th align=left>constraints</th></tr>")
+              .arg(unit);
+  int tight_count = 0, violated_count = 0;
+  for (int d = 0; d < hand.dofCount() && d < s.torques.size(); ++d) {
+    const double tau = std::abs(s.torques[d]);
+    QStringList notes;
+    const double tmin = problem.torque_min[d], tmax = problem.torque_max[d];
+    const double slack = 1e-3 * std::max(1.0, tmax);
+    if (tau < tmin - slack) {
+      notes << QString(kBad) + "below τ min</b></span>";
+      ++violated_count;
+    } else if (tau <= tmin + slack) {
+      notes << QString(kTight) + "tight: τ min</span>";
+      ++tight_count;
+    }
+    if (tau > tmax + slack) {
+      notes << QString(kBad) + "above τ max</b></span>";
+      ++violated_count;
+    } else if (tau >= tmax - slack) {
+      notes << QString(kTight) + "tight: τ max</span>";
+      ++tight_count;
+    }
+    for (const Eigen::VectorXd* q : {&s.q_touching, &s.q_grasping, &s.q_reference}) {
+      if ((*q)[d] <= hand.dof_lower[d] + 1e-4 || (*q)[d] >= hand.dof_upper[d] - 1e-4) {
+        notes << QString(kTight) + "at joint limit</span>";
+        ++tight_count;
+        break;
+      }
+    }
+    html += QString(
+                "<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td>"
+                "<td align=right>%4</td><td align=right>%5</td><td>%6</td></tr>")
+                .arg(QString::fromStdString(hand.dof_names[d]))
+                .arg(num(s.q_touching[d]))
+                .arg(num(s.q_grasping[d]))
+                .arg(num(s.q_reference[d]))
+                .arg(num(s.torques[d]))
+                .arg(notes.join(", "));
+  }
+  html += "</table><br>";
+
+  html += QString(
+              "<table border=0 cellspacing=0 cellpadding=2><tr><th align=left>finger</th>"
+              "<th>point [%1]</th><th>f normal [N]</th><th>|f tangential| [N]</th>"
+              "<th>|f_t| / μ f_n</th><th align=left>constraints</th></tr>")
+              .arg(unit);
+  for (const SolvedContact& c : s.contacts) {
+    double mu = 0.0;
+    for (const ContactSpec& spec : problem.contacts)
+      mu = spec.finger == c.finger ? spec.friction : mu;
+    const Eigen::Vector3d n = c.normal.normalized();
+    const double fn = -c.force.dot(n);  // the finger pushes into the object
+    const double ft = (c.force + fn * n).norm();
+    const double ratio = fn > 0.0 && mu > 0.0 ? ft / (mu * fn) : 0.0;
+    QString note;
+    if (fn < 0.0 || ratio > 1.0 + 1e-4) {
+      note = QString(kBad) + "outside the friction cone</b></span>";
+      ++violated_count;
+    } else if (ratio > 0.98) {
+      note = QString(kTight) + "tight: on the cone's edge</span>";
+      ++tight_count;
+    }
+    const QString finger = c.finger >= 0 && c.finger < hand.fingerCount()
+                               ? QString::fromStdString(hand.fingers[c.finger].name)
+                               : QString::number(c.finger);
+    html += QString(
+                "<tr><td>%1</td><td>%2</td><td align=right>%3</td><td align=right>%4</td>"
+                "<td align=right>%5</td><td>%6</td></tr>")
+                .arg(finger)
+                .arg(vec3(c.point))
+                .arg(num(fn))
+                .arg(num(ft))
+                .arg(num(ratio, 3))
+                .arg(note);
+  }
+  html += "</table><br>";
+  if (s.violations.empty()) {
+    html += QString("No constraint violated; %1 tight.").arg(tight_count);
+  } else {
+    html += "<b>Violated constraint groups:</b><ul>";
+    for (const ConstraintViolation& v : s.violations) {
+      html += QString("<li>%1: %2 (%3)</li>")
+                  .arg(QString::fromStdString(v.group).toHtmlEscaped())
+                  .arg(num(v.value, 3))
+                  .arg(QString::fromStdString(v.detail).toHtmlEscaped());
+    }
+    html += "</ul>";
+  }
+  (void)violated_count;
+  return html;
+}
+
+ResultsPanel::ResultsPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  auto* toggles = new QHBoxLayout;
+  const char* const names[5] = {"touching", "grasping", "reference", "forces", "friction cones"};
+  for (int i = 0; i < 5; ++i) {
+    toggles_[i] = new QCheckBox(tr(names[i]));
+    toggles_[i]->setChecked(true);
+    toggles->addWidget(toggles_[i]);
+    connect(toggles_[i], &QCheckBox::toggled, this, &ResultsPanel::sceneOptionsChanged);
+  }
+  toggles->addStretch();
+  layout->addLayout(toggles);
+
+  auto* splitter = new QSplitter(Qt::Horizontal);
+  table_ = new QTableWidget(0, kColumns);
+  table_->setObjectName("resultsTable");
+  table_->setHorizontalHeaderLabels({tr("#"), tr("Energy"), tr("Max violation"), tr("Clearance"),
+                                     tr("max |τ|"), tr("Feasible"), tr("Start")});
+  table_->verticalHeader()->hide();
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->setSortingEnabled(true);
+  details_ = new QTextBrowser;
+  details_->setObjectName("graspDetails");
+  splitter->addWidget(table_);
+  splitter->addWidget(details_);
+  splitter->setStretchFactor(0, 1);
+  splitter->setStretchFactor(1, 1);
+  splitter->setSizes({560, 700});
+  layout->addWidget(splitter, 1);
+
+  connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
+    if (!filling_) emit selectionChanged(selectedIndex());
+  });
+}
+
+void ResultsPanel::clear() {
+  filling_ = true;
+  table_->setRowCount(0);
+  solutions_.clear();
+  details_->clear();
+  filling_ = false;
+}
+
+void ResultsPanel::setResult(const GraspProblem& problem, const SynthesisResult& result) {
+  clear();
+  filling_ = true;
+  for (const GraspSolution* s : listedSolutions(result)) solutions_.push_back(*s);
+  table_->setSortingEnabled(false);  // rows would move while they are filled
+  table_->setRowCount(count());
+  for (int i = 0; i < count(); ++i) {
+    const GraspSolution& s = solutions_[i];
+    auto* rank = numberItem(i + 1);
+    rank->setData(Qt::UserRole, i);
+    table_->setItem(i, kRank, rank);
+    table_->setItem(i, kEnergy, numberItem(s.energy));
+    table_->setItem(i, kViolation, numberItem(s.max_violation));
+    table_->setItem(i, kClearance, numberItem(s.clearance));
+    table_->setItem(i, kTorque,
+                    numberItem(s.torques.size() ? s.torques.cwiseAbs().maxCoeff() : 0.0));
+    auto* feasible = new QTableWidgetItem(s.feasible ? tr("yes") : tr("no"));
+    feasible->setFlags(feasible->flags() & ~Qt::ItemIsEditable);
+    table_->setItem(i, kFeasible, feasible);
+    table_->setItem(i, kStart, numberItem(s.start_index));
+  }
+  table_->setSortingEnabled(true);
+  table_->sortByColumn(kEnergy, Qt::AscendingOrder);  // best first, whatever was sorted before
+  const QString unit = QString::fromStdString(problem.hand->length_unit);
+  table_->setHorizontalHeaderLabels({tr("#"), tr("Energy [N·%1]").arg(unit), tr("Max violation"),
+                                     tr("Clearance [%1]").arg(unit), tr("max |τ| [N·%1]").arg(unit),
+                                     tr("Feasible"), tr("Start")});
+  filling_ = false;
+}
+
+int ResultsPanel::selectedIndex() const {
+  const auto rows = table_->selectionModel()->selectedRows(kRank);
+  if (rows.isEmpty()) return -1;
+  return rows.front().data(Qt::UserRole).toInt();
+}
+
+void ResultsPanel::select(int index) {
+  for (int row = 0; row < table_->rowCount(); ++row) {
+    if (table_->item(row, kRank)->data(Qt::UserRole).toInt() == index) {
+      table_->selectRow(row);
+      return;
+    }
+  }
+  table_->clearSelection();
+}
+
+const GraspSolution* ResultsPanel::solution(int index) const {
+  return index >= 0 && index < count() ? &solutions_[index] : nullptr;
+}
+
+void ResultsPanel::showDetails(const GraspProblem& problem, const GraspSolution* solution) {
+  if (solution) {
+    details_->setHtml(graspDetailsHtml(problem, *solution));
+  } else {
+    details_->clear();
+  }
+}
+
+render::GraspSceneOptions ResultsPanel::sceneOptions() const {
+  render::GraspSceneOptions options;
+  options.configurations.clear();
+  const render::HandConfiguration configs[3] = {render::HandConfiguration::kTouching,
+                                                render::HandConfiguration::kGrasping,
+                                                render::HandConfiguration::kReference};
+  for (int i = 0; i < 3; ++i) {
+    if (toggles_[i]->isChecked()) options.configurations.push_back(configs[i]);
+  }
+  options.show_forces = toggles_[3]->isChecked();
+  options.show_cones = toggles_[4]->isChecked();
+  return options;
+}
+
+}  // namespace prehensile::gui

@@ -1,0 +1,45 @@
+#pragma once
+// A workbench session: the problem being edited, the results of its last solve and which
+// grasp is selected, saved as one JSON file ("prehensile-session/1"). The problem part is
+// exactly the problem file the command line reads; the results keep every number bit-exact.
+
+#include <QString>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "prehensile/core/io/problem_file.hpp"
+#include "prehensile/core/optim/grasp_problem.hpp"
+#include "prehensile/core/optim/grasp_solution.hpp"
+
+namespace prehensile::gui {
+
+inline constexpr const char* kSessionFormat = "prehensile-session/1";
+
+struct Session {
+  GraspProblem problem;
+  SynthesisResult result;
+  bool has_result = false;
+  int selected = -1;  ///< Index into listedSolutions(result), or -1.
+};
+
+/// The grasps the results list shows: the distinct feasible ones, or when there are none the
+/// best infeasible attempt (so the user sees how close it came).
+std::vector<const GraspSolution*> listedSolutions(const SynthesisResult& result);
+
+/// The session as JSON text; relative paths in it are relative to `session_path`'s folder.
+std::string serializeSession(const Session& session, const std::filesystem::path& session_path);
+/// @throws std::runtime_error naming `origin` and what is wrong.
+Session parseSession(const std::string& text, const std::filesystem::path& origin,
+                     const ProblemSearchPaths& search);
+
+/// What a JSON file claims to be: "session", "problem" or "" (unreadable or unknown).
+std::string sniffFileKind(const std::filesystem::path& path);
+
+/// Reads a whole file. @throws std::runtime_error naming the path.
+std::string readTextFile(const std::filesystem::path& path);
+/// Writes through QSaveFile, so a failure or crash leaves the old file intact.
+/// @throws std::runtime_error naming the path and the reason.
+void writeTextFileAtomically(const QString& path, const std::string& text);
+
+}  // namespace prehensile::gui
