@@ -1,7 +1,7 @@
 // Solver benchmark on the paper's examples, the real solve path end to end:
 //  - per-start time on one thread (median, p90), feasible fraction, distinct grasps;
 //  - feasible grasps per second with every thread.
-// usage: prehensile-bench [--example 1|2|all] [--starts N] [--method slsqp|auglag]
+// usage: prehensile-bench [--example 1|2|all|objects] [--starts N] [--method slsqp|auglag]
 //                         [--no-staged] [--threads T]
 #include <algorithm>
 #include <chrono>
@@ -28,10 +28,11 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (idx - lo) * (v[hi] - v[lo]);
 }
 
-void run(const std::string& file, int starts, OptimizerMethod method, bool staged, int threads) {
+void run(const std::filesystem::path& file, int starts, OptimizerMethod method, bool staged,
+         int threads) {
   const std::filesystem::path root = PREHENSILE_DATA_DIR;
-  GraspProblem problem =
-      readProblemFile(root / "resources/problems" / file, ProblemSearchPaths{{root}});
+  const std::filesystem::path path = file.is_absolute() ? file : root / "resources/problems" / file;
+  GraspProblem problem = readProblemFile(path, ProblemSearchPaths{{root}});
   problem.solver.method = method;
   problem.solver.staged_initialisation = staged;
   if (starts > 0) problem.solver.starts = starts;
@@ -95,9 +96,10 @@ int main(int argc, char** argv) {
     } else if (a == "--compare-staging") {
       staged = {true, false};
     } else {
-      std::fprintf(stderr,
-                   "usage: prehensile-bench [--example 1|2|all] [--starts N] [--threads T]\n"
-                   "       [--method slsqp|auglag|both] [--no-staged | --compare-staging]\n");
+      std::fprintf(
+          stderr,
+          "usage: prehensile-bench [--example 1|2|all|objects] [--starts N] [--threads T]\n"
+          "       [--method slsqp|auglag|both] [--no-staged | --compare-staging]\n");
       return 2;
     }
   }
@@ -105,7 +107,20 @@ int main(int argc, char** argv) {
   for (OptimizerMethod m : methods)
     for (bool s : staged) {
       if (example == "1" || example == "all") run("example1.json", starts, m, s, threads);
-      if (example == "2" || example == "all") run("example2.json", starts, m, s, threads);
+      if (example == "2" || example == "all" || example == "objects")
+        run("example2.json", starts, m, s, threads);
+      if (example == "objects") {
+        // The shipped mesh objects (SAH with pads), next to the parametric ellipsoid above.
+        std::vector<std::filesystem::path> files;
+        const std::filesystem::path objects =
+            std::filesystem::path(PREHENSILE_DATA_DIR) / "objects";
+        for (const auto& dir : std::filesystem::directory_iterator(objects))
+          if (dir.is_directory())
+            for (const auto& f : std::filesystem::directory_iterator(dir.path()))
+              if (f.path().extension() == ".json") files.push_back(f.path());
+        std::sort(files.begin(), files.end());
+        for (const auto& f : files) run(f, starts, m, s, threads);
+      }
     }
   return 0;
 }

@@ -16,6 +16,7 @@
 #include "analysis/quality_json.hpp"
 #include "internal/json_helpers.hpp"
 #include "prehensile/core/analysis/quality_file.hpp"
+#include "prehensile/core/object/mesh_surface.hpp"
 
 namespace prehensile {
 namespace {
@@ -179,7 +180,17 @@ std::string serializeDocument(const GraspProblem& problem, const SynthesisResult
                   {"dofs", hand.dof_names}};
   Json object;
   object["type"] = problem.object->type();
+  if (const auto* mesh = dynamic_cast<const MeshSurface*>(problem.object.get())) {
+    // The mesh file (absolute) and its regions, so that readers rebuild the same object.
+    object["file"] = mesh->spec().file.string();
+    object["scale"] = mesh->spec().scale;
+    object["regions"] = Json::array();
+    for (const MeshRegion& r : mesh->spec().regions)
+      object["regions"].push_back(
+          {{"name", r.name}, {"center", internal::vectorJson(r.center)}, {"radius", r.radius}});
+  }
   for (const auto& [key, values] : problem.object->parameters()) {
+    if (object.contains(key)) continue;  // written above
     object[key] = values.size() == 1
                       ? internal::numberJson(values[0])
                       : internal::vectorJson(Eigen::Map<const Eigen::VectorXd>(
@@ -417,6 +428,29 @@ class SolutionReader {
     const Pointer at = Pointer("/object");
     if (!o.is_object()) r_.failValue(at, "an object", o);
     const std::string type = r_.string(r_.member(o, at, "type", "the object type"), at / "type");
+    if (type == "mesh") {
+      MeshObjectSpec spec;
+      spec.file_text = r_.string(r_.member(o, at, "file", "the mesh file"), at / "file");
+      spec.file = spec.file_text;
+      if (o.contains("scale")) spec.scale = r_.number(o["scale"], at / "scale");
+      if (o.contains("regions") && o["regions"].is_array()) {
+        for (std::size_t i = 0; i < o["regions"].size(); ++i) {
+          const Json& rj = o["regions"][i];
+          const Pointer rat = at / "regions" / i;
+          MeshRegion region;
+          region.name = rj.value("name", "region" + std::to_string(i));
+          region.center = r_.vector(r_.member(rj, rat, "center", "[x, y, z]"), rat / "center", 3);
+          region.radius = r_.number(r_.member(rj, rat, "radius", "a length"), rat / "radius");
+          spec.regions.push_back(region);
+        }
+      }
+      try {
+        p.object = loadMeshSurface(spec);
+      } catch (const std::exception& e) {
+        r_.failMessage(at, e.what());
+      }
+      return;
+    }
     std::vector<std::pair<std::string, std::vector<double>>> dims;
     for (const auto& item : o.items()) {
       if (item.key() == "type") continue;
