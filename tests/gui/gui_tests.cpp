@@ -299,6 +299,9 @@ class GuiTests : public QObject {
     window->resize(1280, 860);
     QVERIFY(solveAndWait(*window));
     window->statusBar()->clearMessage();  // carries the wall time
+    // The view is framed on the first grasp shown during the search, which depends on which
+    // worker finishes first: frame the final grasp so that the picture is deterministic.
+    window->view()->fitToScene();
     QTest::qWait(200);
     const QImage shot = window->grab().toImage();
     const QString actual_path = QString(GUI_OUTPUT_DIR) + "/workbench.actual.png";
