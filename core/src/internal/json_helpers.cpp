@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "prehensile/core/object/mesh_surface.hpp"
+
 namespace prehensile::internal {
 
 std::string describeJson(const Json& value) {
@@ -246,4 +248,24 @@ std::string prettyJson(const Json& value) {
   return out;
 }
 
+Json objectJson(const ParametricSurface& object) {
+  Json j;
+  j["type"] = object.type();
+  if (const auto* mesh = dynamic_cast<const MeshSurface*>(&object)) {
+    // The resolved path, so that the file reads back from wherever it is written.
+    j["file"] = mesh->spec().file.string();
+    j["scale"] = mesh->spec().scale;
+    j["regions"] = Json::array();
+    for (const MeshRegion& r : mesh->spec().regions)
+      j["regions"].push_back(
+          {{"name", r.name}, {"center", vectorJson(r.center)}, {"radius", r.radius}});
+  }
+  for (const auto& [key, values] : object.parameters()) {
+    if (j.contains(key)) continue;  // written above
+    j[key] = values.size() == 1 ? numberJson(values[0])
+                                : vectorJson(Eigen::Map<const Eigen::VectorXd>(
+                                      values.data(), static_cast<Eigen::Index>(values.size())));
+  }
+  return j;
+}
 }  // namespace prehensile::internal

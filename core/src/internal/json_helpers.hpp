@@ -10,6 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include "prehensile/core/object/parametric_surface.hpp"
+
 namespace prehensile::internal {
 
 // Ordered, so that written files keep the contract's field order.
@@ -70,6 +72,9 @@ Json numberJson(double v);
 Json vectorJson(const Eigen::VectorXd& v);
 Json vector3Json(const Eigen::Vector3d& v);
 Json matrixJson(const Eigen::MatrixXd& m);
+/// An object as problem and solution files write it: its type and named dimensions, and for
+/// a mesh its file (absolute), scale and contact regions.
+Json objectJson(const ParametricSurface& object);
 
 /// Indented JSON text in which arrays of scalars stay on one line, so that vectors and
 /// matrix rows read naturally. Numbers keep nlohmann's round-trip precision.

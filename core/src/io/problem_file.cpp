@@ -308,9 +308,9 @@ class ProblemParser {
                        {"finger", "region", "model", "friction", "torsional_friction", "stiffness",
                         "align_normal", "fingertip"});
     } else {
-      r_.requireObject(value, at,
-                       {"model", "friction", "torsional_friction", "stiffness", "align_normal",
-                        "fingertip"});
+      r_.requireObject(
+          value, at,
+          {"model", "friction", "torsional_friction", "stiffness", "align_normal", "fingertip"});
     }
     if (value.contains("model")) {
       const std::string text = r_.string(value["model"], at / "model");
@@ -565,25 +565,7 @@ std::string serializeProblem(const GraspProblem& p) {
   root["name"] = p.name;
   root["hand"] = handPathText(p);
 
-  Json object;
-  object["type"] = p.object->type();
-  if (const auto* mesh = dynamic_cast<const MeshSurface*>(p.object.get())) {
-    // The resolved path, so that the file reads back from wherever it is written.
-    object["file"] = mesh->spec().file.string();
-    object["scale"] = mesh->spec().scale;
-    object["regions"] = Json::array();
-    for (const MeshRegion& r : mesh->spec().regions) {
-      object["regions"].push_back(
-          {{"name", r.name}, {"center", internal::vectorJson(r.center)}, {"radius", r.radius}});
-    }
-  }
-  for (const auto& [key, values] : p.object->parameters()) {
-    if (object.contains(key)) continue;  // written above
-    object[key] = values.size() == 1
-                      ? internal::numberJson(values[0])
-                      : internal::vectorJson(Eigen::Map<const Eigen::VectorXd>(
-                            values.data(), static_cast<Eigen::Index>(values.size())));
-  }
+  const Json object = internal::objectJson(*p.object);
   root["object"] = object;
 
   // Every contact spelled out, so that the file round-trips without relying on defaults.

@@ -178,24 +178,7 @@ std::string serializeDocument(const GraspProblem& problem, const SynthesisResult
                   {"length_unit", hand.length_unit},
                   {"planar", hand.planar},
                   {"dofs", hand.dof_names}};
-  Json object;
-  object["type"] = problem.object->type();
-  if (const auto* mesh = dynamic_cast<const MeshSurface*>(problem.object.get())) {
-    // The mesh file (absolute) and its regions, so that readers rebuild the same object.
-    object["file"] = mesh->spec().file.string();
-    object["scale"] = mesh->spec().scale;
-    object["regions"] = Json::array();
-    for (const MeshRegion& r : mesh->spec().regions)
-      object["regions"].push_back(
-          {{"name", r.name}, {"center", internal::vectorJson(r.center)}, {"radius", r.radius}});
-  }
-  for (const auto& [key, values] : problem.object->parameters()) {
-    if (object.contains(key)) continue;  // written above
-    object[key] = values.size() == 1
-                      ? internal::numberJson(values[0])
-                      : internal::vectorJson(Eigen::Map<const Eigen::VectorXd>(
-                            values.data(), static_cast<Eigen::Index>(values.size())));
-  }
+  const Json object = internal::objectJson(*problem.object);
   root["object"] = object;
   root["problem"] = problemJson(problem);
 

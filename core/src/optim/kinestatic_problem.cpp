@@ -307,24 +307,8 @@ void KinestaticProblem::Impl::buildLayout() {
 void KinestaticProblem::Impl::buildSamples() {
   const int ns = std::max(problem->phalanx_samples, 1);
   // Radius of a link's collision geometry: the margin its axis points must keep.
-  auto linkRadius = [&](int link) {
-    double r = 0;
-    for (const LinkShape& s : hand->links[link].collisions) {
-      switch (s.kind) {
-        case LinkShape::Kind::kCylinder:
-        case LinkShape::Kind::kCapsule:
-        case LinkShape::Kind::kSphere:
-          r = std::max(r, s.size(0));
-          break;
-        case LinkShape::Kind::kBox:
-          r = std::max(r, 0.5 * s.size.minCoeff());
-          break;
-        case LinkShape::Kind::kMesh:
-          break;
-      }
-    }
-    return r;
-  };
+  // The margin an axis point keeps: the link's radius, the same rule as the clearance check.
+  auto linkRadius = [&](int link) { return prehensile::linkRadius(hand->links[link]); };
   for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
     const ContactData& c = contacts[ci];
     const Finger& f = hand->fingers[c.finger];
