@@ -300,12 +300,91 @@ Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
   return scene;
 }
 
+Color regionColor(int contact) {
+  static const Color palette[] = {{0.85f, 0.15f, 0.55f, 1.0f},
+                                  {0.10f, 0.65f, 0.70f, 1.0f},
+                                  {0.95f, 0.80f, 0.10f, 1.0f},
+                                  {0.55f, 0.30f, 0.85f, 1.0f},
+                                  {0.95f, 0.45f, 0.05f, 1.0f}};
+  const int n = static_cast<int>(sizeof palette / sizeof palette[0]);
+  return palette[((contact % n) + n) % n];
+}
+
+namespace {
+
+/// A region of the object as a grid of surface points lifted a little along the normal, so
+/// that it lies on top of the object's own tessellation. Planar objects: a band in z.
+Mesh regionMesh(const ParametricSurface& object, int patch, const ParameterBox& box, double lift,
+                double half_height) {
+  Mesh mesh;
+  const int n = 40;
+  if (object.parameterCount() == 1) {
+    for (int i = 0; i <= n; ++i) {
+      const double g = box.lower(0) + (box.upper(0) - box.lower(0)) * i / n;
+      const SurfacePoint sp = object.evaluate(patch, Eigen::Vector2d(g, 0.0));
+      for (double z : {-half_height, half_height}) {
+        mesh.positions.push_back((sp.p + lift * sp.n + Eigen::Vector3d(0, 0, z)).cast<float>());
+        mesh.normals.push_back(sp.n.cast<float>());
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      const auto a = static_cast<std::uint32_t>(2 * i);
+      mesh.indices.insert(mesh.indices.end(), {a, a + 2, a + 1, a + 1, a + 2, a + 3});
+    }
+    return mesh;
+  }
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const Eigen::Vector2d g(box.lower(0) + (box.upper(0) - box.lower(0)) * i / n,
+                              box.lower(1) + (box.upper(1) - box.lower(1)) * j / n);
+      const SurfacePoint sp = object.evaluate(patch, g);
+      mesh.positions.push_back((sp.p + lift * sp.n).cast<float>());
+      mesh.normals.push_back(sp.n.cast<float>());
+    }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const auto a = static_cast<std::uint32_t>(i * (n + 1) + j), b = a + n + 1;
+      // Both windings: the parametrisation's orientation varies between objects.
+      mesh.indices.insert(mesh.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+      mesh.indices.insert(mesh.indices.end(), {a, a + 1, b, a + 1, b + 1, b});
+    }
+  return mesh;
+}
+
+}  // namespace
+
 Scene buildGraspScene(const GraspProblem& problem, const GraspSolution& solution,
                       const GraspSceneOptions& options) {
   if (!problem.hand) throw std::invalid_argument("the grasp problem has no hand");
   std::vector<double> friction;
   for (const auto& contact : problem.contacts) friction.push_back(contact.friction);
-  return buildGraspScene(*problem.hand, problem.object.get(), solution, friction, options);
+  Scene scene = buildGraspScene(*problem.hand, problem.object.get(), solution, friction, options);
+  if (!options.show_regions || !problem.object) return scene;
+  const ParametricSurface& object = *problem.object;
+  const double r = object.boundingRadius();
+  for (std::size_t c = 0; c < problem.contacts.size(); ++c) {
+    const ContactSpec& spec = problem.contacts[c];
+    if (spec.patch < 0 || spec.patch >= object.patchCount()) continue;
+    // The whole patch is the default "anywhere": drawing it would only repaint the object.
+    const ParameterBox domain = object.domain(spec.patch);
+    bool whole = true;
+    for (int a = 0; a < object.parameterCount(); ++a)
+      whole = whole && std::abs(spec.region.lower(a) - domain.lower(a)) < 1e-9 &&
+              std::abs(spec.region.upper(a) - domain.upper(a)) < 1e-9;
+    if (whole) continue;
+    MeshInstance instance;
+    instance.mesh = scene.addMesh(regionMesh(object, spec.patch, spec.region, 0.006 * r, 0.03 * r));
+    instance.color = regionColor(static_cast<int>(c));
+    instance.color.a = options.region_alpha;
+    const int finger = spec.finger;
+    const std::string name = finger >= 0 && finger < problem.hand->fingerCount()
+                                 ? problem.hand->fingers[finger].name
+                                 : std::to_string(c);
+    instance.group = "region " + name;
+    scene.instances.push_back(instance);
+    scene.legend.push_back({"region " + name, instance.color});
+  }
+  return scene;
 }
 
 }  // namespace prehensile::render

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
 
 #include "grasp_scenes.hpp"
+#include "prehensile/core/object/parametric_surface.hpp"
+#include "prehensile/core/optim/grasp_problem.hpp"
 #include "render_test_support.hpp"
 
 namespace prehensile::render {
@@ -119,6 +122,56 @@ TEST(GraspScene, FingertipsLandOnTheirConfigurationColour) {
       }
     }
   }
+}
+
+// A narrow contact region is drawn on the object in its finger's colour: its vertices lie on
+// the surface (lifted by the stated offset), and the region's centre, seen from the camera,
+// shows the region colour.
+TEST(GraspScene, ContactRegionsAreDrawnOnTheObject) {
+  const HandModel hand = loadShippedHand("schunk_sah");
+  GraspProblem problem;
+  problem.hand = std::make_shared<const HandModel>(hand);
+  problem.object = makeParametricSurface("ellipsoid", {{"semi_axes", {60.0, 40.0, 20.0}}});
+  ContactSpec contact;
+  contact.finger = 0;
+  contact.region = problem.object->domain(0);
+  problem.contacts.push_back(contact);  // whole surface: not drawn
+  // The top of the ellipsoid (g2 near 0, normal +z), seen by the top view.
+  contact.finger = 1;
+  contact.region.lower = Eigen::Vector2d(0.0, 0.05);
+  contact.region.upper = Eigen::Vector2d(2 * M_PI, 0.6);
+  problem.contacts.push_back(contact);
+  GraspSceneOptions options;
+  options.configurations = {};
+  options.show_grid = false;
+  options.show_legend = false;
+  options.show_palm_axes = false;
+  options.show_contacts = false;
+  options.show_forces = false;
+  options.show_cones = false;
+  options.camera.preset = ViewPreset::kTop;
+  const Scene scene = buildGraspScene(problem, test::sahSolution(hand), options);
+  int regions = 0;
+  for (const MeshInstance& instance : scene.instances) {
+    if (instance.group.rfind("region", 0) != 0) continue;
+    ++regions;
+    EXPECT_EQ(instance.group, "region index");
+    for (const Eigen::Vector3f& v : scene.meshes[instance.mesh].positions)
+      EXPECT_NEAR(problem.object->insideOutside(v.cast<double>()).value, 0.006 * 60.0, 0.25);
+  }
+  EXPECT_EQ(regions, 1);
+
+  const int w = 320, h = 240;
+  const Image image = test::sharedRenderer().render(scene, w, h);
+  // A point inside the ring g2 in [0.05, 0.6]: g1 = 0, g2 = 0.3.
+  const Eigen::Vector3d inside(60.0 * std::sin(0.3), 0.0, 20.0 * std::cos(0.3));
+  const auto px = projectToPixel(sceneCamera(scene, w, h), w, h, inside);
+  ASSERT_TRUE(px.has_value());
+  const std::uint8_t* p = image.pixel(static_cast<int>(px->x()), static_cast<int>(px->y()));
+  const Color c = regionColor(1);  // teal: green and blue well above red
+  ASSERT_GT(c.g, c.r);
+  EXPECT_GT(p[1], p[0] + 30);
+  EXPECT_GT(p[2], p[0] + 30);
 }
 
 // Example 2 of the paper: SAH (three fingers) and an ellipsoid, three configurations.

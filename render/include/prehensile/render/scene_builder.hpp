@@ -46,6 +46,10 @@ struct GraspSceneOptions {
   /// each arrow ending at its contact; clearer for thin planar fingers, but hidden inside
   /// fat fingertips.
   bool wrench_inside = true;
+  /// Contact regions narrower than their whole patch, drawn on the object in each finger's
+  /// colour (GraspProblem overload only: the regions come from the problem).
+  bool show_regions = true;
+  float region_alpha = 0.85f;
   bool show_palm_axes = true;
   bool show_grid = true;
   bool show_legend = true;
@@ -75,7 +79,11 @@ Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
                       const GraspSolution& solution, const std::vector<double>& friction,
                       const GraspSceneOptions& options = {});
 
-/// Same, taking the hand, object and friction coefficients from the problem.
+/// The colour of contact region c (a fixed palette, distinct from the configurations').
+Color regionColor(int contact);
+
+/// Same, taking the hand, object and friction coefficients from the problem, and drawing the
+/// contact regions.
 /// @throws std::invalid_argument when the problem has no hand.
 Scene buildGraspScene(const GraspProblem& problem, const GraspSolution& solution,
                       const GraspSceneOptions& options = {});
