@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "arguments.hpp"
 #include "commands.hpp"
 #include "data_paths.hpp"
 #include "prehensile/core/analysis/batch.hpp"
@@ -60,23 +61,6 @@ int usageError(const std::string& message) {
   std::fprintf(stderr, "prehensile-cli batch: %s\n(see prehensile-cli help batch)\n",
                message.c_str());
   return 2;
-}
-
-template <typename T>
-bool parseNumber(const std::string& text, T& value) {
-  try {
-    std::size_t used = 0;
-    if constexpr (std::is_same_v<T, int>) {
-      value = std::stoi(text, &used);
-    } else if constexpr (std::is_same_v<T, double>) {
-      value = std::stod(text, &used);
-    } else {
-      value = std::stoull(text, &used);
-    }
-    return used == text.size();
-  } catch (const std::exception&) {
-    return false;
-  }
 }
 
 struct BatchArgs {

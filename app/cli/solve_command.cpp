@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "arguments.hpp"
 #include "commands.hpp"
 #include "data_paths.hpp"
 #include "prehensile/core/analysis/quality_file.hpp"
@@ -68,23 +69,6 @@ int usageError(const std::string& message) {
   std::fprintf(stderr, "prehensile-cli solve: %s\n(see prehensile-cli help solve)\n",
                message.c_str());
   return 2;
-}
-
-template <typename T>
-bool parseNumber(const std::string& text, T& value) {
-  try {
-    std::size_t used = 0;
-    if constexpr (std::is_same_v<T, int>) {
-      value = std::stoi(text, &used);
-    } else if constexpr (std::is_same_v<T, double>) {
-      value = std::stod(text, &used);
-    } else {
-      value = std::stoull(text, &used);
-    }
-    return used == text.size();
-  } catch (const std::exception&) {
-    return false;
-  }
 }
 
 class ProgressDisplay {
@@ -326,8 +310,8 @@ int runSolve(const std::vector<std::string>& args) {
 }
 
 namespace {
-const CommandRegistration kSolve{"solve", "synthesise grasps for a problem file (or --example)",
-                                 10, &runSolve};
+const CommandRegistration kSolve{"solve", "synthesise grasps for a problem file (or --example)", 10,
+                                 &runSolve};
 }  // namespace
 
 }  // namespace prehensile::cli
