@@ -19,6 +19,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "prehensile/core/object/cylinder.hpp"
 #include "prehensile/core/object/ellipsoid.hpp"
@@ -397,13 +398,17 @@ SignedDistance planarSignedDistance(const ShapeSupport& s, const ObjectSupport& 
 
 /// Signed distance over the unit sphere of directions: a Fibonacci sampling, then a pattern
 /// search with a shrinking step. Used for the penetration depth of primitive pairs.
-SignedDistance spatialSignedDistance(const ShapeSupport& s, const ObjectSupport& e) {
-  auto g = [&](const Eigen::Vector3d& u) { return -s.h(-u) - e.h(u); };
+/// Maximises g over unit directions: the best of `samples` directions of a Fibonacci sphere,
+/// then a pattern search on the sphere down to step `tolerance`. Used for signed distances
+/// of convex shapes from their support functions.
+template <typename Function>
+std::pair<Eigen::Vector3d, double> maximiseOverSphere(const Function& g, int samples,
+                                                      double tolerance) {
   Eigen::Vector3d best_u = Eigen::Vector3d::UnitZ();
   double best_g = -std::numeric_limits<double>::infinity();
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < kSphereSamples; ++i) {
-    const double z = 1.0 - (2.0 * i + 1.0) / kSphereSamples;
+  for (int i = 0; i < samples; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / samples;
     const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
     const Eigen::Vector3d u(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
     const double gi = g(u);
@@ -412,7 +417,7 @@ SignedDistance spatialSignedDistance(const ShapeSupport& s, const ObjectSupport&
       best_u = u;
     }
   }
-  for (double delta = 0.1; delta > 1e-10;) {
+  for (double delta = 0.1; delta > tolerance;) {
     const Eigen::Vector3d a = best_u.unitOrthogonal(), b = best_u.cross(a);
     bool moved = false;
     for (const Eigen::Vector3d& t : std::array<Eigen::Vector3d, 4>{a, -a, b, -b}) {
@@ -427,6 +432,12 @@ SignedDistance spatialSignedDistance(const ShapeSupport& s, const ObjectSupport&
     }
     if (!moved) delta *= 0.5;
   }
+  return {best_u, best_g};
+}
+
+SignedDistance spatialSignedDistance(const ShapeSupport& s, const ObjectSupport& e) {
+  auto g = [&](const Eigen::Vector3d& u) { return -s.h(-u) - e.h(u); };
+  const auto [best_u, best_g] = maximiseOverSphere(g, kSphereSamples, 1e-10);
   return witness(s, e, best_u, best_g, false);
 }
 
@@ -435,35 +446,7 @@ SignedDistance spatialSignedDistance(const ShapeSupport& s, const ObjectSupport&
 SignedDistance shapePairSignedDistance(const ShapeSupport& a, const ShapeSupport& b) {
   // u points from b to a: g(u) = min_{x in a} u.x - max_{y in b} u.y.
   auto g = [&](const Eigen::Vector3d& u) { return -a.h(-u) - b.h(u); };
-  Eigen::Vector3d best_u = Eigen::Vector3d::UnitZ();
-  double best_g = -std::numeric_limits<double>::infinity();
-  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-  constexpr int kSamples = 1000;  // hand pairs are many; the refinement below does the rest
-  for (int i = 0; i < kSamples; ++i) {
-    const double z = 1.0 - (2.0 * i + 1.0) / kSamples;
-    const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const Eigen::Vector3d u(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
-    const double gi = g(u);
-    if (gi > best_g) {
-      best_g = gi;
-      best_u = u;
-    }
-  }
-  for (double delta = 0.1; delta > 1e-9;) {
-    const Eigen::Vector3d p = best_u.unitOrthogonal(), q = best_u.cross(p);
-    bool moved = false;
-    for (const Eigen::Vector3d& t : std::array<Eigen::Vector3d, 4>{p, -p, q, -q}) {
-      const Eigen::Vector3d u = (best_u + delta * t).normalized();
-      const double gu = g(u);
-      if (gu > best_g) {
-        best_g = gu;
-        best_u = u;
-        moved = true;
-        break;
-      }
-    }
-    if (!moved) delta *= 0.5;
-  }
+  const auto [best_u, best_g] = maximiseOverSphere(g, 1000, 1e-9);
   SignedDistance r;
   r.distance = best_g;
   r.p_link = a.point(-best_u);
