@@ -110,18 +110,21 @@ TEST(GraspSynthesis, CancelStopsPromptly) {
   std::atomic<bool> cancel{false};
   SynthesisOptions options;
   options.cancel = &cancel;
+  std::chrono::steady_clock::time_point cancelled_at;
   std::thread stopper([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    cancelled_at = std::chrono::steady_clock::now();
     cancel = true;
   });
-  const auto t0 = std::chrono::steady_clock::now();
   const SynthesisResult r = synthesizeGrasps(p, options);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto returned_at = std::chrono::steady_clock::now();
   stopper.join();
+  const double seconds = std::chrono::duration<double>(returned_at - cancelled_at).count();
   EXPECT_TRUE(r.stats.cancelled);
   EXPECT_LT(r.stats.starts, 200);
-  EXPECT_LT(seconds, 5.0);  // generous: a stop is honoured within one evaluation
+  // Generous, for sanitizer builds on a loaded machine: a stop is honoured within one
+  // evaluation, a few milliseconds in a release build.
+  EXPECT_LT(seconds, 3.0);
 }
 
 TEST(GraspSynthesis, ProgressIsReportedForEveryStart) {

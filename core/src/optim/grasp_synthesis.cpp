@@ -250,8 +250,16 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
   const VectorXd& ub = p.upperBounds();
   VectorXd y = 0.5 * (lb + ub);
   InitialGuess hook;
-  const bool hooked =
-      P.initial_guess && P.initial_guess(P, rng, hook) && hook.q_touching.size() == L.dofs;
+  // A hook's guess is used only when it is complete and finite; anything else falls back to
+  // the generic guess rather than seeding the optimiser with NaN.
+  auto usable = [&](const InitialGuess& g) {
+    if (g.q_touching.size() != L.dofs || !g.q_touching.allFinite()) return false;
+    if (!g.X_WP.matrix().allFinite()) return false;
+    for (const Eigen::Vector2d& gamma : g.gamma)
+      if (!gamma.allFinite()) return false;
+    return true;
+  };
+  const bool hooked = P.initial_guess && P.initial_guess(P, rng, hook) && usable(hook);
   for (int k = 0; k < L.dofs; ++k)
     y(L.q_touching + k) =
         hooked ? hook.q_touching(k) : middleBiased(rng, lb(L.q_touching + k), ub(L.q_touching + k));
@@ -306,6 +314,9 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
     }
   y.segment(L.q_grasping, L.dofs) = y.segment(L.q_touching, L.dofs);
   y.segment(L.q_reference, L.dofs) = y.segment(L.q_touching, L.dofs);
+  // A hook may place joints or surface parameters outside their bounds, which the optimiser
+  // refuses as a starting point: start from the nearest point inside them.
+  if (hooked) return y.cwiseMax(lb).cwiseMin(ub);
   return y;
 }
 
@@ -604,12 +615,16 @@ StartOutcome runStart(KinestaticProblem& formulation, int index) {
   const int attempts = S.staged_initialisation ? std::max(1, S.staged_attempts) : 1;
   for (int attempt = 0; attempt < attempts && !out.cancelled; ++attempt) {
     if (attempt > 0 && elapsed() > S.max_seconds_per_start) break;
+    // The time budget is the start's, not each stage's: every optimiser run gets what is left.
+    auto remaining = [&] { return std::max(1e-3, S.max_seconds_per_start - elapsed()); };
+    opt.max_seconds = remaining();
     VectorXd y = randomGuess(formulation, rng);
     if (S.staged_initialisation) {
       const bool staged = stagedGuess(formulation, *optimizer, opt, index, attempt, y, out);
       if (out.cancelled) break;
       if (!staged && attempt + 1 < attempts) continue;
     }
+    opt.max_seconds = remaining();
     OptimizeResult r = optimizer->minimize(full, y, opt);
     out.evaluations += r.evaluations;
     out.cancelled = r.cancelled;
@@ -619,6 +634,7 @@ StartOutcome runStart(KinestaticProblem& formulation, int index) {
     if (!out.cancelled && v > S.feasibility_tolerance && v < 1e-2) {
       OptimizeOptions o2 = opt;
       o2.max_evaluations = std::max(50, opt.max_evaluations / 2);
+      o2.max_seconds = remaining();
       r = optimizer->minimize(full, y, o2);
       out.evaluations += r.evaluations;
       out.cancelled = r.cancelled;

@@ -1019,7 +1019,12 @@ void KinestaticProblem::inequalities(const VectorXd& y, VectorXd& c, MatrixXd* j
 
 double KinestaticProblem::maxScaledViolation(const VectorXd& y) {
   Impl& I = *impl_;
+  // std::max drops NaN operands, so a point with a NaN anywhere would look feasible: treat it
+  // as infinitely violated instead.
+  constexpr double kNotANumberPoint = std::numeric_limits<double>::infinity();
+  if (!y.allFinite()) return kNotANumberPoint;
   I.evaluate(y, false);
+  if (!I.eq.allFinite() || !I.in.allFinite()) return kNotANumberPoint;
   double v = 0;
   if (I.eq.size()) v = std::max(v, I.eq.cwiseAbs().maxCoeff());
   if (I.in.size()) v = std::max(v, I.in.maxCoeff());
@@ -1109,7 +1114,7 @@ GraspSolution KinestaticProblem::decode(const VectorXd& y) {
     for (int r = 0; r < I.in.size(); ++r) v = std::max(v, I.in(r)*I.in_rows[r].scale);
     s.max_violation = v;
   }
-  s.feasible = worst_scaled <= tol;
+  s.feasible = worst_scaled <= tol && std::isfinite(s.energy);
 
   PointEval et, eg;
   for (std::size_t ci = 0; ci < I.contacts.size(); ++ci) {

@@ -1,0 +1,230 @@
+// The solver on problems that push it to its edges: degenerate regions, singular and broken
+// starting points, unreachable objects, infeasible limits, tight budgets. Whatever happens, a
+// solve ends with a clear status, nothing it returns holds NaN, and every grasp it calls
+// feasible passes the independent checker.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "prehensile/core/io/problem_file.hpp"
+#include "prehensile/core/io/solution_file.hpp"
+#include "prehensile/core/optim/grasp_synthesis.hpp"
+#include "prehensile/core/optim/kinestatic_problem.hpp"
+#include "support/solution_checker.hpp"
+
+namespace prehensile {
+namespace {
+
+const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
+
+GraspProblem example(const std::string& file) {
+  return readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}});
+}
+
+bool finite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
+
+/// Every number a caller could read from a solution is finite.
+void expectFinite(const GraspSolution& s, const std::string& what) {
+  SCOPED_TRACE(what);
+  EXPECT_TRUE(std::isfinite(s.energy));
+  EXPECT_TRUE(std::isfinite(s.max_violation));
+  EXPECT_TRUE(s.q_touching.allFinite());
+  EXPECT_TRUE(s.q_grasping.allFinite());
+  EXPECT_TRUE(s.q_reference.allFinite());
+  EXPECT_TRUE(s.torques.allFinite());
+  EXPECT_TRUE(finite(s.X_WP));
+  for (const SolvedContact& c : s.contacts) {
+    EXPECT_TRUE(c.point.allFinite());
+    EXPECT_TRUE(c.normal.allFinite());
+    EXPECT_TRUE(c.force.allFinite());
+    EXPECT_TRUE(c.moment.allFinite());
+  }
+}
+
+/// The result is well formed: finite numbers everywhere, feasible grasps independently
+/// verified, and when nothing is feasible a best attempt that says what it violates.
+void expectClearOutcome(const GraspProblem& problem, const SynthesisResult& r,
+                        const std::string& name) {
+  for (const GraspSolution& s : r.solutions) {
+    EXPECT_TRUE(s.feasible);
+    expectFinite(s, name + " solution");
+  }
+  if (!r.solutions.empty()) {
+    const auto path = std::filesystem::temp_directory_path() / ("prehensile_" + name + ".json");
+    writeFileAtomically(path, serializeSolution(problem, r, kRoot));
+    const auto failures = checker::checkSolutionFile(path, kRoot);
+    EXPECT_TRUE(failures.empty()) << checker::formatFailures(failures);
+  } else if (!r.stats.cancelled && r.stats.starts > 0) {
+    ASSERT_TRUE(r.has_best_infeasible) << name;
+    EXPECT_FALSE(r.best_infeasible.feasible);
+    EXPECT_GT(r.best_infeasible.max_violation, 0.0);
+    EXPECT_FALSE(r.best_infeasible.violations.empty()) << name << ": no violated group named";
+  }
+}
+
+SynthesisOptions quick() {
+  SynthesisOptions o;
+  o.diagnose_infeasible = false;
+  return o;
+}
+
+TEST(SolverRobustness, NonFiniteStateIsNeverFeasible) {
+  // A point with NaN anywhere must count as violated, not pass every comparison.
+  GraspProblem p = example("example1.json");
+  KinestaticProblem formulation(std::make_shared<const GraspProblem>(p));
+  Eigen::VectorXd y = 0.5 * (formulation.lowerBounds() + formulation.upperBounds());
+  y(0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(formulation.maxScaledViolation(y) <= p.solver.feasibility_tolerance);
+  EXPECT_FALSE(formulation.decode(y).feasible);
+  y(0) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(formulation.decode(y).feasible);
+}
+
+TEST(SolverRobustness, PointRegionEndsWithAClearStatus) {
+  // A region of zero extent: the contact point is fixed on the object.
+  GraspProblem p = example("example1.json");
+  for (ContactSpec& c : p.contacts)
+    c.region.upper = c.region.lower = 0.5 * (c.region.lower + c.region.upper);
+  p.solver.starts = 4;
+  p.solver.threads = 2;
+  const SynthesisResult r = synthesizeGrasps(p, quick());
+  EXPECT_EQ(r.stats.starts, 4);
+  expectClearOutcome(p, r, "point_region");
+  for (const GraspSolution& s : r.solutions)
+    for (std::size_t c = 0; c < s.contacts.size(); ++c)
+      EXPECT_NEAR(s.contacts[c].gamma(0), p.contacts[c].region.lower(0), 1e-9);
+}
+
+TEST(SolverRobustness, ZeroStiffnessIsRefusedNamingTheField) {
+  GraspProblem p = example("example1.json");
+  p.joint_stiffness(2) = 0.0;
+  try {
+    synthesizeGrasps(p);
+    FAIL() << "zero joint stiffness accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/joint_stiffness/2"), std::string::npos) << e.what();
+  }
+  p = example("example1.json");
+  p.contacts[1].stiffness(0) = 0.0;
+  try {
+    synthesizeGrasps(p);
+    FAIL() << "zero contact stiffness accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stiffness/0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SolverRobustness, SingularStartingConfigurationIsSurvived) {
+  // Straight fingers (all joints zero): the finger Jacobians lose rank there.
+  GraspProblem p = example("example1.json");
+  p.initial_guess = [](const GraspProblem& problem, std::mt19937_64&, InitialGuess& g) {
+    g.q_touching = Eigen::VectorXd::Zero(problem.hand->dofCount());
+    g.X_WP = Eigen::Isometry3d::Identity();
+    return true;
+  };
+  p.solver.starts = 4;
+  p.solver.threads = 2;
+  const SynthesisResult r = synthesizeGrasps(p, quick());
+  expectClearOutcome(p, r, "singular_start");
+}
+
+TEST(SolverRobustness, BrokenHookGuessFallsBackToTheGenericOne) {
+  // A plugin hook that hands back NaN, a wrong size or values outside the joint limits.
+  int call = 0;
+  GraspProblem p = example("example1.json");
+  p.initial_guess = [&call](const GraspProblem& problem, std::mt19937_64&, InitialGuess& g) {
+    const int dofs = problem.hand->dofCount();
+    switch (call++ % 3) {
+      case 0:
+        g.q_touching = Eigen::VectorXd::Constant(dofs, std::numeric_limits<double>::quiet_NaN());
+        break;
+      case 1:
+        g.q_touching = Eigen::VectorXd::Zero(dofs + 1);
+        break;
+      default:
+        g.q_touching = Eigen::VectorXd::Constant(dofs, 1e6);
+        g.gamma.assign(problem.contacts.size(), Eigen::Vector2d::Constant(1e9));
+    }
+    return true;
+  };
+  p.solver.starts = 6;
+  p.solver.threads = 1;  // the hook counts calls; one thread keeps that simple
+  const SynthesisResult r = synthesizeGrasps(p, quick());
+  EXPECT_EQ(r.stats.starts, 6);
+  expectClearOutcome(p, r, "broken_hook");
+  EXPECT_FALSE(r.solutions.empty()) << "the generic guesses should still find grasps";
+}
+
+TEST(SolverRobustness, UnreachableObjectIsReportedInfeasible) {
+  // The palm may only sit far beyond the fingers' reach of the ellipse.
+  GraspProblem p = example("example1.json");
+  p.has_palm_bounds = true;
+  p.palm_bounds.lower = Eigen::Vector3d(20.0, 20.0, 0.0);
+  p.palm_bounds.upper = Eigen::Vector3d(21.0, 21.0, 0.0);
+  p.solver.starts = 3;
+  p.solver.threads = 2;
+  SynthesisOptions o;
+  o.diagnose_infeasible = true;
+  const SynthesisResult r = synthesizeGrasps(p, o);
+  EXPECT_TRUE(r.solutions.empty());
+  expectClearOutcome(p, r, "unreachable");
+  bool reach_named = false;
+  for (const ConstraintViolation& v : r.best_infeasible.violations)
+    reach_named = reach_named || v.group.find("reach") != std::string::npos ||
+                  v.group.find("bound") != std::string::npos;
+  EXPECT_TRUE(reach_named) << "the best attempt should name reachability";
+  EXPECT_TRUE(r.diagnosis.ran);
+  EXPECT_FALSE(r.diagnosis.summary.empty());
+}
+
+TEST(SolverRobustness, TimeBudgetBoundsEveryStart) {
+  // The printed Example 1 is infeasible, so every start spends its attempts to the end; with
+  // an iteration budget far beyond reach, only the time budget can stop it.
+  GraspProblem p = example("example1_paper.json");
+  p.solver.max_iterations = 1000000;
+  p.solver.max_seconds_per_start = 0.05;
+  KinestaticProblem formulation(std::make_shared<const GraspProblem>(p));
+  for (int i = 0; i < 3; ++i) {
+    const StartOutcome o = runStart(formulation, i);
+    EXPECT_FALSE(o.solution.feasible);
+    expectFinite(o.solution, "budgeted start");
+    // Every optimiser run gets what is left of the start's budget; one last evaluation and
+    // the decoding may run over, never several budgets.
+    EXPECT_LT(o.time_ms, 1000.0 * 4 * p.solver.max_seconds_per_start + 200.0) << "start " << i;
+  }
+}
+
+TEST(SolverRobustness, IterationBudgetEndsEveryStart) {
+  GraspProblem p = example("example2.json");
+  p.solver.max_iterations = 3;
+  p.solver.starts = 4;
+  p.solver.threads = 2;
+  const SynthesisResult r = synthesizeGrasps(p, quick());
+  EXPECT_EQ(r.stats.starts, 4);
+  expectClearOutcome(p, r, "iteration_budget");
+}
+
+TEST(SolverRobustness, AbsurdBudgetsAreRefusedNamingTheField) {
+  auto expectRefused = [](GraspProblem p, const std::string& field) {
+    try {
+      synthesizeGrasps(p, quick());
+      ADD_FAILURE() << field << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  GraspProblem p = example("example1.json");
+  p.solver.starts = 0;
+  expectRefused(p, "/solver/starts");
+  p = example("example1.json");
+  p.solver.max_seconds_per_start = std::numeric_limits<double>::quiet_NaN();
+  expectRefused(p, "/solver/max_seconds_per_start");
+}
+
+}  // namespace
+}  // namespace prehensile
