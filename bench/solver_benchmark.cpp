@@ -1,23 +1,45 @@
 // Solver benchmark on the paper's examples, the real solve path end to end:
 //  - per-start time on one thread (median, p90), feasible fraction, distinct grasps;
-//  - feasible grasps per second with every thread.
-// usage: prehensile-bench [--example 1|2|all|objects] [--starts N] [--method slsqp|auglag]
-//                         [--no-staged] [--threads T]
+//  - feasible grasps per second with every thread;
+//  - --example clearance: the clearance post-check (ClearanceChecker) on a 100k-triangle mesh,
+//    and the import of a 1M-triangle mesh (time and peak memory).
+// usage: prehensile-bench [--example 1|2|all|objects|clearance] [--starts N]
+//                         [--method slsqp|auglag] [--no-staged] [--threads T]
+#include <time.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/io/problem_file.hpp"
+#include "prehensile/core/kinematics/forward_kinematics.hpp"
+#include "prehensile/core/object/mesh.hpp"
+#include "prehensile/core/object/mesh_surface.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 
 namespace {
 
 using namespace prehensile;
+
+/// CPU time of the calling thread: steadier than wall time on a shared machine.
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
@@ -40,10 +62,12 @@ void run(const std::filesystem::path& file, int starts, OptimizerMethod method, 
 
   // One thread: each start timed alone.
   KinestaticProblem formulation(shared);
-  std::vector<double> times;
+  std::vector<double> times, cpu_times;
   int feasible = 0;
   for (int i = 0; i < problem.solver.starts; ++i) {
+    const double cpu0 = threadCpuMs();
     const StartOutcome o = runStart(formulation, i);
+    cpu_times.push_back(threadCpuMs() - cpu0);
     times.push_back(o.time_ms);
     feasible += o.solution.feasible;
   }
@@ -53,14 +77,213 @@ void run(const std::filesystem::path& file, int starts, OptimizerMethod method, 
   const double per_second = r.stats.feasible / (r.stats.wall_time_ms / 1000.0);
   std::printf(
       "%-22s %-7s %-6s starts %4d | per start (1 thread): median %8.2f ms, p90 %8.2f ms"
-      " | feasible %5.1f %% | distinct %3d | best energy %9.4g | %d threads: %7.1f "
-      "feasible/s (%.0f ms)\n",
+      " (CPU: median %8.2f ms) | feasible %5.1f %% | distinct %3d | best energy %9.4g | %d "
+      "threads: %7.1f feasible/s (%.0f ms)\n",
       problem.name.c_str(), method == OptimizerMethod::kSlsqp ? "slsqp" : "auglag",
       staged ? "staged" : "plain", problem.solver.starts, percentile(times, 0.5),
-      percentile(times, 0.9), 100.0 * feasible / problem.solver.starts, r.stats.distinct,
-      r.solutions.empty() ? 0.0 : r.solutions.front().energy, r.stats.threads, per_second,
-      r.stats.wall_time_ms);
+      percentile(times, 0.9), percentile(cpu_times, 0.5), 100.0 * feasible / problem.solver.starts,
+      r.stats.distinct, r.solutions.empty() ? 0.0 : r.solutions.front().energy, r.stats.threads,
+      per_second, r.stats.wall_time_ms);
   std::fflush(stdout);
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// A closed bumpy ellipsoid (latitude-longitude grid, one vertex per pole): 2 nu (nv - 1)
+/// triangles, gentle low-frequency bumps like objects/blob.
+Mesh bumpyEllipsoid(const Eigen::Vector3d& axes, int nu, int nv) {
+  Mesh m;
+  auto point = [&](double theta, double phi) -> Eigen::Vector3d {
+    const double bump = 1.0 + 0.03 * std::sin(3 * theta) * std::sin(2 * phi) +
+                        0.02 * std::cos(2 * theta + 1.0) * std::sin(3 * phi);
+    return Eigen::Vector3d(axes.x() * std::cos(theta) * std::sin(phi),
+                           axes.y() * std::sin(theta) * std::sin(phi), axes.z() * std::cos(phi)) *
+           bump;
+  };
+  m.vertices.push_back(point(0.0, 0.0));
+  for (int j = 1; j < nv; ++j)
+    for (int i = 0; i < nu; ++i)
+      m.vertices.push_back(point(2 * std::numbers::pi * i / nu, std::numbers::pi * j / nv));
+  m.vertices.push_back(point(0.0, std::numbers::pi));
+  const int south = static_cast<int>(m.vertices.size()) - 1;
+  auto ring = [&](int j, int i) { return 1 + (j - 1) * nu + (i % nu); };
+  for (int i = 0; i < nu; ++i) m.triangles.emplace_back(0, ring(1, i), ring(1, i + 1));
+  for (int j = 1; j + 1 < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      m.triangles.emplace_back(ring(j, i), ring(j + 1, i), ring(j + 1, i + 1));
+      m.triangles.emplace_back(ring(j, i), ring(j + 1, i + 1), ring(j, i + 1));
+    }
+  for (int i = 0; i < nu; ++i)
+    m.triangles.emplace_back(south, ring(nv - 1, i + 1), ring(nv - 1, i));
+  return m;
+}
+
+/// Binary STL: a triangle soup, as scanners and CAD exports write it.
+void writeBinaryStl(const std::filesystem::path& path, const Mesh& m) {
+  std::ofstream f(path, std::ios::binary);
+  char header[80] = {};
+  f.write(header, 80);
+  const auto count = static_cast<std::uint32_t>(m.triangles.size());
+  f.write(reinterpret_cast<const char*>(&count), 4);
+  for (const Eigen::Vector3i& t : m.triangles) {
+    float data[12];
+    const Eigen::Vector3d& a = m.vertices[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3d& b = m.vertices[static_cast<std::size_t>(t[1])];
+    const Eigen::Vector3d& c = m.vertices[static_cast<std::size_t>(t[2])];
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    for (int k = 0; k < 3; ++k) {
+      data[k] = static_cast<float>(n[k]);
+      data[3 + k] = static_cast<float>(a[k]);
+      data[6 + k] = static_cast<float>(b[k]);
+      data[9 + k] = static_cast<float>(c[k]);
+    }
+    f.write(reinterpret_cast<const char*>(data), sizeof data);
+    const char attr[2] = {};
+    f.write(attr, 2);
+  }
+}
+
+/// A field of /proc/self/status in MB (Linux), or -1.
+double statusMb(const char* key) {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(status, line))
+    if (line.rfind(k, 0) == 0) return std::atof(line.c_str() + k.size()) / 1024.0;
+  return -1.0;
+}
+/// Resets the peak resident size (VmHWM) to the current one (Linux >= 4.0).
+void resetPeakMemory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+/// The clearance post-check (ClearanceChecker, as synthesizeGrasps runs it on each returned
+/// grasp at touching and grasping) on a 100k-triangle mesh, then the import of a 1M-triangle
+/// binary STL with its peak memory.
+void clearanceBench(int starts) {
+  namespace fs = std::filesystem;
+  const fs::path root = PREHENSILE_DATA_DIR;
+  const fs::path dir =
+      fs::temp_directory_path() / ("prehensile_bench_clearance_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  {
+    const Mesh m = bumpyEllipsoid({50, 42, 36}, 320, 158);
+    writeBinaryStl(dir / "bumpy.stl", m);
+    const std::size_t triangles = m.triangles.size();
+    auto t0 = std::chrono::steady_clock::now();
+    auto field = std::make_shared<const MeshDistanceField>(Mesh(m));
+    const double field_ms = msSince(t0);
+    // The blob's problem (SAH with pads) on this mesh: its configurations are the solver's.
+    const std::string text = R"({
+      "format": "prehensile-problem/1", "name": "bumpy100k",
+      "hand": "hands/schunk_sah/schunk_sah.hand.json",
+      "object": {"type": "mesh", "file": "bumpy.stl", "unit": "mm",
+                 "regions": [{"name": "thumb_side", "center": [0, -42, 0], "radius": 14},
+                             {"name": "finger_side", "center": [0, 42, 0], "radius": 16}]},
+      "contact_defaults": {"model": "PCWF", "friction": 0.5, "stiffness": [5, 5, 5],
+                           "align_normal": true, "fingertip": "pad"},
+      "contacts": [{"finger": "thumb", "region": {"patch": "thumb_side"}},
+                   {"finger": "index", "region": {"patch": "finger_side"}},
+                   {"finger": "middle", "region": {"patch": "finger_side"}}],
+      "torque_limits": {"min": 10, "max": 1000},
+      "solver": {"starts": 8, "seed": 1}})";
+    t0 = std::chrono::steady_clock::now();
+    GraspProblem problem = parseProblem(text, dir / "bumpy.json", ProblemSearchPaths{{root}});
+    const double load_ms = msSince(t0);
+    if (starts > 0) problem.solver.starts = starts;
+    t0 = std::chrono::steady_clock::now();
+    const ClearanceChecker checker(*problem.hand, *problem.object);
+    const double checker_ms = msSince(t0);
+    std::printf(
+        "clearance: %zu-triangle bumpy ellipsoid | problem load (import, repair, distance "
+        "field, charts) %.0f ms | distance field alone (the object's box tree, normals, "
+        "neighbours) %.0f ms | ClearanceChecker build (its own FCL geometry) %.0f ms\n",
+        triangles, load_ms, field_ms, checker_ms);
+    std::fflush(stdout);
+
+    // Configurations from the solver's own starts, feasible or not (all end near the mesh).
+    auto shared = std::make_shared<const GraspProblem>(problem);
+    KinestaticProblem formulation(shared);
+    std::vector<double> start_ms;
+    int feasible = 0;
+    struct Config {
+      Eigen::VectorXd q;
+      Eigen::Isometry3d X_WP;
+      ClearanceRequest request;
+    };
+    std::vector<Config> configs;
+    for (int i = 0; i < problem.solver.starts; ++i) {
+      const StartOutcome o = runStart(formulation, i);
+      start_ms.push_back(o.time_ms);
+      feasible += o.solution.feasible;
+      ClearanceRequest request;  // as synthesizeGrasps builds it
+      for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
+      for (const SolvedContact& c : o.solution.contacts) request.p_T_contacts[c.finger] = c.p_T;
+      configs.push_back({o.solution.q_touching, o.solution.X_WP, request});
+      configs.push_back({o.solution.q_grasping, o.solution.X_WP, request});
+    }
+    HandState st(*problem.hand);
+    std::vector<double> full_ms, object_ms;
+    double min_clearance = std::numeric_limits<double>::infinity();
+    constexpr int kRepeats = 5;
+    for (int rep = 0; rep < kRepeats; ++rep)
+      for (const Config& c : configs) {
+        forwardKinematics(*problem.hand, c.q, st);
+        ClearanceRequest object_only = c.request;
+        object_only.include_hand_pairs = false;
+        t0 = std::chrono::steady_clock::now();
+        (void)checker.compute(st, c.X_WP, object_only);
+        object_ms.push_back(msSince(t0));
+        t0 = std::chrono::steady_clock::now();
+        const ClearanceResult r = checker.compute(st, c.X_WP, c.request);
+        full_ms.push_back(msSince(t0));
+        min_clearance = std::min(min_clearance, r.min_distance);
+      }
+    std::printf(
+        "clearance: %zu configurations x %d | one query (all links vs object + hand pairs): "
+        "median %.3f ms, p90 %.3f ms | links vs object only: median %.3f ms, p90 %.3f ms | "
+        "smallest clearance %.3g mm\n",
+        configs.size(), kRepeats, percentile(full_ms, 0.5), percentile(full_ms, 0.9),
+        percentile(object_ms, 0.5), percentile(object_ms, 0.9), min_clearance);
+    std::printf(
+        "clearance: per start on this mesh (1 thread): median %.1f ms, p90 %.1f ms, feasible "
+        "%d of %zu\n",
+        percentile(start_ms, 0.5), percentile(start_ms, 0.9), feasible, start_ms.size());
+    std::fflush(stdout);
+  }
+  {
+    // 1M triangles through the import path: loadMesh (assimp, weld, repair), then the
+    // distance field; peak resident memory above the resident size before each step.
+    const fs::path stl = dir / "bumpy1m.stl";
+    {
+      const Mesh m = bumpyEllipsoid({60, 40, 20}, 1000, 501);
+      writeBinaryStl(stl, m);
+    }
+    resetPeakMemory();
+    const double rss0 = statusMb("VmRSS");
+    auto t0 = std::chrono::steady_clock::now();
+    MeshRepairReport report;
+    Mesh mesh = loadMesh(stl, {}, &report);
+    const double load_s = msSince(t0) / 1000.0;
+    const double peak_load = statusMb("VmHWM") - rss0, kept_load = statusMb("VmRSS") - rss0;
+    const double mesh_mb = static_cast<double>(mesh.vertices.size() * sizeof(Eigen::Vector3d) +
+                                               mesh.triangles.size() * sizeof(Eigen::Vector3i)) /
+                           (1024.0 * 1024.0);
+    resetPeakMemory();
+    const double rss1 = statusMb("VmRSS");
+    t0 = std::chrono::steady_clock::now();
+    const MeshDistanceField field(std::move(mesh));
+    const double field_s = msSince(t0) / 1000.0;
+    const double peak_field = statusMb("VmHWM") - rss1, kept_field = statusMb("VmRSS") - rss1;
+    std::printf(
+        "import: %zu triangles in, %zu vertices, %zu triangles kept | loadMesh %.2f s, peak "
+        "+%.0f MB, kept +%.0f MB (the mesh itself %.0f MB) | distance field %.2f s, peak +%.0f "
+        "MB, kept +%.0f MB\n",
+        report.input_triangles, field.mesh().vertices.size(), field.mesh().triangles.size(), load_s,
+        peak_load, kept_load, mesh_mb, field_s, peak_field, kept_field);
+    std::fflush(stdout);
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
@@ -98,12 +321,16 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(
           stderr,
-          "usage: prehensile-bench [--example 1|2|all|objects] [--starts N] [--threads T]\n"
-          "       [--method slsqp|auglag|both] [--no-staged | --compare-staging]\n");
+          "usage: prehensile-bench [--example 1|2|all|objects|clearance] [--starts N]\n"
+          "       [--threads T] [--method slsqp|auglag|both] [--no-staged | --compare-staging]\n");
       return 2;
     }
   }
   std::printf("machine: %u hardware threads\n", std::thread::hardware_concurrency());
+  if (example == "clearance") {
+    clearanceBench(starts);
+    return 0;
+  }
   for (OptimizerMethod m : methods)
     for (bool s : staged) {
       if (example == "1" || example == "all") run("example1.json", starts, m, s, threads);

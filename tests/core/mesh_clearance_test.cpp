@@ -1,10 +1,18 @@
 // FCL clearance against mesh objects; hand self-clearance; the case the paper's test misses.
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -75,6 +83,80 @@ TEST(MeshClearance, AgreesWithParametricEllipsoid) {
     }
   }
   EXPECT_GT(compared, 100);
+}
+
+TEST(MeshClearance, SameDistancesAsFclOnTheMeshModel) {
+  // The checker's own branch and bound (mesh box tree, core-capsule and slab bounds, closed
+  // forms and GJK) against plain fcl::distance on an FCL BVHModel of the same mesh, link by
+  // link (whole shapes), wherever the hand is apart from the mug: same exact distances.
+  const HandModel hand = sah();
+  const auto object = mug();
+  const ClearanceChecker checker(hand, *object);
+  const Mesh& mesh = object->field()->mesh();
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Triangle> triangles;
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
+                           static_cast<std::size_t>(t[2]));
+  model->beginModel();
+  model->addSubModel(mesh.vertices, triangles);
+  model->endModel();
+  auto geometry = [](const LinkShape& s) -> std::shared_ptr<fcl::CollisionGeometryd> {
+    switch (s.kind) {
+      case LinkShape::Kind::kBox:
+        return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+      case LinkShape::Kind::kCylinder:
+        return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.y());
+      case LinkShape::Kind::kSphere:
+        return std::make_shared<fcl::Sphered>(s.size.x());
+      case LinkShape::Kind::kCapsule:
+        return std::make_shared<fcl::Capsuled>(s.size.x(), s.size.y());
+      case LinkShape::Kind::kMesh:
+        break;
+    }
+    return nullptr;
+  };
+  ClearanceRequest whole;
+  whole.tip_exclusion_radius = 0.0;
+  whole.include_hand_pairs = false;
+  HandState st(hand);
+  std::mt19937 rng(8);
+  int compared = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    forwardKinematics(hand, randomQ(hand, rng), st);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = randomRotation(rng);
+    std::normal_distribution<double> n;
+    const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    X.translation() = Eigen::Vector3d(0, 0, 40) + (60 + 2.0 * k) * dir;
+    const ClearanceResult r = checker.compute(st, X, whole);
+    for (const LinkClearance& lc : r.links) {
+      double expected = std::numeric_limits<double>::infinity();
+      for (const LinkShape& s : hand.links[static_cast<std::size_t>(lc.link)].collisions) {
+        const auto g = geometry(s);
+        if (!g) continue;
+        fcl::DistanceRequestd request;
+        fcl::DistanceResultd result;
+        fcl::distance(g.get(), X * st.X_PL[static_cast<std::size_t>(lc.link)] * s.X_LS, model.get(),
+                      fcl::Transform3d::Identity(), request, result);
+        expected = std::min(expected, result.min_distance);
+      }
+      if (expected <= 0.0 || lc.distance <= 0.0) {
+        // In contact for one, then at most touching for the other.
+        EXPECT_LT(std::min(expected, lc.distance), 1e-6) << "link " << lc.link;
+        continue;
+      }
+      EXPECT_NEAR(lc.distance, expected, 1e-5) << "link " << lc.link;
+      worst = std::max(worst, std::abs(lc.distance - expected));
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 300);
+  std::printf(
+      "[ mesh     ] %d link distances compared with fcl::distance, largest difference "
+      "%.2g mm\n",
+      compared, worst);
 }
 
 TEST(MeshClearance, PhalanxThroughHandleCaughtWhereJointOriginTestPasses) {

@@ -18,6 +18,7 @@
 #include <limits>
 #include <numbers>
 
+#include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 #include "prehensile/core/object/mesh_surface.hpp"
@@ -117,11 +118,28 @@ void expectGraspOnMesh(const GraspProblem& p, const GraspSolution& s, const std:
     EXPECT_GT(independentPhalanxClearance(*p.hand, st, s.X_WP, *mesh), 0.0) << what;
   }
   EXPECT_GT(s.clearance, 0.0) << what;
+  // The post-check's hand self-clearance reaches the solution: the smaller of touching and
+  // grasping, as a checker of its own measures it.
+  ASSERT_FALSE(std::isnan(s.clearance_finger_finger)) << what;
+  ASSERT_FALSE(std::isnan(s.clearance_finger_palm)) << what;
+  const ClearanceChecker checker(*p.hand, *p.object);
+  double finger_finger = std::numeric_limits<double>::infinity(), finger_palm = finger_finger;
+  for (const Eigen::VectorXd* q : {&s.q_touching, &s.q_grasping}) {
+    forwardKinematics(*p.hand, *q, st);
+    const ClearanceResult r = checker.compute(st, s.X_WP);
+    finger_finger = std::min(finger_finger, r.min_finger_finger);
+    finger_palm = std::min(finger_palm, r.min_finger_palm);
+  }
+  EXPECT_DOUBLE_EQ(s.clearance_finger_finger, finger_finger) << what;
+  EXPECT_DOUBLE_EQ(s.clearance_finger_palm, finger_palm) << what;
 }
 
 TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
   GraspProblem param = readProblemFile(kRoot / "resources/problems/example2.json", {{kRoot}});
   param.solver.starts = 8;
+  // The per-start time budget guards against hangs; sanitizer builds run many times slower
+  // than release, and a start cut short would change which grasps are found.
+  param.solver.max_seconds_per_start = 120;
   const auto t0 = std::chrono::steady_clock::now();
   const SynthesisResult rp = synthesizeGrasps(param);
   const double param_ms =
@@ -148,7 +166,7 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
                         "index_j1": 300, "index_j2": 200, "index_j3": 100,
                         "middle_j1": 300, "middle_j2": 200, "middle_j3": 100},
     "torque_limits": {"min": 10, "max": 1000},
-    "solver": {"starts": 8, "seed": 1}})";
+    "solver": {"starts": 8, "seed": 1, "max_seconds_per_start": 120}})";
   const GraspProblem mesh = parseProblem(text, dir / "example2_mesh.json", {{kRoot}});
   const auto t1 = std::chrono::steady_clock::now();
   const SynthesisResult rm = synthesizeGrasps(mesh);
@@ -171,6 +189,23 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
   for (const GraspSolution& s : rm.solutions) expectGraspOnMesh(mesh, s, "ellipsoid mesh");
 }
 
+TEST(MeshGrasp, HandSelfClearanceOnlyWhenComputed) {
+  GraspProblem p = readProblemFile(kRoot / "objects/box/box.json", {{kRoot}});
+  p.solver.starts = 2;
+  SynthesisOptions off;
+  off.compute_clearance = false;
+  const SynthesisResult r = synthesizeGrasps(p, off);
+  ASSERT_FALSE(r.solutions.empty());
+  for (const GraspSolution& s : r.solutions) {
+    EXPECT_TRUE(std::isnan(s.clearance_finger_finger));
+    EXPECT_TRUE(std::isnan(s.clearance_finger_palm));
+  }
+  for (const GraspSolution& s : synthesizeGrasps(p).solutions) {
+    EXPECT_FALSE(std::isnan(s.clearance_finger_finger));
+    EXPECT_FALSE(std::isnan(s.clearance_finger_palm));
+  }
+}
+
 class ShippedObject : public ::testing::TestWithParam<const char*> {};
 
 // The problem files ask for fingertip pads; they solve with the fixed fingertip points too.
@@ -178,6 +213,7 @@ TEST_P(ShippedObject, SahFindsFeasibleGraspOnTheMesh) {
   const std::string name = GetParam();
   GraspProblem p = readProblemFile(kRoot / "objects" / name / (name + ".json"), {{kRoot}});
   p.solver.starts = 4;  // the files ask for 32; each of these 4 was feasible
+  p.solver.max_seconds_per_start = 120;  // a hang guard only (see above)
   const SynthesisResult r = synthesizeGrasps(p);
   ASSERT_FALSE(r.solutions.empty()) << name << ": no feasible grasp";
   expectGraspOnMesh(p, r.solutions.front(), name);

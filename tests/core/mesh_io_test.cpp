@@ -122,30 +122,21 @@ TEST(MeshImport, BrokenInputsGiveClearErrors) {
   EXPECT_EQ(open.boundary_edges, 4u);
 }
 
-TEST(MeshImport, MillionTrianglesLoadInSeconds) {
-  const fs::path path = fs::temp_directory_path() / "prehensile_mesh_1m.stl";
-  writeEllipsoidStl(path, {60, 40, 20}, 1000, 501);  // 1,000,000 triangles
-  const auto t0 = std::chrono::steady_clock::now();
+TEST(MeshImport, LargeMeshLoadsWatertightWithItsVolume) {
+  // Import and repair of a large mesh keep every triangle and the closed surface. How long a
+  // million triangles take, and how much memory, is measured by prehensile-bench
+  // --example clearance, not here.
+  const fs::path path = fs::temp_directory_path() / "prehensile_mesh_large.stl";
+  writeEllipsoidStl(path, {60, 40, 20}, 400, 251);  // 200,000 triangles
   MeshRepairReport r;
   const Mesh mesh = loadMesh(path, {}, &r);
-  const double load_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto t1 = std::chrono::steady_clock::now();
   const MeshDistanceField field{Mesh(mesh)};
-  const double field_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   fs::remove(path);
-  EXPECT_EQ(r.input_triangles, 1000000u);
+  EXPECT_EQ(r.input_triangles, 200000u);
   EXPECT_TRUE(field.stats().watertight);
-  EXPECT_NEAR(field.stats().volume, 4.0 / 3.0 * std::numbers::pi * 60 * 40 * 20, 0.001 * 201062);
-  EXPECT_LT(load_s, 15.0);
-  // Peak resident memory of the process so far (Linux), for the report.
-  std::ifstream status("/proc/self/status");
-  std::string line, peak;
-  while (std::getline(status, line))
-    if (line.rfind("VmHWM", 0) == 0) peak = line;
-  std::printf("[ mesh     ] 1M triangles: load+repair %.2f s, distance field %.2f s, %s\n", load_s,
-              field_s, peak.c_str());
+  // The tessellation is inscribed: its volume is a little below the ellipsoid's.
+  const double exact = 4.0 / 3.0 * std::numbers::pi * 60 * 40 * 20;
+  EXPECT_NEAR(field.stats().volume, exact, 0.002 * exact);
 }
 
 TEST(MeshImport, ObjectInfoCommand) {

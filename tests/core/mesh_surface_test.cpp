@@ -5,8 +5,11 @@
 #include <filesystem>
 #include <numbers>
 #include <random>
+#include <thread>
+#include <vector>
 
 #include "prehensile/core/object/mesh.hpp"
+#include "prehensile/core/object/mesh_distance_grid.hpp"
 #include "prehensile/core/object/mesh_surface.hpp"
 
 namespace prehensile {
@@ -54,6 +57,68 @@ TEST(MeshDistance, MatchesSphereSignedDistance) {
       EXPECT_GT(io.gradient.dot(x.normalized()), 0.999) << x.transpose();
     }
   }
+}
+
+TEST(MeshDistanceGrid, ExactNearTheThresholdAndAboveItElsewhere) {
+  // Random points from inside to far beyond the grid: wherever the signed distance may be at
+  // or below the threshold the query is the exact one, elsewhere it is above the threshold and
+  // within the interpolation's bound of the exact value.
+  const MeshDistanceField field(ellipsoidMesh({50, 40, 30}, 96, 48));
+  const double h = 4.0;
+  const MeshDistanceGrid& grid = field.grid(h, 12.0);
+  EXPECT_EQ(&grid, &field.grid(h, 12.0)) << "one grid per spacing and padding";
+  EXPECT_DOUBLE_EQ(grid.spacing(), h);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-110.0, 110.0);
+  int shortcut = 0, total = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const Eigen::Vector3d x(u(rng), u(rng), u(rng));
+    const InsideOutside exact = field.signedDistance(x);
+    for (const double threshold : {0.0, 8.0, 20.0}) {
+      const InsideOutside io = grid.query(x, threshold);
+      ++total;
+      if (exact.value <= threshold) {
+        ASSERT_EQ(io.value, exact.value) << x.transpose();
+        ASSERT_EQ(io.gradient, exact.gradient) << x.transpose();
+        continue;
+      }
+      ASSERT_GT(io.value, threshold) << x.transpose();
+      if (io.value == exact.value) continue;
+      ++shortcut;
+      if (grid.bounds().contains(x)) {
+        // Trilinear interpolation of a 1-Lipschitz function: off by at most the cell diagonal.
+        EXPECT_NEAR(io.value, exact.value, std::sqrt(3.0) * h) << x.transpose();
+        EXPECT_NEAR(io.gradient.norm(), 1.0, 0.3) << x.transpose();
+      }
+    }
+  }
+  EXPECT_GT(shortcut, total / 2) << "the grid should answer most far points";
+  EXPECT_LT(grid.computedVertices(),
+            static_cast<std::size_t>(grid.size().x()) * grid.size().y() * grid.size().z());
+}
+
+TEST(MeshDistanceGrid, SameValuesFromConcurrentQueries) {
+  // Vertices are computed on first use by whichever thread needs them: the values must not
+  // depend on that.
+  const MeshDistanceField a(ellipsoidMesh({50, 40, 30}, 64, 32)),
+      b(ellipsoidMesh({50, 40, 30}, 64, 32));
+  const MeshDistanceGrid& ga = a.grid(5.0, 15.0);
+  const MeshDistanceGrid& gb = b.grid(5.0, 15.0);
+  std::vector<Eigen::Vector3d> points;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-90.0, 90.0);
+  for (int k = 0; k < 4000; ++k) points.emplace_back(u(rng), u(rng), u(rng));
+  std::vector<double> serial, parallel(points.size());
+  for (const Eigen::Vector3d& x : points) serial.push_back(ga.query(x, 5.0).value);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (std::size_t i = static_cast<std::size_t>(t); i < points.size(); i += 4)
+        parallel[i] = gb.query(points[(i * 7919) % points.size()], 5.0).value;
+    });
+  for (std::thread& t : threads) t.join();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    ASSERT_EQ(parallel[i], serial[(i * 7919) % points.size()]);
 }
 
 TEST(MeshDistance, OverlappingShellsActAsUnion) {

@@ -10,6 +10,7 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/detail/gjk_solver_libccd.h>
 #include <fcl/narrowphase/distance.h>
 #include <algorithm>
 #include <array>
@@ -454,6 +455,404 @@ SignedDistance shapePairSignedDistance(const ShapeSupport& a, const ShapeSupport
   return r;
 }
 
+// ---- Shape to mesh distance ------------------------------------------------------------
+//
+// fcl::distance(shape, BVHModel) bounds the shape by an RSS fitted to its bounding vertices,
+// which for a cylinder reaches about its radius beyond the side: nearly every triangle within
+// a radius of the nearest one then passes the bound and costs a GJK call (800 to 9000 of
+// them for a phalanx near a 100k-triangle mesh, 8-11 ms). Instead: the mesh's own box tree,
+// bounded by the shape's core (a segment or point and a radius: the shape lies inside that
+// capsule), a closed-form capsule-triangle bound per triangle, and FCL's GJK, the narrow phase
+// fcl::distance uses, on the few triangles that may still be nearest. Same exact distance.
+
+/// Squared distance from the segment a + t (b - a), t in [0, 1], to a box: the minimum of a
+/// convex piecewise-quadratic function of t, found exactly on each piece between the values
+/// of t where a coordinate enters or leaves the box's slab.
+double segmentBoxSquaredDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                 const Eigen::AlignedBox3d& box) {
+  const Eigen::Vector3d d = b - a;
+  auto at = [&](double t) {
+    const Eigen::Vector3d x = a + t * d;
+    return (box.min() - x).cwiseMax(x - box.max()).cwiseMax(0.0).squaredNorm();
+  };
+  std::array<double, 8> ts{};
+  int n = 0;
+  ts[static_cast<std::size_t>(n++)] = 0.0;
+  ts[static_cast<std::size_t>(n++)] = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0.0) continue;
+    for (const double bound : {box.min()[k], box.max()[k]}) {
+      const double t = (bound - a[k]) / d[k];
+      if (t > 0.0 && t < 1.0) ts[static_cast<std::size_t>(n++)] = t;
+    }
+  }
+  for (int i = 1; i < n; ++i)  // insertion sort of at most 8 values
+    for (int j = i; j > 0 && ts[static_cast<std::size_t>(j - 1)] > ts[static_cast<std::size_t>(j)];
+         --j)
+      std::swap(ts[static_cast<std::size_t>(j - 1)], ts[static_cast<std::size_t>(j)]);
+  double best = std::min(at(0.0), at(1.0));
+  for (int i = 0; i + 1 < n; ++i) {
+    const double t0 = ts[static_cast<std::size_t>(i)], t1 = ts[static_cast<std::size_t>(i + 1)];
+    if (t1 <= t0) continue;
+    // On this piece each coordinate is below, inside or above its slab throughout: the
+    // squared distance is sum (c_k + t d_k)^2 over the coordinates outside.
+    const Eigen::Vector3d mid = a + (0.5 * (t0 + t1)) * d;
+    double A = 0.0, B = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      double c = 0.0;
+      if (mid[k] < box.min()[k]) {
+        c = a[k] - box.min()[k];
+      } else if (mid[k] > box.max()[k]) {
+        c = a[k] - box.max()[k];
+      } else {
+        continue;
+      }
+      A += d[k] * d[k];
+      B += 2.0 * c * d[k];
+    }
+    if (A > 0.0) best = std::min(best, at(std::clamp(-B / (2.0 * A), t0, t1)));
+  }
+  return best;
+}
+
+/// Closest points between a segment a + t (b - a), t in [0, 1], and something else.
+struct SegmentClosest {
+  double squared_distance = std::numeric_limits<double>::infinity();
+  double t = 0.0;                               ///< On the segment.
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();  ///< On the other thing.
+};
+
+/// Closest points of segments p1-q1 and p2-q2 (Ericson, 5.1.9).
+SegmentClosest segmentSegmentClosest(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                                     const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  constexpr double kTiny = 1e-300;
+  double s = 0.0, t = 0.0;
+  if (a <= kTiny && e <= kTiny) {
+    // both points
+  } else if (a <= kTiny) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kTiny) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  SegmentClosest r_;
+  r_.t = s;
+  r_.q = p2 + t * d2;
+  r_.squared_distance = (p1 + s * d1 - r_.q).squaredNorm();
+  return r_;
+}
+
+/// Closest points of segment a-b and triangle p0 p1 p2: distance 0 if it crosses the
+/// triangle, else the nearest of its end points' and its edges' closest points.
+SegmentClosest segmentTriangleClosest(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                      const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                                      const Eigen::Vector3d& p2) {
+  const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+  const double da = n.dot(a - p0), db = n.dot(b - p0);
+  SegmentClosest best;
+  if (((da <= 0.0 && db >= 0.0) || (da >= 0.0 && db <= 0.0)) && da != db) {
+    best.t = da / (da - db);
+    const Eigen::Vector3d x = a + best.t * (b - a);
+    // Inside when x is on the inner side of every edge.
+    if (n.dot((p1 - p0).cross(x - p0)) >= 0.0 && n.dot((p2 - p1).cross(x - p1)) >= 0.0 &&
+        n.dot((p0 - p2).cross(x - p2)) >= 0.0) {
+      best.squared_distance = 0.0;
+      best.q = x;
+      return best;
+    }
+  }
+  auto consider = [&](const SegmentClosest& c) {
+    if (c.squared_distance < best.squared_distance) best = c;
+  };
+  for (const double t : {0.0, 1.0}) {
+    SegmentClosest c;
+    c.t = t;
+    const Eigen::Vector3d x = a + t * (b - a);
+    c.q = closestPointOnTriangle(x, p0, p1, p2);
+    c.squared_distance = (x - c.q).squaredNorm();
+    consider(c);
+  }
+  consider(segmentSegmentClosest(a, b, p0, p1));
+  consider(segmentSegmentClosest(a, b, p1, p2));
+  consider(segmentSegmentClosest(a, b, p2, p0));
+  return best;
+}
+
+/// Distance from the origin to the 2-D triangle abc (0 inside; any orientation, or none).
+double originTriangleDistance2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                const Eigen::Vector2d& c) {
+  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+    return u.x() * v.y() - u.y() * v.x();
+  };
+  const double s0 = cross(b - a, -a), s1 = cross(c - b, -b), s2 = cross(a - c, -c);
+  if ((s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0)) return 0.0;
+  auto edge = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
+    const Eigen::Vector2d d = q - p;
+    const double len = d.squaredNorm();
+    const double t = len > 0.0 ? std::clamp(-p.dot(d) / len, 0.0, 1.0) : 0.0;
+    return (p + t * d).squaredNorm();
+  };
+  return std::sqrt(std::min({edge(a, b), edge(b, c), edge(c, a)}));
+}
+
+/// Distance of one placed convex primitive to a mesh (see above). distance <= 0: touching or
+/// overlapping (no depth; the caller measures it), as fcl::distance reports it.
+///
+/// Bounds, all from one fact: a point's distance to a cylinder is the hypotenuse of its gap
+/// beyond the end planes and its gap beyond the radius, to a box the norm of its gaps beyond
+/// the three face pairs, and each gap over a set is at least the set's smallest gap.
+/// Closed forms: a sphere or capsule is its core; a cylinder whose nearest core point is
+/// inside the axis is as far as its capsule (the offset is then normal to the axis); a
+/// triangle beyond one face plane of a cylinder or box whose nearest vertex lies over that
+/// face is as far as the plane. Other cases go to FCL's GJK.
+class ShapeMeshSearch final : public MeshDistanceField::TriangleSearch {
+ public:
+  ShapeMeshSearch(const fcl::CollisionGeometryd* geometry, const ShapeSupport& s,
+                  const MeshDistanceField& field)
+      : geometry_(geometry), s_(s), mesh_(field.mesh()) {
+    // Core: the shape lies within radius_ of the segment a_-b_.
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();
+    switch (s.kind) {
+      case ShapeSupport::Kind::kSphere:
+        radius_ = s.dims.x();
+        break;
+      case ShapeSupport::Kind::kCapsule:
+      case ShapeSupport::Kind::kCylinder:
+        half.z() = s.dims.y();
+        radius_ = s.dims.x();
+        break;
+      case ShapeSupport::Kind::kBox: {
+        int k = 0;
+        s.dims.maxCoeff(&k);
+        half[k] = s.dims[k];
+        radius_ = std::hypot(s.dims[(k + 1) % 3], s.dims[(k + 2) % 3]);
+        break;
+      }
+      case ShapeSupport::Kind::kNone:
+        break;
+    }
+    a_ = s.X_WS * (-half);
+    b_ = s.X_WS * half;
+    R_ = s.X_WS.linear();
+    c_ = s.X_WS.translation();
+  }
+
+  double bound(const Eigen::AlignedBox3d& box) const override {
+    double lower = std::sqrt(segmentBoxSquaredDistance(a_, b_, box)) - radius_;
+    if (s_.kind != ShapeSupport::Kind::kCylinder && s_.kind != ShapeSupport::Kind::kBox)
+      return lower;
+    // Gaps of the box's projection beyond the shape's face pairs (shape frame axes).
+    const Eigen::Vector3d centre = R_.transpose() * (box.center() - c_);
+    const Eigen::Vector3d extent = R_.transpose().cwiseAbs() * (0.5 * box.diagonal());
+    if (s_.kind == ShapeSupport::Kind::kCylinder) {
+      lower = std::max(lower, std::abs(centre.z()) - extent.z() - s_.dims.y());
+    } else {
+      lower = std::max(lower, (centre.cwiseAbs() - extent - s_.dims).cwiseMax(0.0).norm());
+    }
+    // Convexity at the box centre (see exact()): tight for boxes small against the distance.
+    Eigen::Vector3d on = Eigen::Vector3d::Zero();
+    const double f = pointDistance(centre, on);
+    if (f > 0.0) lower = std::max(lower, f - ((centre - on) / f).cwiseAbs().dot(extent));
+    return lower;
+  }
+
+  double exact(int t, double best) override {
+    const Eigen::Vector3i& v = mesh_.triangles[static_cast<std::size_t>(t)];
+    const std::array<const Eigen::Vector3d*, 3> p{&mesh_.vertices[static_cast<std::size_t>(v[0])],
+                                                  &mesh_.vertices[static_cast<std::size_t>(v[1])],
+                                                  &mesh_.vertices[static_cast<std::size_t>(v[2])]};
+    const bool flat =
+        s_.kind == ShapeSupport::Kind::kBox || s_.kind == ShapeSupport::Kind::kCylinder;
+    double lower = -std::numeric_limits<double>::infinity();
+    std::array<Eigen::Vector3d, 3> l;  // the triangle in the shape frame
+    Eigen::Vector3d gap = Eigen::Vector3d::Zero();
+    std::array<int, 3> nearest{-1, -1, -1};
+    if (flat) {
+      for (std::size_t k = 0; k < 3; ++k) l[k] = R_.transpose() * (*p[k] - c_);
+      // The distance to the shape is convex: at a point q0 of the triangle with distance f and
+      // unit gradient g, every q of it is at least f + g . (q - q0), and so at least
+      // f + min over the vertices of g . (v - q0); a vertex whose own bound is f is nearest.
+      for (std::size_t i = 0; i < 3; ++i) {
+        double f = 0.0;
+        const double slope = linearBound(l[i], l, f);
+        if (!(f > 0.0)) continue;
+        if (slope >= 0.0) {
+          Eigen::Vector3d on = Eigen::Vector3d::Zero();
+          pointDistance(l[i], on);
+          record(f, best, c_ + R_ * on, *p[i]);
+          return f;
+        }
+        lower = std::max(lower, f + slope);
+      }
+      if (lower >= best) return lower;
+      // Gap beyond each face pair (each the smallest over the triangle, from its interval),
+      // and the vertex nearest to the face it is beyond.
+      const Eigen::Vector3d lo = l[0].cwiseMin(l[1]).cwiseMin(l[2]);
+      const Eigen::Vector3d hi = l[0].cwiseMax(l[1]).cwiseMax(l[2]);
+      const bool box = s_.kind == ShapeSupport::Kind::kBox;
+      for (int a = box ? 0 : 2; a < 3; ++a) {
+        const double h = box ? s_.dims[a] : s_.dims.y();
+        const bool above = lo[a] - h > 0.0, below = -hi[a] - h > 0.0;
+        if (!above && !below) continue;
+        gap[a] = above ? lo[a] - h : -hi[a] - h;
+        int k = 0;
+        for (int j = 1; j < 3; ++j)
+          if (above ? l[static_cast<std::size_t>(j)][a] < l[static_cast<std::size_t>(k)][a]
+                    : l[static_cast<std::size_t>(j)][a] > l[static_cast<std::size_t>(k)][a])
+            k = j;
+        nearest[static_cast<std::size_t>(a)] = k;
+      }
+      if (box) {
+        lower = std::max(lower, gap.norm());
+      } else {
+        // Radial gap: the triangle's distance from the axis line, less the radius.
+        auto flat2 = [&](std::size_t k) { return Eigen::Vector2d(l[k].x(), l[k].y()); };
+        const double radial = originTriangleDistance2d(flat2(0), flat2(1), flat2(2)) - radius_;
+        lower = std::max({lower, gap.z(), radial > 0.0 ? std::hypot(gap.z(), radial) : 0.0});
+      }
+      if (lower >= best) return lower;
+    }
+    const SegmentClosest core = segmentTriangleClosest(a_, b_, *p[0], *p[1], *p[2]);
+    const double core_distance = std::sqrt(core.squared_distance);
+    const double capsule = core_distance - radius_;
+    lower = std::max(lower, capsule);
+    if (lower >= best) return lower;
+    if (flat) {
+      double f = 0.0;
+      const double slope = linearBound(R_.transpose() * (core.q - c_), l, f);
+      if (f > 0.0) lower = std::max(lower, f + slope);
+      if (lower >= best) return lower;
+    }
+    if (capsule > 0.0) {
+      // A capsule is its core; so is a cylinder whose nearest core point is inside the axis
+      // (the offset is then normal to the axis, and the capsule's nearest point is on the
+      // cylinder's side).
+      constexpr double kInside = 1e-9;
+      if (s_.kind == ShapeSupport::Kind::kSphere || s_.kind == ShapeSupport::Kind::kCapsule ||
+          (s_.kind == ShapeSupport::Kind::kCylinder && core.t > kInside &&
+           core.t < 1.0 - kInside)) {
+        const Eigen::Vector3d x = a_ + core.t * (b_ - a_);
+        record(capsule, best, x + (radius_ / core_distance) * (core.q - x), core.q);
+        return capsule;
+      }
+    }
+    if (lower > 0.0 && flat) {
+      // Beyond exactly one face plane, with its nearest vertex over that face.
+      int beyond = -1, count = 0;
+      for (int a = 0; a < 3; ++a)
+        if (gap[a] > 0.0) {
+          beyond = a;
+          ++count;
+        }
+      if (count == 1 && gap[beyond] == lower) {
+        const int k = nearest[static_cast<std::size_t>(beyond)];
+        Eigen::Vector3d foot = l[static_cast<std::size_t>(k)];
+        const double h = s_.kind == ShapeSupport::Kind::kBox ? s_.dims[beyond] : s_.dims.y();
+        foot[beyond] = foot[beyond] > 0.0 ? h : -h;
+        bool over = true;
+        if (s_.kind == ShapeSupport::Kind::kBox) {
+          for (int a = 0; a < 3; ++a)
+            if (a != beyond && std::abs(foot[a]) > s_.dims[a]) over = false;
+        } else {
+          over = std::hypot(foot.x(), foot.y()) <= radius_;
+        }
+        if (over) {
+          record(lower, best, c_ + R_ * foot, *p[static_cast<std::size_t>(k)]);
+          return lower;
+        }
+      }
+    }
+    double d = 0.0;
+    Eigen::Vector3d on_shape = Eigen::Vector3d::Zero(), on_mesh = Eigen::Vector3d::Zero();
+    const fcl::Transform3d& X = s_.X_WS;
+    bool apart = false;
+    switch (s_.kind) {
+      case ShapeSupport::Kind::kSphere:
+        apart = solver_.shapeTriangleDistance(*static_cast<const fcl::Sphered*>(geometry_), X,
+                                              *p[0], *p[1], *p[2], &d, &on_shape, &on_mesh);
+        break;
+      case ShapeSupport::Kind::kCapsule:
+        apart = solver_.shapeTriangleDistance(*static_cast<const fcl::Capsuled*>(geometry_), X,
+                                              *p[0], *p[1], *p[2], &d, &on_shape, &on_mesh);
+        break;
+      case ShapeSupport::Kind::kCylinder:
+        apart = solver_.shapeTriangleDistance(*static_cast<const fcl::Cylinderd*>(geometry_), X,
+                                              *p[0], *p[1], *p[2], &d, &on_shape, &on_mesh);
+        break;
+      case ShapeSupport::Kind::kBox:
+        apart = solver_.shapeTriangleDistance(*static_cast<const fcl::Boxd*>(geometry_), X, *p[0],
+                                              *p[1], *p[2], &d, &on_shape, &on_mesh);
+        break;
+      case ShapeSupport::Kind::kNone:
+        return best;
+    }
+    if (!apart || d <= 0.0) {
+      d = 0.0;
+      on_shape = on_mesh = core.q;
+    }
+    record(d, best, on_shape, on_mesh);
+    return d;
+  }
+
+  Eigen::Vector3d p_shape = Eigen::Vector3d::Zero(), p_mesh = Eigen::Vector3d::Zero();
+
+ private:
+  /// Distance from a point (shape frame) to the cylinder or box, and the nearest shape point.
+  double pointDistance(const Eigen::Vector3d& x, Eigen::Vector3d& on) const {
+    if (s_.kind == ShapeSupport::Kind::kCylinder) {
+      const double rho = std::hypot(x.x(), x.y());
+      const double scale = rho > radius_ ? radius_ / rho : 1.0;
+      on = Eigen::Vector3d(scale * x.x(), scale * x.y(),
+                           std::clamp(x.z(), -s_.dims.y(), s_.dims.y()));
+    } else {
+      on = x.cwiseMax(-s_.dims).cwiseMin(s_.dims);
+    }
+    return (x - on).norm();
+  }
+
+  /// Convexity bound at q0 (shape frame): returns min over the triangle's vertices of
+  /// g . (v - q0), g the unit gradient there, and sets f, the distance at q0 (0: inside).
+  double linearBound(const Eigen::Vector3d& q0, const std::array<Eigen::Vector3d, 3>& l,
+                     double& f) const {
+    Eigen::Vector3d on = Eigen::Vector3d::Zero();
+    f = pointDistance(q0, on);
+    if (!(f > 0.0)) return 0.0;
+    const Eigen::Vector3d g = (q0 - on) / f;
+    return std::min({g.dot(l[0] - q0), g.dot(l[1] - q0), g.dot(l[2] - q0)});
+  }
+
+  void record(double d, double best, const Eigen::Vector3d& on_shape,
+              const Eigen::Vector3d& on_mesh) {
+    if (d < best) {
+      p_shape = on_shape;
+      p_mesh = on_mesh;
+    }
+  }
+
+  const fcl::CollisionGeometryd* geometry_;
+  ShapeSupport s_;
+  const Mesh& mesh_;
+  Eigen::Vector3d a_, b_, c_;
+  Eigen::Matrix3d R_;
+  double radius_ = 0.0;
+  fcl::detail::GJKSolver_libccd<double> solver_;
+};
+
 /// Depth estimate of a link shape in a mesh object from the mesh's signed distance: the
 /// largest (core radius - signed distance) over the shape's core points; 0 or negative when
 /// the core stays clear by more than its radius. Also gives the deepest core point.
@@ -532,6 +931,23 @@ struct ClearanceChecker::Impl {
       distance = sd.distance;
       p_link = sd.p_link;
       p_object = sd.p_object;
+    } else if (mesh_field) {
+      const ShapeSupport ss = ShapeSupport::of(shape.geometry.get(), X_WS);
+      ShapeMeshSearch search(shape.geometry.get(), ss, *mesh_field);
+      // Stops at the first contact: its depth comes from the signed distance below.
+      distance =
+          mesh_field->minimumOverTriangles(search, std::numeric_limits<double>::infinity(), 0.0);
+      p_link = search.p_shape;
+      p_object = search.p_mesh;
+      // Colliding, or apart but possibly wholly inside: the mesh's own inside test decides.
+      if (distance <= 0.0 || mesh_field->signedDistance(X_WS.translation()).value < 0.0) {
+        Eigen::Vector3d deepest = X_WS.translation(), surface = X_WS.translation();
+        const double depth = meshDepthEstimate(ss, *mesh_field, deepest, surface);
+        // Touching at least, whatever the estimate says.
+        distance = -std::max(depth, 0.0);
+        p_link = deepest;
+        p_object = surface;
+      }
     } else {
       const fcl::Transform3d X_WO = fcl::Transform3d::Identity();
       fcl::DistanceRequestd request;
@@ -542,18 +958,7 @@ struct ClearanceChecker::Impl {
       distance = result.min_distance;
       p_link = result.nearest_points[0];
       p_object = result.nearest_points[1];
-      if (mesh_field) {
-        // Colliding, or apart but possibly wholly inside: the mesh's own inside test decides.
-        const ShapeSupport ss = ShapeSupport::of(shape.geometry.get(), X_WS);
-        if (distance <= 0.0 || mesh_field->signedDistance(X_WS.translation()).value < 0.0) {
-          Eigen::Vector3d deepest = X_WS.translation(), surface = X_WS.translation();
-          const double depth = meshDepthEstimate(ss, *mesh_field, deepest, surface);
-          // FCL saw contact: at least touching, whatever the estimate says.
-          distance = -std::max(depth, 0.0);
-          p_link = deepest;
-          p_object = surface;
-        }
-      } else if (distance <= 0.0 && support) {
+      if (distance <= 0.0 && support) {
         // Colliding convex primitives: exact depth from the support functions.
         const SignedDistance sd =
             spatialSignedDistance(ShapeSupport::of(shape.geometry.get(), X_WS), *support);
@@ -640,8 +1045,8 @@ ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurfac
         ObjectSupport{ObjectSupport::Kind::kEllipsePrism, Eigen::Vector3d(el->a(), el->b(), 0.0)};
     impl_->planar_exact = true;
   } else if (const auto* m = dynamic_cast<const MeshSurface*>(&object)) {
+    // The mesh's own box tree serves the distance queries: no FCL model to build.
     impl_->mesh_field = m->field();
-    impl_->object = makeMesh(m->field()->mesh().vertices, m->field()->mesh().triangles);
   } else {
     TriangleMesh mesh = object.tessellate(kObjectResolution);
     if (object.planar()) {

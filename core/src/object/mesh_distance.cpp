@@ -5,8 +5,11 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <numeric>
+#include <utility>
 
+#include "prehensile/core/object/mesh_distance_grid.hpp"
 #include "prehensile/core/object/mesh_surface.hpp"
 
 namespace prehensile {
@@ -82,6 +85,12 @@ struct MeshDistanceField::Impl {
     std::vector<Node> nodes;
   };
   std::vector<Shell> shells;
+  struct Grid {
+    double spacing, padding;
+    std::unique_ptr<MeshDistanceGrid> grid;
+  };
+  mutable std::mutex grids_mutex;
+  mutable std::vector<Grid> grids;
 
   /// Builds the subtree of triangles [first, first + count) at node `slot`; children are
   /// appended as a consecutive pair so one index names both.
@@ -263,8 +272,58 @@ const MeshStats& MeshDistanceField::stats() const { return impl_->stats; }
 const std::vector<Eigen::Vector3i>& MeshDistanceField::neighbours() const {
   return impl_->neighbours;
 }
+const MeshDistanceGrid& MeshDistanceField::grid(double spacing, double padding) const {
+  const std::lock_guard<std::mutex> lock(impl_->grids_mutex);
+  for (const Impl::Grid& g : impl_->grids)
+    if (g.spacing == spacing && g.padding == padding) return *g.grid;
+  impl_->grids.push_back(
+      {spacing, padding, std::make_unique<MeshDistanceGrid>(*this, spacing, padding)});
+  return *impl_->grids.back().grid;
+}
+
 Eigen::Vector3d MeshDistanceField::faceNormal(int t) const {
   return impl_->face_normals[static_cast<std::size_t>(t)];
+}
+
+double MeshDistanceField::minimumOverTriangles(TriangleSearch& search, double best,
+                                               double stop_at) const {
+  const Impl& I = *impl_;
+  for (const Impl::Shell& s : I.shells) {
+    if (best <= stop_at) break;
+    // Each stack entry keeps the bound its parent computed, so a box is bounded once.
+    std::pair<int, double> stack[128];
+    int top = 0;
+    stack[top++] = {0, search.bound(s.nodes.front().box)};
+    while (top > 0 && best > stop_at) {
+      const auto [index, node_bound] = stack[--top];
+      if (node_bound >= best) continue;
+      const Node& n = s.nodes[static_cast<std::size_t>(index)];
+      if (n.count > 0) {
+        for (int i = n.first; i < n.first + n.count && best > stop_at; ++i)
+          best = std::min(best, search.exact(s.triangles[static_cast<std::size_t>(i)], best));
+        continue;
+      }
+      const int l = n.first, r = n.first + 1;
+      const double bl = search.bound(s.nodes[static_cast<std::size_t>(l)].box);
+      const double br = search.bound(s.nodes[static_cast<std::size_t>(r)].box);
+      if (top + 2 > 128) continue;  // depth is ~log2(n / 4); never reached
+      // Nearer child last, so it is popped first.
+      if (bl < br) {
+        stack[top++] = {r, br};
+        stack[top++] = {l, bl};
+      } else {
+        stack[top++] = {l, bl};
+        stack[top++] = {r, br};
+      }
+    }
+  }
+  return best;
+}
+
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  Feature f;
+  return closestOnTriangle(p, a, b, c, f);
 }
 
 MeshClosestPoint MeshDistanceField::closest(const Eigen::Vector3d& x) const {

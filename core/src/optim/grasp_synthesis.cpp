@@ -791,9 +791,13 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
       for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
       for (const SolvedContact& c : s.contacts) request.p_T_contacts[c.finger] = c.p_T;
       forwardKinematics(*problem.hand, s.q_touching, st);
-      s.clearance = checker.compute(st, s.X_WP, request).min_distance;
+      const ClearanceResult touching = checker.compute(st, s.X_WP, request);
       forwardKinematics(*problem.hand, s.q_grasping, st);
-      s.clearance_grasping = checker.compute(st, s.X_WP, request).min_distance;
+      const ClearanceResult grasping = checker.compute(st, s.X_WP, request);
+      s.clearance = touching.min_distance;
+      s.clearance_grasping = grasping.min_distance;
+      s.clearance_finger_finger = std::min(touching.min_finger_finger, grasping.min_finger_finger);
+      s.clearance_finger_palm = std::min(touching.min_finger_palm, grasping.min_finger_palm);
     };
     for (GraspSolution& s : result.solutions) clearanceOf(s);
     if (result.has_best_infeasible) clearanceOf(result.best_infeasible);

@@ -11,6 +11,8 @@
 #include "internal/rotation.hpp"
 #include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
+#include "prehensile/core/object/mesh_distance_grid.hpp"
+#include "prehensile/core/object/mesh_surface.hpp"
 
 namespace prehensile {
 
@@ -111,6 +113,9 @@ struct KinestaticProblem::Impl {
   std::shared_ptr<const GraspProblem> problem;
   const HandModel* hand = nullptr;
   const ParametricSurface* object = nullptr;
+  /// Mesh objects: the far-field grid for the sample rows (3), shared with every thread and
+  /// solve on the object; rows that can be active or violated stay exact.
+  const MeshDistanceGrid* grid = nullptr;
   bool planar = false;
   int D = 3;  ///< positional rows per vector constraint (2 planar)
   int m = 0;
@@ -268,6 +273,19 @@ KinestaticProblem::Impl::Impl(std::shared_ptr<const GraspProblem> p) : problem(s
   buildSamples();
   buildRows();
   buildBounds();
+  if (const auto* mesh = dynamic_cast<const MeshSurface*>(object)) {
+    // Spacing: half the thinnest sampled phalanx radius (the rows are exact within about two
+    // spacings of activity); padding: past the thickest one, so that every sample beyond the
+    // grid is proven clear by the mesh's bounding box alone.
+    double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
+    for (const auto* list : {&samples_touching, &samples_grasping, &samples_palm})
+      for (const SamplePoint& sp : *list) {
+        if (sp.margin > 0.0) r_min = std::min(r_min, sp.margin);
+        r_max = std::max(r_max, sp.margin);
+      }
+    const double spacing = 0.5 * (std::isfinite(r_min) ? r_min : 0.1 * S.length);
+    grid = &mesh->field()->grid(spacing, r_max + 2.0 * spacing);
+  }
   st_t = HandState(*hand);
   st_g = HandState(*hand);
   eq.resize(eq_rows.size());
@@ -924,7 +942,9 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
   auto sampleRows = [&](const std::vector<SamplePoint>& samples, const HandState& st, int qoff) {
     for (const SamplePoint& s : samples) {
       pointEval(st, s.link, s.p_L, grad, et);
-      const InsideOutside io = object->insideOutside(et.x);
+      // Through the grid: exact unless provably a spacing or more clear of the margin.
+      const InsideOutside io =
+          grid ? grid->query(et.x, s.margin + grid->spacing()) : object->insideOutside(et.x);
       in(ii) = (s.margin - io.value) / S.length;
       if (grad) {
         auto row = in_jac.row(ii);

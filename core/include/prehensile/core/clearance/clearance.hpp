@@ -110,12 +110,15 @@ struct ClearanceResult {
 /// phalanx they coincide up to its radius. A tip link with nothing left is not reported.
 /// tip_exclusion_radius = 0 measures the tip link whole.
 ///
-/// Mesh objects (MeshSurface) are a BVHModel<OBBRSSd> of the mesh itself. FCL gives exact
-/// distances when apart; the sign and the depth come from the mesh's own signed distance
-/// (MeshDistanceField), not from FCL: a shape FCL reports colliding, or whose centre is
-/// inside, gets minus max over points of its core (sphere centre, capsule or cylinder axis,
-/// box interior grid) of (core radius - signed distance), an estimate of the depth that is
-/// exact for a sphere or capsule against a locally flat surface.
+/// Mesh objects (MeshSurface) use the mesh's own box tree (MeshDistanceField, built once with
+/// the object and shared): a branch and bound over it, each shape bounded by its core capsule
+/// (sphere centre, capsule or cylinder axis, box long axis, with a radius that holds the
+/// shape), and FCL's GJK (the narrow phase of fcl::distance) on the triangles that may still
+/// be nearest: exact distances when apart, stopping at the first contact. The sign and the
+/// depth come from the mesh's own signed distance, not from FCL: a shape in contact, or whose
+/// centre is inside, gets minus max over points of its core (sphere centre, capsule or
+/// cylinder axis, box interior grid) of (core radius - signed distance), an estimate of the
+/// depth that is exact for a sphere or capsule against a locally flat surface.
 ///
 /// Hand pairs. Links of different fingers are measured against each other, and finger links
 /// against the palm except each finger's first link with geometry (it is mounted on the

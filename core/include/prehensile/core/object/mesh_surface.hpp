@@ -14,6 +14,8 @@
 
 namespace prehensile {
 
+class MeshDistanceGrid;
+
 /// Closest point on a mesh and the feature it lies on.
 struct MeshClosestPoint {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
@@ -47,11 +49,36 @@ class MeshDistanceField {
   Eigen::Vector3d faceNormal(int t) const;
   /// Triangles across each edge (faceNeighbours of the mesh).
   const std::vector<Eigen::Vector3i>& neighbours() const;
+  /// The far-field grid (MeshDistanceGrid) of this mesh for a spacing and a padding, made on
+  /// first request and kept with the field, one per distinct pair: every thread and every
+  /// solve on the object shares the vertices it has computed. Thread-safe.
+  const MeshDistanceGrid& grid(double spacing, double padding) const;
+
+  /// A quantity minimised over the mesh's triangles by minimumOverTriangles, e.g. the distance
+  /// from a shape. Not shared between threads (it may keep the best witness).
+  class TriangleSearch {
+   public:
+    virtual ~TriangleSearch() = default;
+    /// A lower bound of exact(t) for every triangle t inside `box`.
+    virtual double bound(const Eigen::AlignedBox3d& box) const = 0;
+    /// The quantity for triangle t; may return any value >= best when it can tell early that
+    /// t does not beat `best`.
+    virtual double exact(int triangle, double best) = 0;
+  };
+  /// Branch and bound over the box trees: boxes nearest first (by `search.bound`), skipped
+  /// once their bound reaches the best value so far; stops as soon as the best value is at or
+  /// below `stop_at` (contact found, say). Returns the smallest exact() met, or `best` if
+  /// none is smaller.
+  double minimumOverTriangles(TriangleSearch& search, double best, double stop_at) const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Closest point to p on triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 /// A contact region: the part of the mesh within `radius` of `center` (projected onto the
 /// mesh), edge-connected to the projected point.

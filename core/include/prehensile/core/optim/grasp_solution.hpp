@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,12 @@ struct GraspSolution {
   Eigen::VectorXd torques;          ///< K_q (q_r - q_g)
   double clearance = 0.0;           ///< FCL, at touching, fingertip contact excluded.
   double clearance_grasping = 0.0;  ///< Same at grasping.
+  /// Hand self-clearance from the same post-check (ClearanceResult::min_finger_finger and
+  /// min_finger_palm), the smaller of touching and grasping: between links of different
+  /// fingers, and between a finger link and the palm. Negative when they overlap; +infinity
+  /// when the hand has no such pair; NaN when not computed.
+  double clearance_finger_finger = std::numeric_limits<double>::quiet_NaN();
+  double clearance_finger_palm = std::numeric_limits<double>::quiet_NaN();
   std::vector<SolvedContact> contacts;
   int iterations = 0;
   double solve_time_ms = 0.0;
