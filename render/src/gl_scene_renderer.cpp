@@ -10,6 +10,7 @@
 #include "embedded_shaders.hpp"
 #include "gl/gl_functions.hpp"
 #include "prehensile/render/primitives.hpp"
+#include "prehensile/render/shaders.hpp"
 
 namespace prehensile::render {
 
@@ -23,6 +24,8 @@ std::string_view embeddedShader(std::string_view name) {
 }
 
 }  // namespace internal
+
+std::string_view shaderSource(std::string_view name) { return internal::embeddedShader(name); }
 
 namespace {
 

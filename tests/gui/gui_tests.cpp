@@ -3,10 +3,12 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
 #include <QPlainTextEdit>
+#include <QProcess>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -18,12 +20,21 @@
 #include <QTest>
 #include <QTextBrowser>
 #include <QUndoStack>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
 
+#include "autosave.hpp"
 #include "grasp_view.hpp"
+#include "hand_catalog.hpp"
 #include "main_window.hpp"
+#include "mesh_object.hpp"
+#include "picking.hpp"
+#include "prehensile/core/object/mesh_surface.hpp"
 #include "prehensile/render/image.hpp"
 #include "problem_panel.hpp"
 #include "results_panel.hpp"
@@ -68,6 +79,37 @@ bool solveAndWait(MainWindow& window, int timeout_ms = 120000) {
   return finished.wait(timeout_ms);
 }
 
+// A closed UV sphere of radius r as an ASCII STL (fans at the poles, so it is watertight).
+QString writeSphereStl(const QString& path, double r, int n = 24) {
+  std::ofstream out(path.toStdString());
+  const auto point = [&](int i, int j) {
+    const double theta = std::numbers::pi * i / n, phi = 2.0 * std::numbers::pi * j / n;
+    return Eigen::Vector3d(r * std::sin(theta) * std::cos(phi), r * std::sin(theta) * std::sin(phi),
+                           r * std::cos(theta));
+  };
+  out << "solid sphere\n";
+  const auto face = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                        const Eigen::Vector3d& c) {
+    const Eigen::Vector3d nn = (b - a).cross(c - a).normalized();
+    out << "facet normal " << nn.x() << " " << nn.y() << " " << nn.z() << "\nouter loop\n";
+    for (const auto* v : {&a, &b, &c})
+      out << "vertex " << v->x() << " " << v->y() << " " << v->z() << "\n";
+    out << "endloop\nendfacet\n";
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i > 0) face(point(i, j), point(i + 1, j), point(i, j + 1));
+      if (i < n - 1) face(point(i + 1, j), point(i + 1, j + 1), point(i, j + 1));
+    }
+  }
+  out << "endsolid sphere\n";
+  return path;
+}
+
+QString problemText(const Session& s) {
+  return QString::fromStdString(serializeSession(s, "/tmp/compare/session.json"));
+}
+
 }  // namespace
 
 class GuiTests : public QObject {
@@ -75,6 +117,9 @@ class GuiTests : public QObject {
 
  private slots:
   void initTestCase() {
+    QVERIFY(autosave_dir_.isValid());
+    // Windows made here autosave into a folder of the test's own.
+    qputenv("PREHENSILE_AUTOSAVE_DIR", autosave_dir_.path().toLocal8Bit());
     QStandardPaths::setTestModeEnabled(true);  // recent files go to a test location
     QCoreApplication::setOrganizationName("PrehensileTests");
     QDir().mkpath(GUI_OUTPUT_DIR);
@@ -97,7 +142,7 @@ class GuiTests : public QObject {
     auto window = example2Window();
     QVERIFY(window);
     ProblemPanel* panel = window->problemPanel();
-    QCOMPARE(panel->handCombo()->currentText(), QString("schunk_sah"));
+    QVERIFY(panel->handCombo()->currentText().startsWith("schunk_sah"));
     QCOMPARE(panel->objectTypeCombo()->currentText(), QString("ellipsoid"));
     QTableWidget* joints = panel->jointTable();
     QCOMPARE(joints->rowCount(), 10);
@@ -293,11 +338,297 @@ class GuiTests : public QObject {
     QCOMPARE(serializeProblem(again), serializeProblem(original));
   }
 
+  void handsComeFromTheRegistryAndBadPluginsAreListed() {
+    MainWindow window;
+    window.setDialogsEnabled(false);
+    HandCatalog catalog;
+    bool plugin = false;
+    for (const HandEntry& e : catalog.entries()) plugin = plugin || e.plugin;
+    QVERIFY2(plugin, "the build's hand plugins are listed");
+    bool labelled = false;
+    for (int i = 0; i < window.problemPanel()->handCombo()->count(); ++i)
+      labelled = labelled || window.problemPanel()->handCombo()->itemText(i).contains("(plugin)");
+    QVERIFY(labelled);
+    const QString about = aboutHtml(catalog, "test renderer");
+    QVERIFY(about.contains("schunk_sah"));
+    QVERIFY(about.contains("plugin API 1"));
+    QVERIFY(about.contains("Eigen"));
+    // A file that is no plugin in a plugin folder: reported, the other hands stay.
+    QTemporaryDir dir;
+    QFile bad(dir.filePath("libprehensile_hand_broken.so"));
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write("not an ELF file");
+    bad.close();
+    const HandCatalog with_bad(plugin::HandSearchPaths{{dir.path().toStdString()}, dataDirs()});
+    QVERIFY(!with_bad.entries().empty());
+    QCOMPARE(with_bad.loadErrors().size(), 1);
+    QVERIFY(with_bad.loadErrors().front().contains("libprehensile_hand_broken.so"));
+  }
+
+  void pickingRaysHitTheSurface() {
+    // pixelRay inverts projectToPixel.
+    render::Camera camera;
+    camera.eye = {100, -200, 80};
+    camera.target = {5, 0, -3};
+    camera.up = {0, 0, 1};
+    camera.lens_shift = {0.1, -0.05};
+    const Eigen::Vector3d p(12, -7, 9);
+    const auto pixel = render::projectToPixel(camera, 640, 480, p);
+    QVERIFY(pixel);
+    const Ray ray = pixelRay(camera, 640, 480, *pixel);
+    const Eigen::Vector3d to_p = (p - ray.origin).normalized();
+    QVERIFY((to_p - ray.direction).norm() < 1e-9);
+    // A sphere: the first hit is at distance |o| - r along a ray through the centre, and its
+    // parameters give back the point.
+    const auto sphere = makeParametricSurface("sphere", {{"radius", {30.0}}});
+    Ray axis{{0, -100, 0}, {0, 1, 0}};
+    auto hit = pickSurface(*sphere, axis);
+    QVERIFY(hit);
+    QVERIFY(std::abs(hit->t - 70.0) < 1e-6);
+    QVERIFY((hit->point - Eigen::Vector3d(0, -30, 0)).norm() < 1e-6);
+    QVERIFY((sphere->evaluate(hit->patch, hit->gamma).p - hit->point).norm() < 1e-6);
+    QVERIFY(hit->normal.dot(Eigen::Vector3d(0, -1, 0)) > 0.999);
+    // An oblique ray onto an ellipsoid lands on the surface.
+    const auto ellipsoid = makeParametricSurface("ellipsoid", {{"semi_axes", {60.0, 40.0, 20.0}}});
+    hit = pickSurface(*ellipsoid, Ray{{80, -90, 50}, Eigen::Vector3d(-80, 85, -45).normalized()});
+    QVERIFY(hit);
+    QVERIFY(std::abs(ellipsoid->insideOutside(hit->point).value) < 1e-6);
+    // A miss.
+    QVERIFY(!pickSurface(*sphere, Ray{{0, -100, 50}, {0, 1, 0}}));
+    // Triangles: the nearer of two.
+    const std::vector<Eigen::Vector3d> v = {{-1, 5, -1}, {1, 5, -1}, {0, 5, 1},
+                                            {-1, 2, -1}, {1, 2, -1}, {0, 2, 1}};
+    const std::vector<Eigen::Vector3i> t = {{0, 1, 2}, {3, 4, 5}};
+    const auto th = intersectTriangles(Ray{{0, 0, 0}, {0, 1, 0}}, v, t);
+    QVERIFY(th);
+    QCOMPARE(th->triangle, 1);
+    QVERIFY(std::abs(th->t - 2.0) < 1e-12);
+    // A region around a hit lies in the patch's domain and contains the hit.
+    const ParameterBox box = regionAround(*ellipsoid, hit->patch, hit->gamma, 5.0);
+    QVERIFY(ellipsoid->domain(hit->patch).contains(box, 2));
+    QVERIFY(box.lower[0] <= hit->gamma[0] && hit->gamma[0] <= box.upper[0]);
+    QVERIFY(box.upper[0] - box.lower[0] < 1.0);
+  }
+
+  void clickingTheObjectSetsTheFingersRegion() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    ProblemPanel* panel = window->problemPanel();
+    GraspView* view = window->view();
+    QTest::qWait(50);
+    // The pixel where a known point of the ellipsoid's visible side is drawn.
+    const Eigen::Vector3d target = window->session().problem.object->evaluate(0, {4.9, 1.2}).p;
+    const auto pixel =
+        render::projectToPixel(view->camera(), view->width(), view->height(), target);
+    QVERIFY(pixel);
+    panel->setPickFinger(1);  // index
+    panel->setPickRadius(8.0);
+    const int edits = window->undoStack()->count();
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier,
+                      QPoint(int(std::lround(pixel->x())), int(std::lround(pixel->y()))));
+    const ContactSpec& c = window->session().problem.contacts.at(1);
+    QCOMPARE(c.finger, 1);
+    QVERIFY2(!isWholePatch(*window->session().problem.object, c.patch, c.region),
+             qPrintable(window->statusBar()->currentMessage()));
+    const SurfacePoint mid = window->session().problem.object->evaluate(
+        c.patch, 0.5 * (c.region.lower + c.region.upper));
+    QVERIFY2((mid.p - target).norm() < 3.0, "the region is centred where the click hit");
+    QCOMPARE(window->undoStack()->count(), edits + 1);
+    bool drawn = false;
+    for (const auto& instance : view->scene().instances)
+      drawn = drawn || instance.group == "region index";
+    QVERIFY(drawn);
+    // A larger radius widens it, and one undo takes the pick back.
+    const double width = c.region.upper[0] - c.region.lower[0];
+    panel->pickRadiusSpin()->setValue(16.0);
+    const ContactSpec& wider = window->session().problem.contacts.at(1);
+    QVERIFY(wider.region.upper[0] - wider.region.lower[0] > 1.5 * width);
+    window->undoStack()->undo();
+    window->undoStack()->undo();
+    QVERIFY(isWholePatch(*window->session().problem.object,
+                         window->session().problem.contacts[1].patch,
+                         window->session().problem.contacts[1].region));
+  }
+
+  void meshObjectsLoadPickAndBrokenOnesChangeNothing() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QTemporaryDir dir;
+    const QString sphere = writeSphereStl(dir.filePath("ball.stl"), 0.03, 64);  // metres
+    QSignalSpy loaded(window.get(), &MainWindow::objectLoaded);
+    QVERIFY(window->openObject(sphere, "m"));
+    QVERIFY(loaded.wait(30000));
+    const GraspProblem& p = window->session().problem;
+    const auto* mesh = dynamic_cast<const MeshSurface*>(p.object.get());
+    QVERIFY(mesh);
+    QCOMPARE(mesh->spec().scale, 1000.0);  // m to the SAH's mm
+    QVERIFY(std::abs(mesh->boundingRadius() - 30.0) < 1.5);
+    QCOMPARE(mesh->patchCount(), 3);  // one region per finger
+    for (const ContactSpec& c : p.contacts) {
+      QCOMPARE(mesh->spec().regions[c.patch].name, p.hand->fingers[c.finger].name);
+    }
+    QCOMPARE(window->problemPanel()->objectTypeCombo()->currentText(), QString("mesh"));
+    QVERIFY(window->recentObjects().contains(QFileInfo(sphere).absoluteFilePath()));
+    int regions = 0;
+    for (const auto& instance : window->view()->scene().instances)
+      regions += instance.group.rfind("region ", 0) == 0;
+    QCOMPARE(regions, 3);
+
+    // Clicking moves the thumb's patch onto the click.
+    GraspView* view = window->view();
+    const Eigen::Vector3d target(0, -30, 0);  // faces the iso camera
+    const auto pixel =
+        render::projectToPixel(view->camera(), view->width(), view->height(), target);
+    QVERIFY(pixel);
+    window->problemPanel()->setPickRadius(8.0);
+    QVERIFY2(window->pickAt(0, QPointF(pixel->x(), pixel->y())),
+             qPrintable(window->statusBar()->currentMessage()));
+    const auto* picked = dynamic_cast<const MeshSurface*>(window->session().problem.object.get());
+    QVERIFY(picked);
+    const MeshRegion& thumb = picked->spec().regions[window->session().problem.contacts[0].patch];
+    QCOMPARE(thumb.name, std::string("thumb"));
+    QVERIFY((thumb.center - target).norm() < 2.0);
+    QCOMPARE(thumb.radius, 8.0);
+
+    // The unit can be changed afterwards (here: the file is read as millimetres).
+    QVERIFY(window->problemPanel()->meshUnitCombo());
+    window->problemPanel()->meshUnitCombo()->setCurrentText("mm");
+    QVERIFY(loaded.wait(30000));
+    const auto* rescaled = dynamic_cast<const MeshSurface*>(window->session().problem.object.get());
+    QVERIFY(rescaled);
+    QCOMPARE(rescaled->spec().scale, 1.0);
+
+    // Broken meshes: an error, and the session as it was.
+    const QString before = problemText(window->session());
+    QSignalSpy errors(window.get(), &MainWindow::errorReported);
+    QFile garbage(dir.filePath("broken.stl"));
+    QVERIFY(garbage.open(QIODevice::WriteOnly));
+    garbage.write("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\nendsolid\n");
+    garbage.close();
+    QVERIFY(window->openObject(garbage.fileName(), "mm"));
+    QVERIFY(errors.wait(30000));
+    QVERIFY(errors.last().at(0).toString().contains("broken.stl"));
+    QVERIFY(window->openObject(dir.filePath("missing.obj"), "mm"));
+    QVERIFY(errors.wait(30000));
+    QCOMPARE(problemText(window->session()), before);
+    QCOMPARE(window->undoStack()->undoText(), QString("Rescale object"));
+  }
+
+  void qualityMeasuresFillColumnsAndRankTheList() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QVERIFY(solveAndWait(*window));
+    ResultsPanel* results = window->resultsPanel();
+    QSignalSpy computed(results, &ResultsPanel::qualitiesComputed);
+    QVERIFY(!results->qualityPending() || computed.wait(120000));
+    QVERIFY(results->count() >= 2);
+    for (int i = 0; i < results->count(); ++i) {
+      QVERIFY(results->quality(i));
+      QVERIFY(results->quality(i)->robustness);
+    }
+    QTableWidget* table = results->table();
+    QVERIFY(table->item(0, ResultsPanel::kEpsilon)->data(Qt::UserRole + 1).canConvert<double>());
+    results->setRankBy(QualityMeasure::kEpsilon);
+    // Row 0 holds rank 1: the largest epsilon among the feasible grasps.
+    QCOMPARE(table->item(0, ResultsPanel::kRank)->data(Qt::DisplayRole).toInt(), 1);
+    const int best = table->item(0, ResultsPanel::kRank)->data(Qt::UserRole).toInt();
+    for (int i = 0; i < results->count(); ++i) {
+      QVERIFY(results->quality(best)->epsilon >= results->quality(i)->epsilon);
+    }
+    QCOMPARE(results->rankOrder().front(), best);
+  }
+
+  void autosaveRestoresTheSessionAfterAKill() {
+#ifndef PREHENSILE_GUI_EXE
+    QSKIP("no workbench executable");
+#else
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    // Example 2 with many starts on two threads, so that the kill lands mid-solve.
+    GraspProblem problem = readProblemFile(kExample2.toStdString(), {dataDirs()});
+    problem.solver.starts = 400;
+    problem.solver.threads = 2;
+    problem.joint_stiffness[1] = 310.5;
+    problem.source_path.clear();
+    const QString problem_path = dir.filePath("problem.json");
+    writeTextFileAtomically(problem_path, serializeProblem(problem));
+    const QString autosave_dir = dir.filePath("autosave");
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("PREHENSILE_AUTOSAVE_DIR", autosave_dir);
+    const auto launch = [&](QProcess& p, const QStringList& args) {
+      p.setProcessEnvironment(env);
+      p.setProcessChannelMode(QProcess::ForwardedErrorChannel);
+      p.start(PREHENSILE_GUI_EXE, args);
+      return p.waitForStarted(10000);
+    };
+    const auto autosaves = [&] {
+      return QDir(autosave_dir).entryInfoList({"autosave-*.json"}, QDir::Files);
+    };
+    const auto readJson = [](const QString& path) {
+      QFile f(path);
+      if (!f.open(QIODevice::ReadOnly)) return nlohmann::json();
+      try {
+        return nlohmann::json::parse(f.readAll().toStdString());
+      } catch (const std::exception&) {
+        return nlohmann::json();
+      }
+    };
+    QElapsedTimer clock;
+    clock.start();
+    QProcess first;
+    QVERIFY(launch(first, {problem_path, "--solve"}));
+    // Wait for an autosave that holds the running solve's best grasp.
+    nlohmann::json before;
+    QTRY_VERIFY_WITH_TIMEOUT(
+        [&] {
+          const auto files = autosaves();
+          if (files.size() != 1) return false;
+          before = readJson(files.front().absoluteFilePath());
+          return before.contains("results") && !before["results"]["solutions"].empty();
+        }(),
+        40000);
+    QCOMPARE(first.state(), QProcess::Running);
+    first.kill();  // SIGKILL: no clean exit, the lock file stays
+    QVERIFY(first.waitForFinished(10000));
+    QCOMPARE(QDir(autosave_dir).entryList({"autosave-*.lock"}).size(), 1);
+    // The killed session read back: the problem as loaded, and a best-so-far result.
+    const std::string killed_path = autosaves().front().absoluteFilePath().toStdString();
+    const Session killed = parseSession(before.dump(), killed_path, {dataDirs()});
+    QCOMPARE(killed.problem.joint_stiffness[1], 310.5);
+    QCOMPARE(killed.problem.solver.starts, 400);
+    QVERIFY(killed.has_result && killed.result.stats.cancelled);
+    QVERIFY(killed.result.solutions.front().feasible);
+
+    QProcess second;
+    QVERIFY(launch(second, {"--restore-autosave"}));
+    // The restored window autosaves at once into its own slot; the old one is gone.
+    nlohmann::json after;
+    QTRY_VERIFY_WITH_TIMEOUT(
+        [&] {
+          const auto files = autosaves();
+          if (files.size() != 1 || files.front().absoluteFilePath().toStdString() == killed_path)
+            return false;
+          after = readJson(files.front().absoluteFilePath());
+          return after.contains("problem");
+        }(),
+        30000);
+    second.kill();
+    second.waitForFinished(10000);
+    QCOMPARE(after["problem"].dump(), before["problem"].dump());
+    QCOMPARE(after["results"].dump(), before["results"].dump());
+    QVERIFY(after["selected"] == before["selected"]);
+    qInfo("autosave kill and restore: %lld ms", static_cast<long long>(clock.elapsed()));
+#endif
+  }
+
   void screenshotAfterASolveMatchesTheGolden() {
     auto window = example2Window(4);
     QVERIFY(window);
     window->resize(1280, 860);
     QVERIFY(solveAndWait(*window));
+    // The quality columns fill in from a worker thread: wait for them.
+    QSignalSpy computed(window->resultsPanel(), &ResultsPanel::qualitiesComputed);
+    QVERIFY(!window->resultsPanel()->qualityPending() || computed.wait(120000));
     window->statusBar()->clearMessage();  // carries the wall time
     // The view is framed on the first grasp shown during the search, which depends on which
     // worker finishes first: frame the final grasp so that the picture is deterministic.
@@ -324,6 +655,9 @@ class GuiTests : public QObject {
                             .arg(100.0 * comparison.differing_fraction)
                             .arg(actual_path)));
   }
+
+ private:
+  QTemporaryDir autosave_dir_;
 };
 
 QTEST_MAIN(GuiTests)

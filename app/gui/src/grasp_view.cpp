@@ -1,17 +1,21 @@
 #include "grasp_view.hpp"
 
+#include <QElapsedTimer>
 #include <QFont>
 #include <QFontMetrics>
 #include <QMouseEvent>
 #include <QOpenGLContext>
+#include <QOpenGLVersionFunctionsFactory>
 #include <QPainter>
 #include <QSurfaceFormat>
+#include <QTimer>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
-#include "prehensile/render/gl_scene_renderer.hpp"
+#include "view_renderer.hpp"
 
 namespace prehensile::gui {
 
@@ -86,6 +90,15 @@ GraspView::GraspView(QWidget* parent) : QOpenGLWidget(parent) {
   setFormat(format);
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
+  rest_timer_ = new QTimer(this);
+  rest_timer_->setSingleShot(true);
+  rest_timer_->setInterval(250);
+  connect(rest_timer_, &QTimer::timeout, this, [this] {
+    if (renderer_ && renderer_->interactive()) {
+      renderer_->setInteractive(false);
+      update();  // the full-detail frame
+    }
+  });
   legend_ = new LegendOverlay(this);
   legend_->move(8, 8);
   legend_->hide();
@@ -121,6 +134,7 @@ render::Camera GraspView::camera() const {
 
 void GraspView::setScene(render::Scene scene, bool refit) {
   scene_ = std::move(scene);
+  scene_uploaded_ = false;  // uploaded on the next paint, with the context current
   updateLegend();
   if (refit) {
     fitToScene();
@@ -157,11 +171,13 @@ void GraspView::setViewPreset(render::ViewPreset preset) {
 
 void GraspView::initializeGL() {
   try {
-    QOpenGLContext* context = QOpenGLContext::currentContext();
-    renderer_ = std::make_unique<render::GlSceneRenderer>([context](const char* name) {
-      return reinterpret_cast<void*>(context->getProcAddress(name));
-    });
+    auto* gl = QOpenGLVersionFunctionsFactory::get<QOpenGLFunctions_3_3_Core>(context());
+    if (!gl || !gl->initializeOpenGLFunctions()) {
+      throw std::runtime_error("no OpenGL 3.3 core functions in this context");
+    }
+    renderer_ = std::make_unique<ViewRenderer>(gl);
     description_ = QString::fromStdString(renderer_->description());
+    scene_uploaded_ = false;
   } catch (const std::exception& e) {
     description_ = QString::fromStdString(e.what());
     emit rendererFailed(tr("The 3D view cannot draw: %1").arg(description_));
@@ -181,7 +197,14 @@ void GraspView::paintGL() {
   }
   scene_.camera.pose = camera();
   try {
-    renderer_->draw(scene_, w, h, defaultFramebufferObject());
+    QElapsedTimer timer;
+    timer.start();
+    if (!scene_uploaded_) {
+      renderer_->setScene(scene_);
+      scene_uploaded_ = true;
+    }
+    renderer_->draw(camera(), w, h, defaultFramebufferObject());
+    last_frame_ms_ = timer.nsecsElapsed() / 1e6;
   } catch (const std::exception& e) {
     renderer_.reset();
     description_ = QString::fromStdString(e.what());
@@ -201,10 +224,22 @@ QImage GraspView::grabImage() {
   return image;
 }
 
-void GraspView::mousePressEvent(QMouseEvent* event) { last_mouse_ = event->position().toPoint(); }
+void GraspView::mousePressEvent(QMouseEvent* event) {
+  last_mouse_ = press_pos_ = event->position().toPoint();
+  press_dragged_ = false;
+}
+
+void GraspView::mouseReleaseEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton && !press_dragged_ &&
+      !(event->modifiers() & (Qt::ShiftModifier | Qt::ControlModifier | Qt::AltModifier))) {
+    emit clicked(event->position());
+  }
+}
 
 void GraspView::mouseMoveEvent(QMouseEvent* event) {
   const QPoint p = event->position().toPoint();
+  // A few pixels of jitter still count as a click (picking), more is a drag (orbit, pan).
+  if ((p - press_pos_).manhattanLength() > 3) press_dragged_ = true;
   const QPoint d = p - last_mouse_;
   last_mouse_ = p;
   if (event->buttons() & Qt::LeftButton && !(event->modifiers() & Qt::ShiftModifier)) {
@@ -219,7 +254,13 @@ void GraspView::mouseMoveEvent(QMouseEvent* event) {
   } else {
     return;
   }
+  interacting();
   update();
+}
+
+void GraspView::interacting() {
+  if (renderer_) renderer_->setInteractive(true);
+  rest_timer_->start();
 }
 
 void GraspView::wheelEvent(QWheelEvent* event) {
@@ -228,6 +269,7 @@ void GraspView::wheelEvent(QWheelEvent* event) {
                                                     : event->pixelDelta().y() / 40.0;
   distance_ *= std::pow(0.85, steps);
   distance_ = std::max(distance_, 1e-6);
+  interacting();
   update();
 }
 

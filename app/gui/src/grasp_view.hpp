@@ -1,21 +1,22 @@
 #pragma once
-// The 3D view: the shared GlSceneRenderer drawing into a QOpenGLWidget (GL functions resolved
-// through QOpenGLContext::getProcAddress), an orbit camera about a target (left drag orbits,
-// right or middle drag pans, wheel zooms), fit-to-scene and the four view presets.
+// The 3D view: a ViewRenderer (GlSceneRenderer's shading, with the scene kept in GPU buffers)
+// drawing into a QOpenGLWidget, an orbit camera about a target (left drag orbits, right or
+// middle drag pans, wheel zooms), fit-to-scene, the four view presets, and clicks on the
+// picture reported for picking.
 
 #include <QImage>
 #include <QOpenGLWidget>
 #include <QPoint>
 #include <memory>
 
+class QTimer;
+
 #include "prehensile/render/camera.hpp"
 #include "prehensile/render/scene.hpp"
 
-namespace prehensile::render {
-class GlSceneRenderer;
-}
-
 namespace prehensile::gui {
+
+class ViewRenderer;
 
 class GraspView : public QOpenGLWidget {
   Q_OBJECT
@@ -38,26 +39,38 @@ class GraspView : public QOpenGLWidget {
   QImage grabImage();
   /// GL_RENDERER and version, or the error when the renderer could not start.
   QString rendererDescription() const { return description_; }
+  /// Milliseconds the last paintGL spent drawing (GPU work not waited for).
+  double lastFrameMs() const { return last_frame_ms_; }
 
  signals:
   void rendererFailed(const QString& message);
+  /// A left click without drag or modifier at `pixel` (widget coordinates, from the top-left).
+  void clicked(const QPointF& pixel);
 
  protected:
   void initializeGL() override;
   void paintGL() override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
 
  private:
   void updateLegend();
+  /// The camera is moving: draw big meshes coarse until it rests for a moment.
+  void interacting();
   Eigen::Vector3d forward() const;
   Eigen::Vector3d up() const;
 
   render::Scene scene_;
-  std::unique_ptr<render::GlSceneRenderer> renderer_;
+  std::unique_ptr<ViewRenderer> renderer_;
+  bool scene_uploaded_ = false;  // renderer_ holds scene_'s geometry
   QString description_;
+  double last_frame_ms_ = 0.0;
+  QTimer* rest_timer_ = nullptr;
+  QPoint press_pos_;
+  bool press_dragged_ = false;
   // Orbit camera: the eye sits at target - distance * forward(yaw, pitch).
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
   double distance_ = 1.0;

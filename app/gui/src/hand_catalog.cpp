@@ -1,8 +1,5 @@
 #include "hand_catalog.hpp"
 
-#include <algorithm>
-#include <cstdlib>
-#include <set>
 #include <system_error>
 
 #include "prehensile/core/kinematics/hand_model.hpp"
@@ -11,47 +8,45 @@ namespace prehensile::gui {
 
 namespace fs = std::filesystem;
 
-std::vector<fs::path> dataDirs() {
-  std::vector<fs::path> dirs;
-  if (const char* env = std::getenv("PREHENSILE_DATA")) {
-    const std::string s = env;
-    std::size_t start = 0;
-    while (start <= s.size()) {
-      const std::size_t end = s.find(':', start);
-      const std::string part = s.substr(start, end == std::string::npos ? end : end - start);
-      if (!part.empty()) dirs.emplace_back(part);
-      if (end == std::string::npos) break;
-      start = end + 1;
-    }
+std::vector<fs::path> dataDirs() { return plugin::defaultDataDirs(); }
+
+QString HandEntry::label() const {
+  QString text = QString::fromStdString(name);
+  if (plugin) {
+    text += QString::fromUtf8(" — ") + QString::fromStdString(display_name);
+    if (!version.empty()) text += " " + QString::fromStdString(version);
+    text += " (plugin)";
   }
-  dirs.emplace_back(PREHENSILE_DATA_DIR);
-  return dirs;
+  return text;
 }
 
-HandCatalog::HandCatalog(const std::vector<fs::path>& data_dirs) {
-  std::set<std::string> seen;
-  for (const fs::path& dir : data_dirs) {
+HandCatalog::HandCatalog() { fill(plugin::processHandRegistry()); }
+
+HandCatalog::HandCatalog(const plugin::HandSearchPaths& paths) {
+  fill(plugin::HandRegistry::scan(paths));
+}
+
+void HandCatalog::fill(const plugin::HandRegistry& registry) {
+  for (const plugin::HandEntry& e : registry.hands()) {
+    if (!e.hand) continue;
+    HandEntry entry;
+    entry.name = e.id;
+    entry.display_name = e.display_name;
+    entry.version = e.version;
+    entry.description = e.description;
+    entry.plugin = e.source == plugin::HandSource::kPlugin;
+    entry.file = e.file;
     std::error_code ec;
-    const fs::path hands = dir / "hands";
-    if (!fs::is_directory(hands, ec)) continue;
-    std::vector<HandEntry> found;
-    for (const auto& sub : fs::directory_iterator(hands, ec)) {
-      if (!sub.is_directory(ec)) continue;
-      for (const auto& file : fs::directory_iterator(sub.path(), ec)) {
-        const std::string name = file.path().filename().string();
-        const std::string suffix = ".hand.json";
-        if (name.size() <= suffix.size() || !name.ends_with(suffix)) continue;
-        const std::string stem = name.substr(0, name.size() - suffix.size());
-        if (!seen.insert(stem).second) continue;
-        found.push_back({stem, fs::weakly_canonical(file.path(), ec)});
-      }
-    }
-    // Directory order is unspecified; a stable list keeps the combo box and tests steady.
-    std::sort(found.begin(), found.end(),
-              [](const HandEntry& a, const HandEntry& b) { return a.name < b.name; });
-    entries_.insert(entries_.end(), found.begin(), found.end());
+    entry.sidecar_path = fs::weakly_canonical(e.hand->sidecar_path, ec);
+    if (ec) entry.sidecar_path = e.hand->sidecar_path;
+    entry.hand = e.hand;
+    entry.initial_guess = e.initial_guess;
+    entries_.push_back(std::move(entry));
   }
-  cache_.resize(entries_.size());
+  for (const plugin::PluginError& err : registry.errors()) {
+    errors_ << QString("%1 (%2)").arg(QString::fromStdString(err.message),
+                                      plugin::toString(err.kind));
+  }
 }
 
 int HandCatalog::find(const fs::path& sidecar_path) const {
@@ -64,9 +59,7 @@ int HandCatalog::find(const fs::path& sidecar_path) const {
 }
 
 std::shared_ptr<const HandModel> HandCatalog::load(int index) const {
-  auto& cached = cache_.at(static_cast<std::size_t>(index));
-  if (!cached) cached = std::make_shared<const HandModel>(loadHand(entries_[index].sidecar_path));
-  return cached;
+  return entries_.at(static_cast<std::size_t>(index)).hand;
 }
 
 }  // namespace prehensile::gui

@@ -12,7 +12,9 @@
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QImage>
+#include <QInputDialog>
 #include <QLabel>
+#include <QLocale>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
@@ -27,11 +29,17 @@
 #include <QTimer>
 #include <QUndoStack>
 #include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
+#include "autosave.hpp"
 #include "grasp_view.hpp"
+#include "picking.hpp"
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/kinematics/hand_model.hpp"
+#include "prehensile/core/object/mesh_surface.hpp"
+#include "prehensile/core/plugin/hand_plugin.hpp"
 #include "prehensile/render/gl_scene_renderer.hpp"
 #include "prehensile/render/scene_builder.hpp"
 #include "problem_panel.hpp"
@@ -45,6 +53,23 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kMaxRecent = 8;
+constexpr int kAutosaveDelayMs = 3000;          // after an edit
+constexpr int kSolveAutosaveIntervalMs = 2000;  // during a solve
+
+const QStringList kMeshSuffixes = {"stl", "obj", "ply", "off"};
+
+bool isMeshFile(const QString& path) {
+  return kMeshSuffixes.contains(QFileInfo(path).suffix().toLower());
+}
+
+// Same geometry (the view need not be re-framed): the same object, or the same mesh with
+// other regions.
+bool sameShape(const GraspProblem& a, const GraspProblem& b) {
+  if (a.object == b.object) return true;
+  const auto* ma = dynamic_cast<const MeshSurface*>(a.object.get());
+  const auto* mb = dynamic_cast<const MeshSurface*>(b.object.get());
+  return ma && mb && ma->field() == mb->field();
+}
 
 // One problem edit; the edit has already happened when it is pushed, so the first redo()
 // does nothing.
@@ -59,6 +84,13 @@ class ProblemEdit : public QUndoCommand {
       return;
     }
     window_->applyProblem(after_);
+  }
+  // Resizing a region by slider sends many edits: one undo step for a run of them.
+  int id() const override { return text().startsWith("Resize region") ? 1 : -1; }
+  bool mergeWith(const QUndoCommand* other) override {
+    if (other->id() != id() || other->text() != text()) return false;
+    after_ = static_cast<const ProblemEdit*>(other)->after_;
+    return true;
   }
 
  private:
@@ -75,6 +107,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setAcceptDrops(true);
   undo_ = new QUndoStack(this);
   solver_ = new SolveController(this);
+  object_loader_ = new QFutureWatcher<MeshLoadResult>(this);
+  autosave_timer_ = new QTimer(this);
+  autosave_timer_->setSingleShot(true);
+  autosave_timer_->setInterval(kAutosaveDelayMs);
+  connect(autosave_timer_, &QTimer::timeout, this, [this] { autosaveNow(); });
+  solve_autosave_timer_ = new QTimer(this);
+  solve_autosave_timer_->setInterval(kSolveAutosaveIntervalMs);
+  connect(solve_autosave_timer_, &QTimer::timeout, this, [this] { autosaveNow(); });
 
   view_ = new GraspView;
   view_->setObjectName("graspView");
@@ -136,26 +176,28 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   connect(solve_button_, &QPushButton::clicked, this, &MainWindow::solve);
   connect(cancel_button_, &QPushButton::clicked, this, &MainWindow::cancelSolve);
-  connect(problem_panel_, &ProblemPanel::edited, this,
-          [this](const QString& what, const GraspProblem& before, const GraspProblem& after) {
-            const bool new_hand = before.hand != after.hand;
-            session_.problem = after;
-            if (new_hand) {
-              // Results of another hand cannot be drawn or compared with this one.
-              session_.result = {};
-              session_.has_result = false;
-              session_.selected = -1;
-              results_panel_->clear();
-            }
-            undo_->push(new ProblemEdit(this, what, before, after));
-            updateScene(new_hand || before.object != after.object);
-            updateActions();
-          });
+  connect(problem_panel_, &ProblemPanel::edited, this, &MainWindow::pushProblemEdit);
   connect(problem_panel_, &ProblemPanel::validityChanged, this, [this] { updateActions(); });
+  connect(problem_panel_, &ProblemPanel::meshRequested, this, &MainWindow::askObject);
+  connect(problem_panel_, &ProblemPanel::meshRescaleRequested, this, &MainWindow::rescaleMesh);
+  connect(problem_panel_, &ProblemPanel::pickingChanged, this, [this](int finger) {
+    if (finger < 0) {
+      statusBar()->showMessage(tr("Picking off"));
+    } else {
+      statusBar()->showMessage(
+          tr("Click on the object to place the region of %1")
+              .arg(QString::fromStdString(session_.problem.hand->fingers[finger].name)));
+    }
+  });
+  connect(view_, &GraspView::clicked, this, [this](const QPointF& pixel) {
+    const int finger = problem_panel_->pickFinger();
+    if (finger >= 0 && !solver_->running()) pickAt(finger, pixel);
+  });
   connect(results_panel_, &ResultsPanel::selectionChanged, this, [this](int index) {
     session_.selected = index;
     results_panel_->showDetails(session_.problem, results_panel_->solution(index));
     updateScene(false);
+    scheduleAutosave();
   });
   connect(results_panel_, &ResultsPanel::sceneOptionsChanged, this, [this] { updateScene(false); });
   connect(view_, &GraspView::rendererFailed, this, &MainWindow::reportError);
@@ -165,12 +207,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     progress_->setRange(0, total);
     progress_->setValue(0);
     progress_label_->setText(tr("Solving: 0 feasible so far"));
+    live_done_ = live_feasible_ = 0;
+    solve_autosave_timer_->start();
   });
   connect(
       solver_, &SolveController::progressed, this,
       [this](int done, int total, int feasible, double best) {
         progress_->setRange(0, total);
         progress_->setValue(done);
+        live_done_ = done;
+        live_feasible_ = feasible;
         progress_label_->setText(
             tr("Solving: %1 feasible so far, best energy %2").arg(feasible).arg(energyText(best)));
       });
@@ -189,6 +235,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   connect(solver_, &SolveController::finished, this, [this](const SynthesisResult& result) {
     live_best_.reset();
+    solve_autosave_timer_->stop();
     session_.result = result;
     session_.has_result = true;
     session_.selected = -1;
@@ -222,23 +269,38 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
       updateScene(false);
     }
     emit solveFinished();
+    autosaveNow();
   });
   connect(solver_, &SolveController::failed, this, [this](const QString& message) {
     live_best_.reset();
+    solve_autosave_timer_->stop();
     progress_label_->setText(tr("Solve failed"));
     reportError(tr("Solve failed: %1").arg(message));
     updateActions();
     emit solveFinished();
   });
 
-  // Start from the first shipped hand, so the window shows something to edit.
+  for (const QString& message : catalog_.loadErrors()) {
+    log(tr("Hand skipped: %1").arg(message));
+  }
+  if (!catalog_.loadErrors().isEmpty()) {
+    statusBar()->showMessage(tr("%n hand plugin(s) or sidecar(s) could not be loaded (see the Log)",
+                                "", int(catalog_.loadErrors().size())));
+  }
+  autosave_ = std::make_unique<Autosave>();
+  if (!autosave_->enabled()) log(tr("Autosave off: %1").arg(autosave_->error()));
+
+  // Start from the first hand, so the window shows something to edit.
   if (catalog_.entries().empty()) {
     problem_panel_->setEnabled(false);
-    reportError(tr("No hands found: set PREHENSILE_DATA to a folder with hands/*/*.hand.json"));
+    reportError(
+        tr("No hands found: set PREHENSILE_DATA to a folder with hands/*/*.hand.json, or "
+           "PREHENSILE_PLUGIN_PATH to a folder of hand plugins"));
   } else {
     try {
       Session s;
-      s.problem = ProblemPanel::defaultProblem(catalog_.load(0));
+      s.problem =
+          ProblemPanel::defaultProblem(catalog_.load(0), catalog_.entries()[0].initial_guess);
       setSession(std::move(s), true);
     } catch (const std::exception& e) {
       problem_panel_->setEnabled(false);
@@ -246,12 +308,32 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     }
   }
   rebuildRecentMenu();
+  rebuildRecentObjectsMenu();
   updateActions();
   updateTitle();
   resize(1280, 860);
 }
 
-MainWindow::~MainWindow() = default;
+// A clean exit: the autosave's destructor removes its files, so the next start offers
+// nothing to restore.
+MainWindow::~MainWindow() { object_loader_->waitForFinished(); }
+
+void MainWindow::pushProblemEdit(const QString& what, const GraspProblem& before,
+                                 const GraspProblem& after) {
+  const bool new_hand = before.hand != after.hand;
+  session_.problem = after;
+  if (new_hand) {
+    // Results of another hand cannot be drawn or compared with this one.
+    session_.result = {};
+    session_.has_result = false;
+    session_.selected = -1;
+    results_panel_->clear();
+  }
+  undo_->push(new ProblemEdit(this, what, before, after));
+  updateScene(new_hand || !sameShape(before, after));
+  updateActions();
+  scheduleAutosave();
+}
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
@@ -259,6 +341,9 @@ void MainWindow::buildMenus() {
     const QString path = askPath(false, tr("Open"), tr("Sessions and problems (*.json)"));
     if (!path.isEmpty()) openFile(path);
   });
+  file->addAction(tr("Open o&bject..."), QKeySequence(tr("Ctrl+Shift+O")), this,
+                  &MainWindow::askObject);
+  recent_objects_menu_ = file->addMenu(tr("Recent ob&jects"));
   QMenu* examples = file->addMenu(tr("Open &example"));
   for (const fs::path& dir : dataDirs()) {
     const QDir problems(QString::fromStdString((dir / "resources" / "problems").string()));
@@ -319,21 +404,65 @@ void MainWindow::buildMenus() {
       solve->addAction(tr("&Cancel"), QKeySequence(tr("Esc")), this, &MainWindow::cancelSolve);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
-  help->addAction(tr("&About Prehensile"), this, [this] {
-    QStringList hands;
-    for (const HandEntry& e : catalog_.entries()) {
-      hands << QString::fromStdString(e.name + " (" + e.sidecar_path.string() + ")");
+  help->addAction(tr("&About Prehensile"), this, &MainWindow::showAbout);
+}
+
+QString aboutHtml(const HandCatalog& catalog, const QString& renderer) {
+  const auto esc = [](const std::string& s) { return QString::fromStdString(s).toHtmlEscaped(); };
+  QString plugins, data;
+  for (const HandEntry& e : catalog.entries()) {
+    if (e.plugin) {
+      plugins += QString("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td></tr>")
+                     .arg(esc(e.name), esc(e.display_name), esc(e.version), esc(e.file.string()))
+                     .arg(plugin::kHandPluginApiVersion);
+    } else {
+      data += QString("<tr><td>%1</td><td>%2</td></tr>").arg(esc(e.name), esc(e.file.string()));
     }
-    QMessageBox::about(
-        this, tr("About Prehensile"),
-        tr("<h3>Prehensile %1</h3><p>Kinestatic grasp synthesis (Rosales, Suárez, Gabiccini and "
-           "Bicchi, ICRA 2012).</p><p><b>Hands</b> (data-only; no hand plugins loaded):<br>%2</p>"
-           "<p><b>3D view</b>: %3</p><p>Qt %4</p>")
-            .arg(PREHENSILE_VERSION)
-            .arg(hands.join("<br>"))
-            .arg(view_->rendererDescription())
-            .arg(qVersion()));
-  });
+  }
+  QString html = QString(
+                     "<h3>Prehensile %1</h3><p>Kinestatic grasp synthesis (Rosales, Suárez, "
+                     "Gabiccini and Bicchi, ICRA 2012).</p>")
+                     .arg(PREHENSILE_VERSION);
+  html += "<p><b>Hand plugins</b> (plugin API " + QString::number(plugin::kHandPluginApiVersion) +
+          ")</p>";
+  html += plugins.isEmpty() ? QString("<p>none loaded</p>")
+                            : "<table cellspacing=4><tr><th align=left>id</th><th "
+                              "align=left>name</th><th align=left>version</th><th "
+                              "align=left>file</th><th align=left>API</th></tr>" +
+                                  plugins + "</table>";
+  html += "<p><b>Data-only hands</b></p>";
+  html += data.isEmpty() ? QString("<p>none</p>")
+                         : "<table cellspacing=4><tr><th align=left>id</th><th "
+                           "align=left>sidecar</th></tr>" +
+                               data + "</table>";
+  if (!catalog.loadErrors().isEmpty()) {
+    html += "<p><b>Not loaded</b></p><ul>";
+    for (const QString& e : catalog.loadErrors()) html += "<li>" + e.toHtmlEscaped() + "</li>";
+    html += "</ul>";
+  }
+  html += QString(
+              "<p><b>Libraries</b>: Qt %1 (built with %2), Eigen %3.%4.%5, nlohmann/json "
+              "%6.%7.%8; the solver core links NLopt, assimp, FCL, Qhull and urdfdom "
+              "(see <tt>prehensile-cli help</tt>).</p><p><b>3D view</b>: %9</p>")
+              .arg(qVersion(), QT_VERSION_STR)
+              .arg(EIGEN_WORLD_VERSION)
+              .arg(EIGEN_MAJOR_VERSION)
+              .arg(EIGEN_MINOR_VERSION)
+              .arg(NLOHMANN_JSON_VERSION_MAJOR)
+              .arg(NLOHMANN_JSON_VERSION_MINOR)
+              .arg(NLOHMANN_JSON_VERSION_PATCH)
+              .arg(renderer.toHtmlEscaped());
+  return html;
+}
+
+void MainWindow::showAbout() {
+  auto* box =
+      new QMessageBox(QMessageBox::Information, tr("About Prehensile"),
+                      aboutHtml(catalog_, view_->rendererDescription()), QMessageBox::Ok, this);
+  box->setObjectName("aboutBox");
+  box->setTextFormat(Qt::RichText);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();
 }
 
 QString MainWindow::askPath(bool save, const QString& title, const QString& filter) {
@@ -379,12 +508,13 @@ void MainWindow::setSession(Session session, bool refit) {
   updateScene(refit);
   updateActions();
   updateTitle();
+  scheduleAutosave();
   emit sessionChanged();
 }
 
 void MainWindow::applyProblem(const GraspProblem& problem) {
   const bool new_hand = problem.hand != session_.problem.hand;
-  const bool new_object = problem.object != session_.problem.object;
+  const bool new_object = !sameShape(problem, session_.problem);
   session_.problem = problem;
   problem_panel_->setProblem(problem);
   if (new_hand) {
@@ -395,6 +525,7 @@ void MainWindow::applyProblem(const GraspProblem& problem) {
   }
   updateScene(new_hand || new_object);
   updateActions();
+  scheduleAutosave();
 }
 
 void MainWindow::updateScene(bool refit) {
@@ -414,6 +545,7 @@ void MainWindow::updateScene(bool refit) {
       options.configurations.clear();
       scene = render::buildGraspScene(session_.problem, none, options);
     }
+    if (options.show_regions) addMeshPatchRegions(scene, session_.problem, options.region_alpha);
     view_->setScene(std::move(scene), refit);
   } catch (const std::exception& e) {
     reportError(tr("Cannot draw the grasp: %1").arg(e.what()));
@@ -427,7 +559,7 @@ void MainWindow::updateActions() {
   solve_action_->setEnabled(can_solve);
   cancel_button_->setEnabled(running);
   cancel_action_->setEnabled(running);
-  problem_panel_->setEnabled(!running && session_.problem.hand);
+  problem_panel_->setEnabled(!running && session_.problem.hand && !loadingObject());
   export_solution_action_->setEnabled(session_.has_result);
   // The running solve owns a copy of the problem; undoing under it would orphan its results.
   undo_action_->setEnabled(!running && undo_->canUndo());
@@ -606,26 +738,292 @@ void MainWindow::rebuildRecentMenu() {
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
   for (const QUrl& url : event->mimeData()->urls()) {
-    if (url.isLocalFile() && url.toLocalFile().endsWith(".json", Qt::CaseInsensitive)) {
+    const QString path = url.toLocalFile();
+    if (url.isLocalFile() && (path.endsWith(".json", Qt::CaseInsensitive) || isMeshFile(path))) {
       event->acceptProposedAction();
       return;
     }
   }
 }
 
+void MainWindow::dragMoveEvent(QDragMoveEvent* event) { event->acceptProposedAction(); }
+
 void MainWindow::dropEvent(QDropEvent* event) {
   for (const QUrl& url : event->mimeData()->urls()) {
-    if (url.isLocalFile()) {
-      openFile(url.toLocalFile());
-      event->acceptProposedAction();
-      return;
+    if (!url.isLocalFile()) continue;
+    const QString path = url.toLocalFile();
+    event->acceptProposedAction();
+    if (isMeshFile(path)) {
+      const QString unit = askMeshUnit(path);
+      if (!unit.isEmpty()) openObject(path, unit);
+    } else {
+      openFile(path);
     }
+    return;
   }
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
   solver_->cancel();  // the controller's destructor waits for the thread
   event->accept();
+}
+
+// Mesh objects.
+
+bool MainWindow::loadingObject() const { return object_loader_->isRunning(); }
+
+void MainWindow::askObject() {
+  const QString path = askPath(false, tr("Open object"),
+                               tr("Meshes (*.stl *.obj *.ply *.off);;STL (*.stl);;OBJ (*.obj);;"
+                                  "PLY (*.ply);;OFF (*.off);;All files (*)"));
+  if (path.isEmpty()) return;
+  const QString unit = askMeshUnit(path);
+  if (!unit.isEmpty()) openObject(path, unit);
+}
+
+QString MainWindow::askMeshUnit(const QString& path) {
+  if (!dialogs_) return "auto";
+  QStringList items = {tr("guess from its size (m or mm)")};
+  for (const std::string& u : meshUnits()) items << QString::fromStdString(u);
+  bool ok = false;
+  const QString item = QInputDialog::getItem(
+      this, tr("Open object"),
+      tr("Length unit of %1\n(the hand's unit is %2; you can change it later)")
+          .arg(QFileInfo(path).fileName(),
+               QString::fromStdString(session_.problem.hand ? session_.problem.hand->length_unit
+                                                            : std::string("?"))),
+      items, 0, false, &ok);
+  if (!ok) return {};
+  return item == items.front() ? QString("auto") : item;
+}
+
+bool MainWindow::openObject(const QString& path, const QString& unit, double scale) {
+  if (solver_->running() || loadingObject()) {
+    reportError(tr("Wait for the running solve or load to finish before opening an object"));
+    return false;
+  }
+  if (!session_.problem.hand) {
+    reportError(tr("Choose a hand before opening an object"));
+    return false;
+  }
+  if (session_.problem.hand->planar) {
+    reportError(tr("A planar hand needs a planar object; a mesh is spatial"));
+    return false;
+  }
+  MeshLoadRequest request;
+  request.file = path.toStdString();
+  request.unit = unit.toStdString();
+  request.scale = scale;
+  request.hand_unit = session_.problem.hand->length_unit;
+  for (const Finger& f : session_.problem.hand->fingers) request.finger_names.push_back(f.name);
+  const bool rescale = false;
+  log(tr("Loading object %1...").arg(path));
+  statusBar()->showMessage(tr("Loading %1...").arg(path));
+  object_loader_->disconnect(this);
+  connect(object_loader_, &QFutureWatcher<MeshLoadResult>::finished, this,
+          [this, path, rescale] { meshLoaded(object_loader_->result(), path, rescale); });
+  object_loader_->setFuture(QtConcurrent::run([request] { return loadMeshObject(request); }));
+  updateActions();
+  return true;
+}
+
+void MainWindow::rescaleMesh(const QString& unit, double scale) {
+  const auto* mesh = dynamic_cast<const MeshSurface*>(session_.problem.object.get());
+  if (!mesh || solver_->running() || loadingObject()) return;
+  MeshLoadRequest request;
+  request.file = mesh->spec().file;
+  request.unit = unit.toStdString();
+  request.scale = scale;
+  request.hand_unit = session_.problem.hand->length_unit;
+  for (const Finger& f : session_.problem.hand->fingers) request.finger_names.push_back(f.name);
+  request.regions = mesh->spec().regions;
+  request.previous_scale = mesh->spec().scale;
+  const QString path = QString::fromStdString(mesh->spec().file.string());
+  log(tr("Rescaling object %1...").arg(path));
+  object_loader_->disconnect(this);
+  connect(object_loader_, &QFutureWatcher<MeshLoadResult>::finished, this,
+          [this, path] { meshLoaded(object_loader_->result(), path, true); });
+  object_loader_->setFuture(QtConcurrent::run([request] { return loadMeshObject(request); }));
+  updateActions();
+}
+
+void MainWindow::meshLoaded(const MeshLoadResult& result, const QString& path, bool rescale) {
+  updateActions();
+  if (!result.object) {
+    reportError(tr("Cannot open the object:\n%1").arg(QString::fromStdString(result.error)));
+    if (rescale) problem_panel_->setProblem(session_.problem);  // the old unit again
+    return;
+  }
+  const GraspProblem before = session_.problem;
+  GraspProblem after = withObject(before, result.object);
+  try {
+    validate(after);
+  } catch (const std::exception& e) {
+    reportError(tr("Cannot use the object %1:\n%2").arg(path, e.what()));
+    if (rescale) problem_panel_->setProblem(session_.problem);
+    return;
+  }
+  problem_panel_->setProblem(after);
+  pushProblemEdit(
+      rescale ? tr("Rescale object") : tr("Open object %1").arg(QFileInfo(path).fileName()), before,
+      after);
+  if (!rescale) addRecentObject(QFileInfo(path).absoluteFilePath());
+  log(tr("Opened object %1: %2").arg(path, QString::fromStdString(result.note)));
+  statusBar()->showMessage(tr("Opened %1").arg(path));
+  emit objectLoaded();
+}
+
+QStringList MainWindow::recentObjects() const {
+  return QSettings().value("recentObjects").toStringList();
+}
+
+void MainWindow::addRecentObject(const QString& path) {
+  QStringList files = recentObjects();
+  files.removeAll(path);
+  files.prepend(path);
+  while (files.size() > kMaxRecent) files.removeLast();
+  QSettings().setValue("recentObjects", files);
+  rebuildRecentObjectsMenu();
+}
+
+void MainWindow::rebuildRecentObjectsMenu() {
+  recent_objects_menu_->clear();
+  const QStringList files = recentObjects();
+  for (const QString& path : files) {
+    recent_objects_menu_->addAction(
+        QFileInfo(path).fileName() + "  (" + QFileInfo(path).path() + ")", this, [this, path] {
+          const QString unit = askMeshUnit(path);
+          if (!unit.isEmpty()) openObject(path, unit);
+        });
+  }
+  recent_objects_menu_->setEnabled(!files.isEmpty());
+}
+
+// Picking.
+
+bool MainWindow::pickAt(int finger, const QPointF& pixel) {
+  if (!session_.problem.object || solver_->running()) return false;
+  const Ray ray =
+      pixelRay(view_->camera(), view_->width(), view_->height(), {pixel.x(), pixel.y()});
+  const auto hit = pickSurface(*session_.problem.object, ray);
+  if (!hit) {
+    statusBar()->showMessage(tr("No object under the cursor"));
+    return false;
+  }
+  if (!problem_panel_->applyPick(finger, *hit)) {
+    statusBar()->showMessage(problem_panel_->pickError());
+    return false;
+  }
+  statusBar()->showMessage(
+      tr("Region of %1 at (%2, %3, %4)")
+          .arg(QString::fromStdString(session_.problem.hand->fingers[finger].name))
+          .arg(hit->point.x(), 0, 'g', 4)
+          .arg(hit->point.y(), 0, 'g', 4)
+          .arg(hit->point.z(), 0, 'g', 4));
+  return true;
+}
+
+// Autosave.
+
+QString MainWindow::autosavePath() const {
+  return autosave_ && autosave_->enabled() ? autosave_->sessionPath() : QString();
+}
+
+void MainWindow::scheduleAutosave() {
+  if (autosave_ && autosave_->enabled()) autosave_timer_->start();
+}
+
+Session MainWindow::sessionForAutosave() const {
+  Session s = session_;
+  if (solver_->running() && live_best_) {
+    // The search so far: its best grasp, flagged as an interrupted run.
+    s.result = {};
+    s.result.solutions.push_back(*live_best_);
+    s.result.stats.starts = live_done_;
+    s.result.stats.feasible = live_feasible_;
+    s.result.stats.distinct = 1;
+    s.result.stats.seed = session_.problem.solver.seed;
+    s.result.stats.cancelled = true;
+    s.has_result = true;
+    s.selected = 0;
+  }
+  return s;
+}
+
+void MainWindow::autosaveNow() {
+  autosave_timer_->stop();
+  if (!autosave_ || !autosave_->enabled() || !session_.problem.hand) return;
+  try {
+    const std::string text =
+        serializeSession(sessionForAutosave(), autosave_->sessionPath().toStdString());
+    autosave_->write(text);
+  } catch (const std::exception& e) {
+    if (!autosave_failed_) log(tr("Autosave failed: %1").arg(e.what()));
+    autosave_failed_ = true;
+    return;
+  }
+  autosave_failed_ = false;
+  emit autosaved(autosave_->sessionPath());
+}
+
+bool MainWindow::restoreAutosave(const QString& path) {
+  Session loaded;
+  try {
+    loaded = parseSession(readTextFile(path.toStdString()), path.toStdString(), searchPaths());
+  } catch (const std::exception& e) {
+    reportError(tr("Cannot restore the autosaved session:\n%1").arg(e.what()));
+    return false;
+  }
+  session_path_.clear();
+  setSession(std::move(loaded), true);
+  log(tr("Restored the session of a workbench that did not exit cleanly (%1)").arg(path));
+  statusBar()->showMessage(tr("Restored the autosaved session"));
+  autosaveNow();  // this window owns it now
+  return true;
+}
+
+bool MainWindow::checkAutosave(AutosaveChoice choice) {
+  if (!autosave_ || !autosave_->enabled()) return false;
+  bool restored = false;
+  for (const Autosave::Orphan& orphan : autosave_->orphans()) {
+    if (!QFileInfo::exists(orphan.session_path)) {
+      Autosave::discard(orphan);  // killed before its first autosave
+      continue;
+    }
+    if (restored) {
+      log(tr("Older autosave kept: %1").arg(orphan.session_path));
+      continue;
+    }
+    AutosaveChoice what = choice;
+    if (what == AutosaveChoice::kAsk) {
+      QMessageBox box(QMessageBox::Question, tr("Restore session"),
+                      tr("The workbench did not exit cleanly (process %1). Restore the session "
+                         "it autosaved at %2?")
+                          .arg(orphan.pid)
+                          .arg(QLocale().toString(orphan.modified, QLocale::ShortFormat)),
+                      QMessageBox::NoButton, this);
+      QPushButton* restore = box.addButton(tr("Restore"), QMessageBox::AcceptRole);
+      QPushButton* discard = box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+      box.addButton(tr("Not now"), QMessageBox::RejectRole);
+      box.setDefaultButton(restore);
+      box.exec();
+      if (box.clickedButton() == restore) {
+        what = AutosaveChoice::kRestore;
+      } else if (box.clickedButton() == discard) {
+        what = AutosaveChoice::kDiscard;
+      } else {
+        continue;  // kept for the next start
+      }
+    }
+    if (what == AutosaveChoice::kRestore) {
+      restored = restoreAutosave(orphan.session_path);
+      if (!restored) continue;  // unreadable: kept, so that nothing is lost
+    } else {
+      log(tr("Discarded the autosaved session %1").arg(orphan.session_path));
+    }
+    Autosave::discard(orphan);
+  }
+  return restored;
 }
 
 }  // namespace prehensile::gui

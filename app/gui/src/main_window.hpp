@@ -4,12 +4,14 @@
 // Errors go to the log panel and errorReported() (and a dialog when dialogs are enabled), so
 // that nothing blocks in tests and nothing throws out of an event handler.
 
+#include <QFutureWatcher>
 #include <QMainWindow>
 #include <QStringList>
 #include <memory>
 #include <optional>
 
 #include "hand_catalog.hpp"
+#include "mesh_object.hpp"
 #include "session.hpp"
 
 class QAction;
@@ -18,14 +20,20 @@ class QMenu;
 class QPlainTextEdit;
 class QProgressBar;
 class QPushButton;
+class QTimer;
 class QUndoStack;
 
 namespace prehensile::gui {
 
+class Autosave;
 class GraspView;
 class ProblemPanel;
 class ResultsPanel;
 class SolveController;
+
+/// The About box's text: the loaded hand plugins (id, name, version, file, API version), the
+/// data-only hands, what failed to load, the library versions and the 3D view's renderer.
+QString aboutHtml(const HandCatalog& catalog, const QString& renderer);
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -42,6 +50,29 @@ class MainWindow : public QMainWindow {
   bool saveProblem(const QString& path);
   bool exportSolution(const QString& path);
   bool exportPng(const QString& path);
+  /// Starts loading a mesh file as the object, in the background. `unit`: the file's length
+  /// unit, "auto" (guessed from its size) or empty with `scale`. objectLoaded() or
+  /// errorReported() follows; on an error the session stays as it was. False when it cannot
+  /// start (a solve or another load is running).
+  bool openObject(const QString& path, const QString& unit = "auto", double scale = 1.0);
+  bool loadingObject() const;
+  QStringList recentObjects() const;
+
+  /// Sets the region of finger `finger` from a click at `pixel` of the view (what a click
+  /// does when the finger is chosen under "Pick region for"). False when the ray misses the
+  /// object or the region is refused.
+  bool pickAt(int finger, const QPointF& pixel);
+
+  /// What to do with the session of a workbench that did not exit cleanly.
+  enum class AutosaveChoice { kAsk, kRestore, kDiscard };
+  /// Looks for such a session in the autosave folder and restores it (kAsk: if the user
+  /// agrees). True when a session was restored.
+  bool checkAutosave(AutosaveChoice choice);
+  /// Writes the autosave now (normally a few seconds after an edit, after a solve, and every
+  /// few seconds during one).
+  void autosaveNow();
+  /// This window's autosave file, or empty when autosave is off.
+  QString autosavePath() const;
 
   void solve();
   void cancelSolve();
@@ -71,9 +102,12 @@ class MainWindow : public QMainWindow {
   void errorReported(const QString& message);
   void solveFinished();
   void sessionChanged();
+  void objectLoaded();
+  void autosaved(const QString& path);
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
+  void dragMoveEvent(QDragMoveEvent* event) override;
   void dropEvent(QDropEvent* event) override;
   void closeEvent(QCloseEvent* event) override;
 
@@ -91,6 +125,20 @@ class MainWindow : public QMainWindow {
   void rebuildRecentMenu();
   ProblemSearchPaths searchPaths() const;
   QString askPath(bool save, const QString& title, const QString& filter);
+  void askObject();
+  /// Asks for the unit of a mesh file (the hand's unit, metres, millimetres...); empty when
+  /// cancelled; "auto" when dialogs are off.
+  QString askMeshUnit(const QString& path);
+  void meshLoaded(const MeshLoadResult& result, const QString& path, bool rescale);
+  void rescaleMesh(const QString& unit, double scale);
+  void addRecentObject(const QString& path);
+  void rebuildRecentObjectsMenu();
+  void showAbout();
+  void scheduleAutosave();
+  /// The session as it stands, with the running solve's best grasp as its results.
+  Session sessionForAutosave() const;
+  bool restoreAutosave(const QString& path);
+  void pushProblemEdit(const QString& what, const GraspProblem& before, const GraspProblem& after);
 
   HandCatalog catalog_;
   Session session_;
@@ -110,6 +158,13 @@ class MainWindow : public QMainWindow {
   QPushButton* cancel_button_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QMenu* recent_menu_ = nullptr;
+  QMenu* recent_objects_menu_ = nullptr;
+  QFutureWatcher<MeshLoadResult>* object_loader_ = nullptr;
+  std::unique_ptr<Autosave> autosave_;
+  QTimer* autosave_timer_ = nullptr;        // a few seconds after an edit
+  QTimer* solve_autosave_timer_ = nullptr;  // periodically during a solve
+  bool autosave_failed_ = false;            // reported once
+  int live_done_ = 0, live_feasible_ = 0;   // progress of the running solve
   QAction* solve_action_ = nullptr;
   QAction* cancel_action_ = nullptr;
   QAction* export_solution_action_ = nullptr;

@@ -2,13 +2,16 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
 #include <QLocale>
+#include <QPixmap>
 #include <QRegularExpression>
+#include <QSlider>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -17,8 +20,11 @@
 #include <optional>
 
 #include "hand_catalog.hpp"
+#include "mesh_object.hpp"
 #include "prehensile/core/contact/contact_model.hpp"
 #include "prehensile/core/kinematics/hand_model.hpp"
+#include "prehensile/core/object/mesh_surface.hpp"
+#include "prehensile/render/scene_builder.hpp"
 
 namespace prehensile::gui {
 
@@ -26,7 +32,9 @@ QString formatNumber(double v) { return QString::number(v, 'g', QLocale::Floatin
 
 namespace {
 
-const char* const kObjectTypes[] = {"ellipse", "ellipsoid", "sphere", "cylinder", "superquadric"};
+const char* const kObjectTypes[] = {"ellipse",  "ellipsoid",    "sphere",
+                                    "cylinder", "superquadric", "mesh"};
+constexpr int kSliderSteps = 1000;
 const char* const kModels[] = {"PC", "PCWF", "SF"};
 
 QString formatList(const double* v, int n) {
@@ -93,8 +101,10 @@ QLabel* errorLabel() {
 
 }  // namespace
 
-GraspProblem ProblemPanel::defaultProblem(std::shared_ptr<const HandModel> hand) {
+GraspProblem ProblemPanel::defaultProblem(std::shared_ptr<const HandModel> hand,
+                                          InitialGuessFunction initial_guess) {
   GraspProblem p;
+  p.initial_guess = std::move(initial_guess);
   p.name = hand->name;
   const double k = unitsPerMetre(hand->length_unit);
   // The paper's objects, scaled to the hand's unit: a planar hand gets Example 1's ellipse
@@ -126,6 +136,9 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   auto* hand_layout = new QVBoxLayout(hand_box);
   hand_combo_ = new QComboBox;
   hand_combo_->setObjectName("handCombo");
+  // Plugin labels are long: the combo must not widen the panel.
+  hand_combo_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  hand_combo_->setMinimumContentsLength(24);
   hand_info_ = new QLabel;
   hand_info_->setStyleSheet("color: #555;");
   hand_layout->addWidget(hand_combo_);
@@ -155,6 +168,31 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   contacts_->setMinimumHeight(150);
   contact_error_ = errorLabel();
   contact_layout->addWidget(contacts_);
+  auto* pick_row = new QHBoxLayout;
+  pick_finger_ = new QComboBox;
+  pick_finger_->setObjectName("pickFinger");
+  pick_finger_->setToolTip(
+      tr("Click on the object in the 3D view to centre this finger's region there"));
+  pick_radius_ = new QDoubleSpinBox;
+  pick_radius_->setObjectName("pickRadius");
+  pick_radius_->setDecimals(3);
+  pick_radius_->setKeyboardTracking(false);
+  pick_radius_->setToolTip(
+      tr("Region size: a mesh patch's radius, or the half-size of the "
+         "parameter ranges of a parametric object, in the hand's unit"));
+  pick_slider_ = new QSlider(Qt::Horizontal);
+  pick_slider_->setObjectName("pickRadiusSlider");
+  pick_slider_->setRange(0, kSliderSteps);
+  pick_slider_->setToolTip(pick_radius_->toolTip());
+  pick_slider_->setMinimumWidth(40);
+  pick_unit_ = new QLabel;
+  pick_row->addWidget(new QLabel(tr("Pick region for")));
+  pick_row->addWidget(pick_finger_);
+  pick_row->addWidget(new QLabel(tr("size")));
+  pick_row->addWidget(pick_radius_);
+  pick_row->addWidget(pick_unit_);
+  pick_row->addWidget(pick_slider_, 1);
+  contact_layout->addLayout(pick_row);
   contact_layout->addWidget(contact_error_);
   layout->addWidget(contact_box, 1);
 
@@ -191,6 +229,16 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   layout->addWidget(problem_error_);
 
   fillHandCombo();
+  connect(pick_finger_, &QComboBox::currentIndexChanged, this, [this] {
+    if (!filling_) emit pickingChanged(pickFinger());
+  });
+  connect(pick_radius_, &QDoubleSpinBox::valueChanged, this, [this] { radiusChanged(); });
+  connect(pick_slider_, &QSlider::valueChanged, this, [this](int v) {
+    if (filling_ || !problem_.object) return;
+    // Logarithmic: 0.2 % to 100 % of the object's bounding radius.
+    const double r = problem_.object->boundingRadius();
+    pick_radius_->setValue(r * 0.002 * std::pow(500.0, double(v) / kSliderSteps));
+  });
   connect(hand_combo_, &QComboBox::currentIndexChanged, this, [this] { handChosen(); });
   connect(object_type_, &QComboBox::currentIndexChanged, this, [this] { objectTypeChosen(); });
   connect(contacts_, &QTableWidget::itemChanged, this, [this] { rebuild(tr("Edit contacts")); });
@@ -206,7 +254,10 @@ void ProblemPanel::fillHandCombo() {
   filling_ = true;
   hand_combo_->clear();
   for (const HandEntry& e : catalog_.entries()) {
-    hand_combo_->addItem(QString::fromStdString(e.name), QString::fromStdString(e.sidecar_path));
+    hand_combo_->addItem(e.label(), QString::fromStdString(e.sidecar_path.string()));
+    QString tip = QString::fromStdString(e.description);
+    tip += (tip.isEmpty() ? "" : "\n") + QString::fromStdString(e.file.string());
+    hand_combo_->setItemData(hand_combo_->count() - 1, tip, Qt::ToolTipRole);
   }
   filling_ = was;
 }
@@ -236,6 +287,7 @@ void ProblemPanel::setProblem(const GraspProblem& problem) {
   fillObject();
   fillContacts();
   fillJoints();
+  fillPickFingers();
   starts_->setValue(problem.solver.starts);
   threads_->setValue(problem.solver.threads);
   seed_->setValue(static_cast<int>(
@@ -252,7 +304,67 @@ void ProblemPanel::fillObject() {
   object_type_->setCurrentText(QString::fromStdString(problem_.object->type()));
   while (dims_form_->rowCount() > 0) dims_form_->removeRow(0);
   dims_.clear();
+  mesh_unit_ = nullptr;
+  mesh_scale_ = nullptr;
   const QString unit = QString::fromStdString(problem_.hand->length_unit);
+  if (const auto* mesh = dynamic_cast<const MeshSurface*>(problem_.object.get())) {
+    const MeshObjectSpec& spec = mesh->spec();
+    auto* file = new QLabel(QString::fromStdString(spec.file.filename().string()));
+    file->setObjectName("meshFile");
+    file->setToolTip(QString::fromStdString(spec.file.string()));
+    const MeshStats& st = mesh->field()->stats();
+    dims_form_->addRow(tr("file"), file);
+    dims_form_->addRow(tr("size"), new QLabel(tr("%1 triangles, %2 x %3 x %4 %5")
+                                                  .arg(st.triangles)
+                                                  .arg(formatNumber(st.bounds.sizes().x()))
+                                                  .arg(formatNumber(st.bounds.sizes().y()))
+                                                  .arg(formatNumber(st.bounds.sizes().z()))
+                                                  .arg(unit)));
+    mesh_unit_ = new QComboBox;
+    mesh_unit_->setObjectName("meshUnit");
+    const auto hand_unit = lengthUnitInMetres(problem_.hand->length_unit);
+    int current = -1;
+    for (const std::string& u : meshUnits()) {
+      mesh_unit_->addItem(QString::fromStdString(u));
+      const double k = hand_unit ? *lengthUnitInMetres(u) / *hand_unit : 0.0;
+      if (k > 0.0 && std::abs(k - spec.scale) <= 1e-12 * k) current = mesh_unit_->count() - 1;
+    }
+    mesh_unit_->addItem(tr("scale"));
+    mesh_unit_->setCurrentIndex(current >= 0 ? current : mesh_unit_->count() - 1);
+    mesh_unit_->setToolTip(tr("The length unit of the file's coordinates"));
+    dims_form_->addRow(tr("file unit"), mesh_unit_);
+    mesh_scale_ = new QLineEdit(formatNumber(spec.scale));
+    mesh_scale_->setObjectName("meshScale");
+    mesh_scale_->setToolTip(tr("File coordinates times this give %1").arg(unit));
+    dims_form_->addRow(tr("scale [%1 per file unit]").arg(unit), mesh_scale_);
+    QStringList regions;
+    for (const MeshRegion& r : spec.regions) {
+      regions << tr("%1: centre (%2, %3, %4), radius %5")
+                     .arg(QString::fromStdString(r.name))
+                     .arg(formatNumber(r.center.x()), formatNumber(r.center.y()),
+                          formatNumber(r.center.z()), formatNumber(r.radius));
+    }
+    auto* region_label = new QLabel(regions.join('\n'));
+    region_label->setObjectName("meshRegions");
+    dims_form_->addRow(tr("regions [%1]").arg(unit), region_label);
+    connect(mesh_unit_, &QComboBox::currentIndexChanged, this, [this](int index) {
+      if (filling_ || index < 0 || index >= int(meshUnits().size())) return;
+      emit meshRescaleRequested(mesh_unit_->itemText(index), 0.0);
+    });
+    connect(mesh_scale_, &QLineEdit::editingFinished, this, [this] {
+      if (filling_ || !mesh_scale_->isModified()) return;
+      mesh_scale_->setModified(false);
+      bool ok = false;
+      const double k = mesh_scale_->text().toDouble(&ok);
+      if (!ok || !(k > 0.0) || !std::isfinite(k)) {
+        setFieldErrors(object_error_, {tr("scale: expected a number > 0")});
+        return;
+      }
+      setFieldErrors(object_error_, {});
+      emit meshRescaleRequested(QString(), k);
+    });
+    return;
+  }
   for (const auto& [name, values] : problem_.object->parameters()) {
     auto* edit = new QLineEdit(formatList(values.data(), int(values.size())));
     edit->setObjectName(QString::fromStdString("dim_" + name));
@@ -297,8 +409,15 @@ void ProblemPanel::fillContacts() {
     const ParameterBox domain = problem_.object->domain(spec.patch);
     const bool whole = (spec.region.lower - domain.lower).head(dims).isZero(0.0) &&
                        (spec.region.upper - domain.upper).head(dims).isZero(0.0);
-    contacts_->setItem(f, kUse,
-                       checkItem(used != nullptr, QString::fromStdString(hand.fingers[f].name)));
+    auto* use = checkItem(used != nullptr, QString::fromStdString(hand.fingers[f].name));
+    if (used) {
+      // The colour its region is drawn in (the scene builder colours by contact order).
+      const auto c = render::regionColor(static_cast<int>(used - problem_.contacts.data()));
+      QPixmap swatch(10, 10);
+      swatch.fill(QColor::fromRgbF(c.r, c.g, c.b));
+      use->setData(Qt::DecorationRole, swatch);
+    }
+    contacts_->setItem(f, kUse, use);
     auto* model = new QComboBox;
     for (const char* m : kModels) model->addItem(m);
     model->setCurrentText(QString::fromStdString(std::string(toString(spec.model))));
@@ -335,16 +454,21 @@ void ProblemPanel::handChosen() {
   if (filling_) return;
   const QString path = hand_combo_->currentData().toString();
   std::shared_ptr<const HandModel> hand;
+  InitialGuessFunction guess;
   try {
     const int index = catalog_.find(path.toStdString());
-    hand = index >= 0 ? catalog_.load(index)
-                      : std::make_shared<const HandModel>(loadHand(path.toStdString()));
+    if (index >= 0) {
+      hand = catalog_.load(index);
+      guess = catalog_.entries()[index].initial_guess;
+    } else {
+      hand = std::make_shared<const HandModel>(loadHand(path.toStdString()));
+    }
   } catch (const std::exception& e) {
     setFieldErrors(problem_error_, {QString::fromStdString(e.what())});
     return;
   }
   const GraspProblem before = problem_;
-  GraspProblem after = defaultProblem(hand);
+  GraspProblem after = defaultProblem(hand, guess);
   after.solver = before.solver;
   setProblem(after);
   emit edited(tr("Choose hand %1").arg(QString::fromStdString(hand->name)), before, problem_);
@@ -353,6 +477,14 @@ void ProblemPanel::handChosen() {
 void ProblemPanel::objectTypeChosen() {
   if (filling_) return;
   const std::string type = object_type_->currentText().toStdString();
+  if (type == "mesh") {
+    // The mesh comes from a file: the window asks for it and loads it in the background.
+    filling_ = true;
+    object_type_->setCurrentText(QString::fromStdString(problem_.object->type()));
+    filling_ = false;
+    emit meshRequested();
+    return;
+  }
   const double r = problem_.object->boundingRadius();
   std::vector<std::pair<std::string, std::vector<double>>> dims;
   if (type == "ellipse") dims = {{"semi_axes", {r, 0.8 * r}}};
@@ -388,6 +520,103 @@ void ProblemPanel::objectTypeChosen() {
   emit edited(tr("Change object to %1").arg(QString::fromStdString(type)), before, problem_);
 }
 
+void ProblemPanel::fillPickFingers() {
+  const int was = pick_finger_->currentIndex();
+  pick_finger_->clear();
+  pick_finger_->addItem(tr("(off)"));
+  for (const Finger& f : problem_.hand->fingers)
+    pick_finger_->addItem(QString::fromStdString(f.name));
+  pick_finger_->setCurrentIndex(was >= 0 && was < pick_finger_->count() ? was : 0);
+  const double r = problem_.object->boundingRadius();
+  pick_unit_->setText(QString::fromStdString(problem_.hand->length_unit));
+  const double old = pick_radius_->value();
+  pick_radius_->setRange(0.002 * r, 2.0 * r);
+  pick_radius_->setSingleStep(0.01 * r);
+  pick_radius_->setDecimals(std::max(0, 3 - int(std::floor(std::log10(std::max(r, 1e-9))))));
+  pick_radius_->setValue(old >= 0.002 * r && old <= 2.0 * r ? old : 0.15 * r);
+  pick_slider_->setValue(int(
+      std::lround(std::log(pick_radius_->value() / (0.002 * r)) / std::log(500.0) * kSliderSteps)));
+  last_pick_.clear();
+}
+
+int ProblemPanel::pickFinger() const { return pick_finger_->currentIndex() - 1; }
+
+void ProblemPanel::setPickFinger(int finger) { pick_finger_->setCurrentIndex(finger + 1); }
+
+double ProblemPanel::pickRadius() const { return pick_radius_->value(); }
+
+void ProblemPanel::setPickRadius(double radius) { pick_radius_->setValue(radius); }
+
+void ProblemPanel::radiusChanged() {
+  if (filling_ || !problem_.object) return;
+  const double r = problem_.object->boundingRadius();
+  filling_ = true;
+  pick_slider_->setValue(int(
+      std::lround(std::log(pick_radius_->value() / (0.002 * r)) / std::log(500.0) * kSliderSteps)));
+  filling_ = false;
+  const int finger = pickFinger();
+  const auto it = last_pick_.find(finger);
+  if (it == last_pick_.end()) return;
+  resizing_ = true;
+  applyPick(finger, SurfaceHit(it->second));
+  resizing_ = false;
+}
+
+bool ProblemPanel::applyPick(int finger, const SurfaceHit& hit) {
+  pick_error_.clear();
+  const HandModel& hand = *problem_.hand;
+  if (finger < 0 || finger >= hand.fingerCount() || !problem_.object) return false;
+  const QString name = QString::fromStdString(hand.fingers[finger].name);
+  GraspProblem after = problem_;
+  std::size_t index = after.contacts.size();
+  for (std::size_t i = 0; i < after.contacts.size(); ++i) {
+    if (after.contacts[i].finger == finger) index = i;
+  }
+  if (index == after.contacts.size()) {
+    // The finger was not used: it starts from its row's settings, in finger order.
+    ContactSpec c = row_base_.at(finger);
+    c.finger = finger;
+    const int springs = springCount(c.model, hand.planar);
+    if (c.stiffness.size() != springs) c.stiffness = Eigen::VectorXd::Ones(springs);
+    auto at = after.contacts.begin();
+    while (at != after.contacts.end() && at->finger < finger) ++at;
+    index = static_cast<std::size_t>(at - after.contacts.begin());
+    after.contacts.insert(at, c);
+  }
+  const double radius = pickRadius();
+  try {
+    if (const auto* mesh = dynamic_cast<const MeshSurface*>(problem_.object.get())) {
+      int patch = 0;
+      after.object = withRegion(*mesh, hand.fingers[finger].name, hit.point, radius, &patch);
+      // Another contact on the moved patch keeps it, but its narrowed range may not fit.
+      for (ContactSpec& c : after.contacts) {
+        const ParameterBox domain = after.object->domain(c.patch);
+        if (!domain.contains(c.region, 2)) c.region = domain;
+      }
+      after.contacts[index].patch = patch;
+      after.contacts[index].region = after.object->domain(patch);
+    } else {
+      if (hit.patch < 0 || hit.patch >= problem_.object->patchCount()) return false;
+      after.contacts[index].patch = hit.patch;
+      after.contacts[index].region = regionAround(*problem_.object, hit.patch, hit.gamma, radius);
+    }
+    validate(after);
+  } catch (const std::exception& e) {
+    pick_error_ =
+        tr("%1: the region cannot go there: %2").arg(name, QString::fromStdString(e.what()));
+    setFieldErrors(contact_error_, {pick_error_});
+    return false;
+  }
+  const GraspProblem before = problem_;
+  const auto picks = last_pick_;
+  setProblem(after);
+  last_pick_ = picks;
+  last_pick_[finger] = hit;
+  emit edited((resizing_ ? tr("Resize region for %1") : tr("Pick region for %1")).arg(name), before,
+              problem_);
+  return true;
+}
+
 void ProblemPanel::setFieldErrors(QLabel* label, const QStringList& messages) {
   label->setText(messages.join('\n'));
   label->setVisible(!messages.isEmpty());
@@ -410,7 +639,7 @@ void ProblemPanel::rebuild(const QString& what) {
       dims.emplace_back(name, *values);
     }
   }
-  if (object_errors.isEmpty() && dims != p.object->parameters()) {
+  if (object_errors.isEmpty() && p.object->type() != "mesh" && dims != p.object->parameters()) {
     try {
       p.object = makeParametricSurface(p.object->type(), dims);
     } catch (const std::exception& e) {

@@ -5,10 +5,16 @@
 // and then core's validate(); only a problem that passes replaces problem() and emits edited().
 
 #include <QWidget>
+#include <map>
+#include <optional>
 
+#include "picking.hpp"
 #include "prehensile/core/optim/grasp_problem.hpp"
 
+class QCheckBox;
 class QComboBox;
+class QDoubleSpinBox;
+class QSlider;
 class QFormLayout;
 class QLabel;
 class QLineEdit;
@@ -33,7 +39,21 @@ class ProblemPanel : public QWidget {
   /// Every current field message, one per line.
   QString errorText() const { return errors_.join('\n'); }
   /// A problem for this hand with its defaults and an object that suits it.
-  static GraspProblem defaultProblem(std::shared_ptr<const HandModel> hand);
+  static GraspProblem defaultProblem(std::shared_ptr<const HandModel> hand,
+                                     InitialGuessFunction initial_guess = {});
+
+  /// The finger whose region a click on the object sets, or -1 (picking off).
+  int pickFinger() const;
+  void setPickFinger(int finger);
+  /// Region size of the next pick, hand length unit (a patch radius for a mesh, the
+  /// half-size of the parameter box for a parametric object).
+  double pickRadius() const;
+  void setPickRadius(double radius);
+  /// Sets finger `finger`'s region around `hit` (see picking.hpp) with pickRadius(), ticks the
+  /// finger and emits edited(); false (with the message shown) when the region is refused.
+  bool applyPick(int finger, const SurfaceHit& hit);
+  /// Message of the last refused pick.
+  QString pickError() const { return pick_error_; }
 
   // For tests and the main window.
   QComboBox* handCombo() const { return hand_combo_; }
@@ -43,6 +63,9 @@ class ProblemPanel : public QWidget {
   QSpinBox* startsSpin() const { return starts_; }
   QSpinBox* threadsSpin() const { return threads_; }
   QSpinBox* seedSpin() const { return seed_; }
+  QComboBox* pickFingerCombo() const { return pick_finger_; }
+  QDoubleSpinBox* pickRadiusSpin() const { return pick_radius_; }
+  QComboBox* meshUnitCombo() const { return mesh_unit_; }
 
   enum ContactColumn {
     kUse,
@@ -62,6 +85,12 @@ class ProblemPanel : public QWidget {
   void edited(const QString& what, const prehensile::GraspProblem& before,
               const prehensile::GraspProblem& after);
   void validityChanged(bool valid);
+  /// "mesh" was chosen as the object type: the window asks for a mesh file.
+  void meshRequested();
+  /// The mesh's unit or scale was changed: the window reloads it (unit empty: use `scale`).
+  void meshRescaleRequested(const QString& unit, double scale);
+  /// Picking was switched on or off.
+  void pickingChanged(int finger);
 
  private:
   void fillHandCombo();
@@ -73,6 +102,8 @@ class ProblemPanel : public QWidget {
   /// Rebuilds the candidate from the widgets and commits it when every check passes.
   void rebuild(const QString& what);
   void setFieldErrors(QLabel* label, const QStringList& messages);
+  void fillPickFingers();
+  void radiusChanged();
 
   const HandCatalog& catalog_;
   GraspProblem problem_;
@@ -94,6 +125,15 @@ class ProblemPanel : public QWidget {
   QSpinBox* threads_ = nullptr;
   QSpinBox* seed_ = nullptr;
   QLabel* problem_error_ = nullptr;
+  QComboBox* mesh_unit_ = nullptr;
+  QLineEdit* mesh_scale_ = nullptr;
+  QComboBox* pick_finger_ = nullptr;
+  QDoubleSpinBox* pick_radius_ = nullptr;
+  QSlider* pick_slider_ = nullptr;
+  QLabel* pick_unit_ = nullptr;
+  QString pick_error_;
+  bool resizing_ = false;                // applyPick from a radius change
+  std::map<int, SurfaceHit> last_pick_;  // per finger, so a new radius re-centres on it
 };
 
 /// Shortest text that reads back to exactly `v` (so re-reading untouched fields changes nothing).

@@ -1,11 +1,19 @@
 #include "results_panel.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <QCheckBox>
+#include <QComboBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QLabel>
+#include <QMetaObject>
+#include <QPointer>
 #include <QSplitter>
 #include <QTableWidget>
 #include <QTextBrowser>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <cmath>
 
@@ -16,10 +24,30 @@ namespace prehensile::gui {
 
 namespace {
 
-enum Column { kRank, kEnergy, kViolation, kClearance, kTorque, kFeasible, kStart, kColumns };
+const QualityMeasure kMeasures[] = {QualityMeasure::kEnergy,    QualityMeasure::kEpsilon,
+                                    QualityMeasure::kVolume,    QualityMeasure::kMinSingularValue,
+                                    QualityMeasure::kStiffness, QualityMeasure::kRobustness};
+
+// Quality cells sort numerically; a measure not known yet sorts last either way round.
+constexpr int kSortRole = Qt::UserRole + 1;  // the number behind a rounded display text
+
+class NumberItem : public QTableWidgetItem {
+ public:
+  static QVariant value(const QTableWidgetItem& item) {
+    const QVariant v = item.data(kSortRole);
+    return v.isValid() ? v : item.data(Qt::DisplayRole);
+  }
+  bool operator<(const QTableWidgetItem& other) const override {
+    const QVariant a = value(*this), b = value(other);
+    const bool a_num = a.typeId() == QMetaType::Double || a.typeId() == QMetaType::Int;
+    const bool b_num = b.typeId() == QMetaType::Double || b.typeId() == QMetaType::Int;
+    if (a_num && b_num) return a.toDouble() < b.toDouble();
+    return a_num && !b_num;
+  }
+};
 
 QTableWidgetItem* numberItem(double v) {
-  auto* item = new QTableWidgetItem;
+  auto* item = new NumberItem;
   item->setData(Qt::DisplayRole, v);  // a double, so the column sorts numerically
   item->setFlags(item->flags() & ~Qt::ItemIsEditable);
   item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
@@ -161,13 +189,33 @@ ResultsPanel::ResultsPanel(QWidget* parent) : QWidget(parent) {
     connect(toggles_[i], &QCheckBox::toggled, this, &ResultsPanel::sceneOptionsChanged);
   }
   toggles->addStretch();
+  toggles->addWidget(new QLabel(tr("Rank by")));
+  rank_by_ = new QComboBox;
+  rank_by_->setObjectName("rankBy");
+  for (QualityMeasure m : kMeasures) rank_by_->addItem(QString::fromUtf8(toString(m).data()));
+  rank_by_->setToolTip(
+      tr("Order of the # column: energy lowest first, the quality measures highest first "
+         "(docs/analysis.md)"));
+  toggles->addWidget(rank_by_);
   layout->addLayout(toggles);
+  connect(rank_by_, &QComboBox::currentIndexChanged, this, [this] {
+    updateRanks();
+    table_->sortByColumn(kRank, Qt::AscendingOrder);
+  });
 
   auto* splitter = new QSplitter(Qt::Horizontal);
   table_ = new QTableWidget(0, kColumns);
   table_->setObjectName("resultsTable");
   table_->setHorizontalHeaderLabels({tr("#"), tr("Energy"), tr("Max violation"), tr("Clearance"),
-                                     tr("max |τ|"), tr("Feasible"), tr("Start")});
+                                     tr("max |τ|"), tr("ε"), tr("Volume"), tr("Stiffness"),
+                                     tr("Robustness"), tr("Feasible"), tr("Start")});
+  table_->horizontalHeaderItem(kEpsilon)->setToolTip(
+      tr("Ferrari-Canny epsilon (L1, moments divided by the object's bounding radius)"));
+  table_->horizontalHeaderItem(kStiffness)
+      ->setToolTip(tr("Smallest eigenvalue of the scaled grasp stiffness"));
+  table_->horizontalHeaderItem(kRobustness)
+      ->setToolTip(
+          tr("Fraction of 64 random object pose errors after which the grasp still holds"));
   table_->verticalHeader()->hide();
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -179,7 +227,7 @@ ResultsPanel::ResultsPanel(QWidget* parent) : QWidget(parent) {
   splitter->addWidget(details_);
   splitter->setStretchFactor(0, 1);
   splitter->setStretchFactor(1, 1);
-  splitter->setSizes({560, 700});
+  splitter->setSizes({780, 480});
   layout->addWidget(splitter, 1);
 
   connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
@@ -187,10 +235,145 @@ ResultsPanel::ResultsPanel(QWidget* parent) : QWidget(parent) {
   });
 }
 
+ResultsPanel::~ResultsPanel() { stopQualities(); }
+
+void ResultsPanel::stopQualities() {
+  if (quality_cancel_) quality_cancel_->store(true);
+  if (quality_thread_.joinable()) quality_thread_.join();
+  quality_cancel_.reset();
+  quality_pending_ = false;
+  ++generation_;  // reports of the stopped run are dropped
+}
+
+void ResultsPanel::startQualities(const GraspProblem& problem) {
+  stopQualities();
+  if (solutions_.empty()) return;
+  quality_pending_ = true;
+  const int generation = generation_;
+  quality_cancel_ = std::make_shared<std::atomic<bool>>(false);
+  QPointer<ResultsPanel> self(this);
+  // A copy of everything: the list may be replaced while the measures are computed.
+  quality_thread_ =
+      std::thread([self, generation, problem, solutions = solutions_, cancel = quality_cancel_] {
+        // Background work: the GUI thread (and a running solve) come first.
+        setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 10);
+        const auto deliver = [&](int index, const GraspQuality& q) {
+          QMetaObject::invokeMethod(
+              self.data(),
+              [self, generation, index, q] {
+                if (self) self->qualityArrived(generation, index, q);
+              },
+              Qt::QueuedConnection);
+        };
+        // The cheap measures of every grasp first, then robustness (a Newton solve per sample).
+        std::vector<std::optional<GraspQuality>> done(solutions.size());
+        for (int pass = 0; pass < 2; ++pass) {
+          for (std::size_t i = 0; i < solutions.size(); ++i) {
+            if (cancel->load()) return;
+            try {
+              if (pass == 0) {
+                done[i] = computeGraspQuality(problem, solutions[i]);
+              } else if (done[i]) {
+                done[i]->robustness = estimateRobustness(problem, solutions[i], RobustnessOptions{},
+                                                         done[i]->torque_length);
+              }
+            } catch (const std::exception&) {
+              // Not measurable (a degenerate contact): the cells stay empty, it ranks last.
+            }
+            if (done[i]) deliver(static_cast<int>(i), *done[i]);
+          }
+        }
+        QMetaObject::invokeMethod(
+            self.data(),
+            [self, generation] {
+              if (!self || generation != self->generation_) return;
+              self->quality_pending_ = false;
+              emit self->qualitiesComputed();
+            },
+            Qt::QueuedConnection);
+      });
+}
+
+void ResultsPanel::qualityArrived(int generation, int index, const GraspQuality& quality) {
+  if (generation != generation_ || index < 0 || index >= count()) return;
+  qualities_[static_cast<std::size_t>(index)] = quality;
+  const bool sorting = table_->isSortingEnabled();
+  table_->setSortingEnabled(false);
+  for (int row = 0; row < table_->rowCount(); ++row) {
+    if (table_->item(row, kRank)->data(Qt::UserRole).toInt() == index) fillQualityCells(row, index);
+  }
+  updateRanks();
+  table_->setSortingEnabled(sorting);
+}
+
+void ResultsPanel::fillQualityCells(int row, int index) {
+  const auto& q = qualities_[static_cast<std::size_t>(index)];
+  const auto set = [&](int column, std::optional<double> v) {
+    QTableWidgetItem* item = new NumberItem;
+    if (v) {
+      item->setData(Qt::DisplayRole, QString::number(*v, 'g', 4));
+      item->setData(kSortRole, *v);
+    }
+    item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+    item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    table_->setItem(row, column, item);
+  };
+  std::optional<double> eps, vol, stiff, robust;
+  if (q) {
+    eps = q->epsilon;
+    vol = q->volume;
+    if (q->stiffness_eigenvalues.size() > 0) stiff = q->stiffness_eigenvalues[0];
+    if (q->robustness) robust = q->robustness->fraction;
+  }
+  set(kEpsilon, eps);
+  set(kVolume, vol);
+  set(kStiffness, stiff);
+  set(kRobustness, robust);
+}
+
+QualityMeasure ResultsPanel::rankBy() const {
+  const int i = rank_by_->currentIndex();
+  return i >= 0 && i < int(std::size(kMeasures)) ? kMeasures[i] : QualityMeasure::kEnergy;
+}
+
+void ResultsPanel::setRankBy(QualityMeasure measure) {
+  for (int i = 0; i < int(std::size(kMeasures)); ++i) {
+    if (kMeasures[i] == measure) rank_by_->setCurrentIndex(i);
+  }
+}
+
+std::vector<int> ResultsPanel::rankOrder() const {
+  std::vector<int> order;
+  for (std::size_t i : rankSolutions(solutions_, qualities_, rankBy()))
+    order.push_back(static_cast<int>(i));
+  return order;
+}
+
+void ResultsPanel::updateRanks() {
+  if (solutions_.empty()) return;
+  const std::vector<int> order = rankOrder();
+  std::vector<int> rank(order.size());
+  for (std::size_t pos = 0; pos < order.size(); ++pos)
+    rank[static_cast<std::size_t>(order[pos])] = static_cast<int>(pos) + 1;
+  const bool sorting = table_->isSortingEnabled();
+  table_->setSortingEnabled(false);
+  for (int row = 0; row < table_->rowCount(); ++row) {
+    QTableWidgetItem* item = table_->item(row, kRank);
+    const int index = item->data(Qt::UserRole).toInt();
+    item->setData(Qt::DisplayRole, rank[static_cast<std::size_t>(index)]);
+  }
+  table_->setSortingEnabled(sorting);
+  if (sorting && table_->horizontalHeader()->sortIndicatorSection() == kRank) {
+    table_->sortByColumn(kRank, table_->horizontalHeader()->sortIndicatorOrder());
+  }
+}
+
 void ResultsPanel::clear() {
+  stopQualities();
   filling_ = true;
   table_->setRowCount(0);
   solutions_.clear();
+  qualities_.clear();
   details_->clear();
   filling_ = false;
 }
@@ -199,6 +382,7 @@ void ResultsPanel::setResult(const GraspProblem& problem, const SynthesisResult&
   clear();
   filling_ = true;
   for (const GraspSolution* s : listedSolutions(result)) solutions_.push_back(*s);
+  qualities_.assign(solutions_.size(), std::nullopt);
   table_->setSortingEnabled(false);  // rows would move while they are filled
   table_->setRowCount(count());
   for (int i = 0; i < count(); ++i) {
@@ -211,18 +395,28 @@ void ResultsPanel::setResult(const GraspProblem& problem, const SynthesisResult&
     table_->setItem(i, kClearance, numberItem(s.clearance));
     table_->setItem(i, kTorque,
                     numberItem(s.torques.size() ? s.torques.cwiseAbs().maxCoeff() : 0.0));
+    fillQualityCells(i, i);
     auto* feasible = new QTableWidgetItem(s.feasible ? tr("yes") : tr("no"));
     feasible->setFlags(feasible->flags() & ~Qt::ItemIsEditable);
     table_->setItem(i, kFeasible, feasible);
     table_->setItem(i, kStart, numberItem(s.start_index));
   }
+  updateRanks();
   table_->setSortingEnabled(true);
-  table_->sortByColumn(kEnergy, Qt::AscendingOrder);  // best first, whatever was sorted before
+  table_->sortByColumn(kRank, Qt::AscendingOrder);  // best first, whatever was sorted before
   const QString unit = QString::fromStdString(problem.hand->length_unit);
-  table_->setHorizontalHeaderLabels({tr("#"), tr("Energy [N·%1]").arg(unit), tr("Max violation"),
-                                     tr("Clearance [%1]").arg(unit), tr("max |τ| [N·%1]").arg(unit),
-                                     tr("Feasible"), tr("Start")});
+  const int labels[] = {kEnergy, kClearance, kTorque, kStiffness};
+  const QString texts[] = {tr("Energy [N·%1]").arg(unit), tr("Clearance [%1]").arg(unit),
+                           tr("max |τ| [N·%1]").arg(unit), tr("Stiffness [N/%1]").arg(unit)};
+  for (int k = 0; k < 4; ++k) table_->horizontalHeaderItem(labels[k])->setText(texts[k]);
   filling_ = false;
+  // Started once the caller's handler has returned (selection, drawing), so that the list
+  // shows before the worker takes a core.
+  quality_pending_ = !solutions_.empty();
+  const int generation = generation_;
+  QTimer::singleShot(0, this, [this, generation, problem] {
+    if (generation == generation_) startQualities(problem);
+  });
 }
 
 int ResultsPanel::selectedIndex() const {

@@ -1,16 +1,23 @@
 #pragma once
-// The results of a solve: a sortable list of the distinct grasps, what to draw of the
-// selected one, and its details (joints, per-finger forces and torques, and which
+// The results of a solve: a sortable list of the distinct grasps with their quality measures
+// (computed on a worker thread after the list is shown), a "rank by" choice, what to draw of
+// the selected one, and its details (joints, per-finger forces and torques, and which
 // constraints are tight or violated).
 
 #include <QWidget>
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <thread>
 #include <vector>
 
+#include "prehensile/core/analysis/grasp_quality.hpp"
 #include "prehensile/core/optim/grasp_problem.hpp"
 #include "prehensile/core/optim/grasp_solution.hpp"
 #include "prehensile/render/scene_builder.hpp"
 
 class QCheckBox;
+class QComboBox;
 class QTableWidget;
 class QTextBrowser;
 
@@ -21,6 +28,23 @@ class ResultsPanel : public QWidget {
 
  public:
   explicit ResultsPanel(QWidget* parent = nullptr);
+  /// Stops the quality computation and waits for it.
+  ~ResultsPanel() override;
+
+  enum Column {
+    kRank,
+    kEnergy,
+    kViolation,
+    kClearance,
+    kTorque,
+    kEpsilon,
+    kVolume,
+    kStiffness,
+    kRobustness,
+    kFeasible,
+    kStart,
+    kColumns
+  };
 
   /// Lists listedSolutions(result) for `problem`; nothing is selected afterwards.
   void setResult(const GraspProblem& problem, const SynthesisResult& result);
@@ -36,7 +60,17 @@ class ResultsPanel : public QWidget {
   /// Which configurations, forces and cones to draw.
   render::GraspSceneOptions sceneOptions() const;
 
+  /// The quality of listed solution `index` once computed (robustness arrives last).
+  const std::optional<GraspQuality>& quality(int index) const { return qualities_.at(index); }
+  /// True while quality measures are still being computed.
+  bool qualityPending() const { return quality_pending_; }
+  QualityMeasure rankBy() const;
+  void setRankBy(QualityMeasure measure);
+  /// Listed indices in rank order (rankSolutions with the measures known so far).
+  std::vector<int> rankOrder() const;
+
   QTableWidget* table() const { return table_; }
+  QComboBox* rankCombo() const { return rank_by_; }
   QTextBrowser* details() const { return details_; }
   QCheckBox* toggle(int i) const {
     return toggles_[i];
@@ -45,13 +79,27 @@ class ResultsPanel : public QWidget {
  signals:
   void selectionChanged(int index);
   void sceneOptionsChanged();
+  /// Every quality measure (robustness included) of the listed grasps is known.
+  void qualitiesComputed();
 
  private:
+  void startQualities(const GraspProblem& problem);
+  void stopQualities();
+  void qualityArrived(int generation, int index, const GraspQuality& quality);
+  void updateRanks();
+  void fillQualityCells(int row, int index);
+
   QTableWidget* table_ = nullptr;
+  QComboBox* rank_by_ = nullptr;
   QTextBrowser* details_ = nullptr;
   QCheckBox* toggles_[5] = {};
   std::vector<GraspSolution> solutions_;
+  std::vector<std::optional<GraspQuality>> qualities_;
   bool filling_ = false;
+  bool quality_pending_ = false;
+  int generation_ = 0;
+  std::thread quality_thread_;
+  std::shared_ptr<std::atomic<bool>> quality_cancel_;
 };
 
 /// The details of one grasp as HTML (also used by tests).
