@@ -8,8 +8,8 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-
-#include "prehensile/core/object/mesh_surface.hpp"
+#include <system_error>
+#include <vector>
 
 namespace prehensile::internal {
 
@@ -21,7 +21,12 @@ std::string describeJson(const Json& value) {
       return value.get<bool>() ? "true" : "false";
     case Json::value_t::string: {
       std::string s = value.get<std::string>();
-      if (s.size() > 60) s = s.substr(0, 57) + "...";
+      if (s.size() > 60) {
+        // Cut at a character boundary: half a UTF-8 sequence would make dump() throw.
+        std::size_t cut = 57;
+        while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+        s = s.substr(0, cut) + "...";
+      }
       return "the string " + Json(s).dump();
     }
     case Json::value_t::number_integer:
@@ -43,7 +48,26 @@ std::string pointerText(const Pointer& at) {
   return s.empty() ? "/" : s;
 }
 
+void checkInputFile(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) return;  // reported by whoever opens it, with the reason
+  if (!fs::is_regular_file(st)) {
+    throw std::runtime_error(path.string() + ": is not a regular file (" +
+                             (fs::is_directory(st) ? "a folder" : "a device, FIFO or socket") +
+                             ")");
+  }
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes) {
+    throw std::runtime_error(path.string() + ": is " + std::to_string(size) +
+                             " bytes; files over " + std::to_string(max_bytes >> 20) +
+                             " MiB are refused");
+  }
+}
+
 std::string readTextFile(const std::filesystem::path& path) {
+  checkInputFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw std::runtime_error(path.string() + ": cannot read (" + std::strerror(errno) + ")");
@@ -54,28 +78,107 @@ std::string readTextFile(const std::filesystem::path& path) {
   return text.str();
 }
 
-Json parseJsonText(const std::string& text, const std::string& origin) {
-  try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // nlohmann's byte is 1-based and points at the offending character (or one past the end).
-    const std::size_t byte = e.byte == 0 ? 0 : std::min<std::size_t>(e.byte - 1, text.size());
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < byte; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
+namespace {
+
+std::string positionText(std::string_view text, std::size_t byte) {
+  std::size_t line = 1, column = 1;
+  byte = std::min(byte, text.size());
+  for (std::size_t i = 0; i < byte; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
     }
-    // Keep nlohmann's reason but drop its "[json.exception...] parse error at ..." prefix.
-    std::string reason = e.what();
-    const auto pos = reason.find(": ", reason.find("parse error"));
-    if (pos != std::string::npos) reason = reason.substr(pos + 2);
-    throw std::runtime_error(origin + ": line " + std::to_string(line) + ", column " +
-                             std::to_string(column) + ": invalid JSON: " + reason);
   }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// nlohmann's message without its "[json.exception.x.n] " id and "parse error at ...: " prefix.
+std::string jsonReason(const std::exception& e) {
+  std::string reason = e.what();
+  if (const auto p = reason.find("] "); p != std::string::npos) reason = reason.substr(p + 2);
+  if (reason.rfind("parse error", 0) == 0) {
+    if (const auto p = reason.find(": "); p != std::string::npos) reason = reason.substr(p + 2);
+  }
+  return reason;
+}
+
+template <typename Document>
+Document parseChecked(const std::string& text, const std::string& origin) {
+  checkJsonLimits(text, origin);
+  try {
+    return Document::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann's byte is 1-based and points at the offending character (or one past the end).
+    throw std::runtime_error(origin + ": " + positionText(text, e.byte == 0 ? 0 : e.byte - 1) +
+                             ": invalid JSON: " + jsonReason(e));
+  } catch (const nlohmann::json::exception& e) {
+    // E.g. out_of_range.406 for 1e999, which carries no position.
+    throw std::runtime_error(origin + ": invalid JSON: " + jsonReason(e));
+  }
+}
+
+}  // namespace
+
+void checkJsonLimits(std::string_view text, const std::string& origin) {
+  if (text.size() > kMaxInputFileBytes) {
+    throw std::runtime_error(origin + ": is " + std::to_string(text.size()) + " bytes; JSON over " +
+                             std::to_string(kMaxInputFileBytes >> 20) + " MiB is refused");
+  }
+  // A lenient scan: syntax errors are left to the parser, which reports them better.
+  struct Open {
+    bool object;
+    std::size_t members;
+  };
+  std::vector<Open> open;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    switch (c) {
+      case '"':
+        in_string = true;
+        break;
+      case '{':
+      case '[':
+        if (open.size() >= static_cast<std::size_t>(kMaxJsonDepth)) {
+          throw std::runtime_error(origin + ": " + positionText(text, i) +
+                                   ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                   " levels is refused");
+        }
+        open.push_back({c == '{', 1});
+        break;
+      case '}':
+      case ']':
+        if (!open.empty()) open.pop_back();
+        break;
+      case ',':
+        if (!open.empty() && open.back().object && ++open.back().members > kMaxJsonObjectMembers) {
+          throw std::runtime_error(origin + ": " + positionText(text, i) +
+                                   ": a JSON object of more than " +
+                                   std::to_string(kMaxJsonObjectMembers) + " members is refused");
+        }
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+Json parseJsonText(const std::string& text, const std::string& origin) {
+  return parseChecked<Json>(text, origin);
+}
+
+nlohmann::json parsePlainJsonText(const std::string& text, const std::string& origin) {
+  return parseChecked<nlohmann::json>(text, origin);
 }
 
 void JsonReader::fail(const Pointer& at, const std::string& expected,
@@ -148,6 +251,14 @@ bool JsonReader::boolean(const Json& value, const Pointer& at) const {
 std::string JsonReader::string(const Json& value, const Pointer& at) const {
   if (!value.is_string()) failValue(at, "a string", value);
   return value.get<std::string>();
+}
+
+std::string JsonReader::path(const Json& value, const Pointer& at) const {
+  const std::string text = string(value, at);
+  if (text.find('\0') != std::string::npos) {
+    failValue(at, "a file path (a string without NUL characters)", value);
+  }
+  return text;
 }
 
 Eigen::VectorXd JsonReader::vector(const Json& value, const Pointer& at, int size, bool scalar_ok,
@@ -248,24 +359,4 @@ std::string prettyJson(const Json& value) {
   return out;
 }
 
-Json objectJson(const ParametricSurface& object) {
-  Json j;
-  j["type"] = object.type();
-  if (const auto* mesh = dynamic_cast<const MeshSurface*>(&object)) {
-    // The resolved path, so that the file reads back from wherever it is written.
-    j["file"] = mesh->spec().file.string();
-    j["scale"] = mesh->spec().scale;
-    j["regions"] = Json::array();
-    for (const MeshRegion& r : mesh->spec().regions)
-      j["regions"].push_back(
-          {{"name", r.name}, {"center", vectorJson(r.center)}, {"radius", r.radius}});
-  }
-  for (const auto& [key, values] : object.parameters()) {
-    if (j.contains(key)) continue;  // written above
-    j[key] = values.size() == 1 ? numberJson(values[0])
-                                : vectorJson(Eigen::Map<const Eigen::VectorXd>(
-                                      values.data(), static_cast<Eigen::Index>(values.size())));
-  }
-  return j;
-}
 }  // namespace prehensile::internal

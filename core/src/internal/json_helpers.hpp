@@ -4,6 +4,8 @@
 // compact pretty printer (scalar arrays on one line). Never installed.
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -18,16 +20,41 @@ namespace prehensile::internal {
 using Json = nlohmann::ordered_json;
 using Pointer = nlohmann::json_pointer<std::string>;
 
+/// Input files (problem, solution, hand sidecar, URDF) larger than this are refused before
+/// they are read. Documented in docs/fuzzing.md.
+inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{256} << 20;
+/// JSON nested deeper than this is refused: our formats nest about six levels, and deeper
+/// documents would only feed recursive copies and dumps.
+inline constexpr int kMaxJsonDepth = 64;
+/// JSON objects with more members than this are refused: ordered_json finds keys by linear
+/// search, so a huge object would take quadratic time to parse.
+inline constexpr std::size_t kMaxJsonObjectMembers = 10000;
+
 /// "a string \"abc\"", "the number 3", "an array of 2 elements", "an object", "null", ...
 std::string describeJson(const Json& value);
 /// The pointer as text; the document root is written "/".
 std::string pointerText(const Pointer& at);
 
-/// Reads a whole file. @throws std::runtime_error "<file>: cannot read (<reason>)".
+/// Refuses, before anything is read, what is not a regular file (a folder, a FIFO, a device
+/// such as /dev/zero) or is larger than `max_bytes`. Missing files pass: opening them fails.
+/// @throws std::runtime_error "<file>: <what>".
+void checkInputFile(const std::filesystem::path& path,
+                    std::uintmax_t max_bytes = kMaxInputFileBytes);
+
+/// Reads a whole file after checkInputFile.
+/// @throws std::runtime_error "<file>: cannot read (<reason>)".
 std::string readTextFile(const std::filesystem::path& path);
 
-/// Parses JSON text. @throws std::runtime_error "<origin>: line L, column C: <reason>".
+/// Refuses JSON text over kMaxInputFileBytes, nested deeper than kMaxJsonDepth or with an
+/// object of more than kMaxJsonObjectMembers members, without parsing it (a linear scan).
+/// @throws std::runtime_error "<origin>: line L, column C: <what>".
+void checkJsonLimits(std::string_view text, const std::string& origin);
+
+/// Parses JSON text after checkJsonLimits.
+/// @throws std::runtime_error "<origin>: line L, column C: <reason>".
 Json parseJsonText(const std::string& text, const std::string& origin);
+/// The same for the unordered document type (hand sidecars).
+nlohmann::json parsePlainJsonText(const std::string& text, const std::string& origin);
 
 /// Typed access to a parsed document; every failure names the origin and the pointer.
 class JsonReader {
@@ -56,6 +83,8 @@ class JsonReader {
   long long integer(const Json& value, const Pointer& at, long long min, long long max) const;
   bool boolean(const Json& value, const Pointer& at) const;
   std::string string(const Json& value, const Pointer& at) const;
+  /// A string naming a file: no NUL character, which the file system would cut it at.
+  std::string path(const Json& value, const Pointer& at) const;
   /// An array of numbers; `size` < 0 accepts any length. With `scalar_ok` a single number is
   /// read as a 1-vector.
   Eigen::VectorXd vector(const Json& value, const Pointer& at, int size = -1,
@@ -72,9 +101,6 @@ Json numberJson(double v);
 Json vectorJson(const Eigen::VectorXd& v);
 Json vector3Json(const Eigen::Vector3d& v);
 Json matrixJson(const Eigen::MatrixXd& m);
-/// An object as problem and solution files write it: its type and named dimensions, and for
-/// a mesh its file (absolute), scale and contact regions.
-Json objectJson(const ParametricSurface& object);
 
 /// Indented JSON text in which arrays of scalars stay on one line, so that vectors and
 /// matrix rows read naturally. Numbers keep nlohmann's round-trip precision.

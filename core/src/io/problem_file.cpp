@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "internal/json_helpers.hpp"
-#include "prehensile/core/object/mesh_surface.hpp"
+#include "internal/object_json.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
 
 namespace prehensile {
@@ -19,6 +19,10 @@ using internal::Pointer;
 namespace fs = std::filesystem;
 
 constexpr const char* kFormat = "prehensile-problem/1";
+// More would never finish (a start takes milliseconds to seconds) or only thrash: refused
+// with the limit in the message rather than attempted.
+constexpr long long kMaxStarts = 1'000'000;
+constexpr long long kMaxThreads = 1024;
 
 // The values of contact_defaults before the file overrides them.
 struct ContactDefaults {
@@ -132,7 +136,7 @@ class ProblemParser {
 
   void readHand(const Json& value, GraspProblem& p) {
     const Pointer at = Pointer("/hand");
-    const std::string text = r_.string(value, at);
+    const std::string text = r_.path(value, at);
     const fs::path rel = fs::path(text);
     std::vector<fs::path> candidates;
     if (rel.is_absolute()) {
@@ -189,114 +193,11 @@ class ProblemParser {
   }
 
   void readObject(const Json& value, GraspProblem& p) {
-    const Pointer at = Pointer("/object");
-    if (!value.is_object()) r_.failValue(at, "an object with a \"type\"", value);
-    const std::string type = r_.string(
-        r_.member(value, at, "type", "the object type such as \"ellipsoid\""), at / "type");
-    if (type == "mesh") {
-      readMeshObject(value, at, p);
-      return;
-    }
-    std::vector<std::pair<std::string, std::vector<double>>> dims;
-    for (const auto& item : value.items()) {
-      if (item.key() == "type") continue;
-      const Eigen::VectorXd v = r_.vector(item.value(), at / item.key(), -1, true);
-      dims.emplace_back(item.key(), std::vector<double>(v.data(), v.data() + v.size()));
-    }
-    try {
-      p.object = makeParametricSurface(type, dims);
-    } catch (const std::exception& e) {
-      // Point at the dimension the message names, else at the type.
-      Pointer where = at / "type";
-      const std::string msg = e.what();
-      for (const auto& d : dims) {
-        if (msg.find(d.first) != std::string::npos) where = at / d.first;
-      }
-      r_.failMessage(where, msg);
-    }
-    if (!p.object) r_.failMessage(at / "type", "unknown object type " + Json(type).dump());
-  }
-
-  // {"type": "mesh", "file": F, "scale": s | "unit": u, "regions": [{"name", "center",
-  // "radius"}, ...]}: see docs/objects.md. Lengths of regions are in the hand's unit.
-  void readMeshObject(const Json& value, const Pointer& at, GraspProblem& p) {
-    r_.requireObject(value, at, {"type", "file", "scale", "unit", "regions"});
-    MeshObjectSpec spec;
-    spec.file_text =
-        r_.string(r_.member(value, at, "file", "the path of a mesh file"), at / "file");
-    const fs::path rel(spec.file_text);
-    std::vector<fs::path> candidates;
-    if (rel.is_absolute()) {
-      candidates.push_back(rel);
-    } else {
-      candidates.push_back(origin_.parent_path() / rel);
-      for (const auto& dir : search_.data_dirs) candidates.push_back(dir / rel);
-    }
-    for (const auto& c : candidates) {
-      std::error_code ec;
-      if (fs::is_regular_file(c, ec)) {
-        spec.file = fs::absolute(c).lexically_normal();
-        break;
-      }
-    }
-    if (spec.file.empty()) {
-      std::string where;
-      for (const auto& c : candidates) where += (where.empty() ? "" : ", ") + c.string();
-      r_.fail(at / "file", "an existing mesh file (looked for " + where + ")",
-              value["file"].dump() + ", which was not found");
-    }
-    if (value.contains("scale") && value.contains("unit")) {
-      r_.failMessage(at / "unit", "give \"scale\" or \"unit\", not both");
-    }
-    if (value.contains("scale")) {
-      spec.scale = r_.number(value["scale"], at / "scale");
-      if (!(spec.scale > 0.0)) r_.fail(at / "scale", "a positive number", Json(spec.scale).dump());
-    } else if (value.contains("unit")) {
-      const std::string unit = r_.string(value["unit"], at / "unit");
-      const auto file_unit = lengthUnitInMetres(unit);
-      if (!file_unit)
-        r_.failValue(at / "unit", "\"m\", \"cm\", \"mm\", \"um\", \"in\" or \"ft\"", value["unit"]);
-      const auto hand_unit = lengthUnitInMetres(p.hand->length_unit);
-      if (!hand_unit) {
-        r_.failMessage(at / "unit", "the hand's length unit \"" + p.hand->length_unit +
-                                        "\" is not one a mesh unit converts to; give \"scale\"");
-      }
-      spec.scale = *file_unit / *hand_unit;
-    }
-    const Json& regions = r_.member(
-        value, at, "regions", "an array of contact regions {\"center\": [x, y, z], \"radius\": r}");
-    if (!regions.is_array() || regions.empty()) {
-      r_.failValue(at / "regions", "a non-empty array of contact regions", regions);
-    }
-    for (std::size_t i = 0; i < regions.size(); ++i) {
-      const Pointer rat = at / "regions" / i;
-      r_.requireObject(regions[i], rat, {"name", "center", "radius"});
-      MeshRegion region;
-      region.name = regions[i].contains("name") ? r_.string(regions[i]["name"], rat / "name")
-                                                : "region" + std::to_string(i);
-      region.center =
-          r_.vector(r_.member(regions[i], rat, "center", "[x, y, z]"), rat / "center", 3);
-      region.radius =
-          r_.number(r_.member(regions[i], rat, "radius", "a positive length"), rat / "radius");
-      if (!(region.radius > 0.0))
-        r_.fail(rat / "radius", "a positive length", Json(region.radius).dump());
-      spec.regions.push_back(region);
-    }
-    try {
-      p.object = loadMeshSurface(spec);
-    } catch (const MeshError& e) {
-      r_.failMessage(at / "file", e.what());
-    } catch (const std::exception& e) {
-      // Region errors start with "region N" or "region 'name'": point at that region.
-      Pointer where = at / "regions";
-      const std::string msg = e.what();
-      for (std::size_t i = 0; i < spec.regions.size(); ++i) {
-        if (msg.rfind("region '" + spec.regions[i].name + "'", 0) == 0 ||
-            msg.rfind("region " + std::to_string(i) + " ", 0) == 0)
-          where = at / "regions" / i;
-      }
-      r_.failMessage(where, msg);
-    }
+    internal::ObjectReadContext context;
+    context.mesh_dirs.push_back(origin_.parent_path());
+    for (const auto& dir : search_.data_dirs) context.mesh_dirs.push_back(dir);
+    context.hand_length_unit = p.hand->length_unit;
+    p.object = internal::readObjectJson(value, Pointer("/object"), r_, context);
   }
 
   // Reads model, friction, torsional_friction, stiffness, align_normal (and, for a contact,
@@ -478,14 +379,14 @@ class ProblemParser {
          "max_iterations", "max_seconds_per_start", "feasibility_tolerance", "max_solutions"});
     constexpr long long kIntMax = std::numeric_limits<int>::max();
     if (value.contains("starts")) {
-      s.starts = static_cast<int>(r_.integer(value["starts"], at / "starts", 1, kIntMax));
+      s.starts = static_cast<int>(r_.integer(value["starts"], at / "starts", 1, kMaxStarts));
     }
     if (value.contains("seed")) {
       s.seed = static_cast<std::uint64_t>(
           r_.integer(value["seed"], at / "seed", 0, std::numeric_limits<long long>::max()));
     }
     if (value.contains("threads")) {
-      s.threads = static_cast<int>(r_.integer(value["threads"], at / "threads", 0, 4096));
+      s.threads = static_cast<int>(r_.integer(value["threads"], at / "threads", 0, kMaxThreads));
     }
     if (value.contains("method")) {
       const std::string method = r_.string(value["method"], at / "method");

@@ -6,17 +6,20 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "analysis/quality_json.hpp"
 #include "internal/json_helpers.hpp"
+#include "internal/object_json.hpp"
 #include "prehensile/core/analysis/quality_file.hpp"
-#include "prehensile/core/object/mesh_surface.hpp"
 
 namespace prehensile {
 namespace {
@@ -323,21 +326,59 @@ std::vector<fs::path> rootCandidates(const fs::path& solution_file) {
   return roots;
 }
 
+// The first regular file `p` names below one of `roots` (or `p` itself when absolute).
 fs::path resolve(const fs::path& p, const std::vector<fs::path>& roots) {
-  if (p.is_absolute()) return p;
   std::error_code ec;
+  if (p.empty()) return {};
+  if (p.is_absolute()) return fs::is_regular_file(p, ec) ? p : fs::path();
   for (const auto& r : roots) {
-    if (fs::exists(r / p, ec)) return fs::absolute(r / p).lexically_normal();
+    if (fs::is_regular_file(r / p, ec)) return fs::absolute(r / p).lexically_normal();
   }
   return {};
 }
 
+// validate() names fields of the problem file; the same settings sit elsewhere in a
+// solution file. Maps "/contacts/N/<field>..." and friends to their place here.
+std::string solutionPointer(const std::string& problem_pointer) {
+  static const std::vector<std::pair<std::string, std::string>> kContactFields = {
+      {"finger", "/problem/fingers/"},
+      {"friction", "/problem/friction/"},
+      {"torsional_friction", "/problem/torsional_friction/"},
+      {"stiffness", "/problem/contact_stiffness/"},
+      {"region", "/problem/regions/"},
+      {"fingertip", "/problem/fingers/"}};
+  const std::string contacts = "/contacts/";
+  if (problem_pointer.rfind(contacts, 0) == 0) {
+    const std::size_t slash = problem_pointer.find('/', contacts.size());
+    const std::string index = problem_pointer.substr(contacts.size(), slash - contacts.size());
+    if (slash == std::string::npos) return "/problem/fingers/" + index;
+    const std::string rest = problem_pointer.substr(slash + 1);
+    for (const auto& [field, target] : kContactFields) {
+      if (rest == field || rest.rfind(field + "/", 0) == 0) {
+        return target + index + rest.substr(field.size());
+      }
+    }
+    return "/problem/fingers/" + index;
+  }
+  if (problem_pointer.rfind("/torque_limits/min", 0) == 0) {
+    return "/problem/torque_min" + problem_pointer.substr(18);
+  }
+  if (problem_pointer.rfind("/torque_limits/max", 0) == 0) {
+    return "/problem/torque_max" + problem_pointer.substr(18);
+  }
+  if (problem_pointer == "/contacts") return "/problem/friction";
+  if (problem_pointer.rfind("/object", 0) == 0 || problem_pointer.rfind("/hand", 0) == 0) {
+    return problem_pointer;
+  }
+  return "/problem" + problem_pointer;
+}
+
 class SolutionReader {
  public:
-  explicit SolutionReader(const fs::path& path) : path_(path), r_(path.string()) {}
+  explicit SolutionReader(const fs::path& origin) : origin_(origin), r_(origin.string()) {}
 
-  SolutionDocument read() {
-    const Json root = internal::parseJsonText(internal::readTextFile(path_), r_.origin());
+  SolutionDocument read(const std::string& text) {
+    const Json root = internal::parseJsonText(text, r_.origin());
     const Pointer top;
     if (!root.is_object()) r_.failValue(top, "an object", root);
     const Json& format = r_.member(root, top, "format", Json(kFormat).dump());
@@ -349,12 +390,30 @@ class SolutionReader {
     readHand(r_.member(root, top, "hand", "the hand description"), p);
     readObject(r_.member(root, top, "object", "the object"), p);
     readProblem(r_.member(root, top, "problem", "the problem settings"), p);
+    try {
+      validate(p);
+    } catch (const std::invalid_argument& e) {
+      // "<problem-file pointer>: <what>": restate the pointer as this file's.
+      const std::string msg = e.what();
+      const std::size_t colon = msg.find(": ");
+      if (colon == std::string::npos || msg.empty() || msg[0] != '/') {
+        r_.failMessage(Pointer("/problem"), msg);
+      }
+      throw std::runtime_error(r_.origin() + ": " + solutionPointer(msg.substr(0, colon)) + ": " +
+                               msg.substr(colon + 2));
+    }
     const Json& solutions = r_.member(root, top, "solutions", "an array of solutions");
     if (!solutions.is_array()) r_.failValue(top / "solutions", "an array", solutions);
     for (std::size_t i = 0; i < solutions.size(); ++i) {
       const Json& s = solutions[i];
-      GraspSolution sol = readSolution(s, top / "solutions" / i, p);
-      if (s.is_object() && s.value("best_infeasible", false)) {
+      const Pointer at = top / "solutions" / i;
+      GraspSolution sol = readSolution(s, at, p);
+      if (s.contains("best_infeasible") &&
+          r_.boolean(s["best_infeasible"], at / "best_infeasible")) {
+        if (doc.result.has_best_infeasible) {
+          r_.failMessage(at / "best_infeasible",
+                         "only one solution may be the best infeasible attempt");
+        }
         doc.result.has_best_infeasible = true;
         doc.result.best_infeasible = std::move(sol);
       } else {
@@ -369,19 +428,20 @@ class SolutionReader {
   void readHand(const Json& h, GraspProblem& p) {
     const Pointer at = Pointer("/hand");
     if (!h.is_object()) r_.failValue(at, "an object", h);
-    const auto roots = rootCandidates(path_);
+    const auto roots = rootCandidates(origin_);
     fs::path sidecar;
     Pointer where = at / "sidecar";
     if (h.contains("sidecar")) {
-      sidecar = resolve(r_.string(h["sidecar"], where), roots);
+      sidecar = resolve(r_.path(h["sidecar"], where), roots);
     } else {
       // Older or foreign files: the sidecar beside the URDF, named after it.
       where = at / "description";
       const fs::path urdf =
-          resolve(r_.string(r_.member(h, at, "description", "the URDF path"), where), roots);
+          resolve(r_.path(r_.member(h, at, "description", "the URDF path"), where), roots);
       if (!urdf.empty()) sidecar = urdf.parent_path() / (urdf.stem().string() + ".hand.json");
     }
-    if (sidecar.empty() || !fs::exists(sidecar)) {
+    std::error_code ec;
+    if (sidecar.empty() || !fs::is_regular_file(sidecar, ec)) {
       std::string looked;
       for (const auto& r : roots) looked += (looked.empty() ? "" : ", ") + r.string();
       r_.fail(where, "a hand sidecar below the repository root (" + looked + ") or absolute",
@@ -408,43 +468,10 @@ class SolutionReader {
   }
 
   void readObject(const Json& o, GraspProblem& p) {
-    const Pointer at = Pointer("/object");
-    if (!o.is_object()) r_.failValue(at, "an object", o);
-    const std::string type = r_.string(r_.member(o, at, "type", "the object type"), at / "type");
-    if (type == "mesh") {
-      MeshObjectSpec spec;
-      spec.file_text = r_.string(r_.member(o, at, "file", "the mesh file"), at / "file");
-      spec.file = spec.file_text;
-      if (o.contains("scale")) spec.scale = r_.number(o["scale"], at / "scale");
-      if (o.contains("regions") && o["regions"].is_array()) {
-        for (std::size_t i = 0; i < o["regions"].size(); ++i) {
-          const Json& rj = o["regions"][i];
-          const Pointer rat = at / "regions" / i;
-          MeshRegion region;
-          region.name = rj.value("name", "region" + std::to_string(i));
-          region.center = r_.vector(r_.member(rj, rat, "center", "[x, y, z]"), rat / "center", 3);
-          region.radius = r_.number(r_.member(rj, rat, "radius", "a length"), rat / "radius");
-          spec.regions.push_back(region);
-        }
-      }
-      try {
-        p.object = loadMeshSurface(spec);
-      } catch (const std::exception& e) {
-        r_.failMessage(at, e.what());
-      }
-      return;
-    }
-    std::vector<std::pair<std::string, std::vector<double>>> dims;
-    for (const auto& item : o.items()) {
-      if (item.key() == "type") continue;
-      const Eigen::VectorXd v = r_.vector(item.value(), at / item.key(), -1, true);
-      dims.emplace_back(item.key(), std::vector<double>(v.data(), v.data() + v.size()));
-    }
-    try {
-      p.object = makeParametricSurface(type, dims);
-    } catch (const std::exception& e) {
-      r_.failMessage(at, e.what());
-    }
+    internal::ObjectReadContext context;
+    context.mesh_dirs = rootCandidates(origin_);
+    context.hand_length_unit = p.hand->length_unit;
+    p.object = internal::readObjectJson(o, Pointer("/object"), r_, context);
   }
 
   void readProblem(const Json& j, GraspProblem& p) {
@@ -476,7 +503,12 @@ class SolutionReader {
         s.finger = hand.findFinger(r_.string(names[c], fat));
         if (s.finger < 0) r_.failValue(fat, "a finger of hand '" + hand.name + "'", names[c]);
       }
-      const Json& mj = model.is_array() ? model.at(std::min(c, model.size() - 1)) : model;
+      if (model.is_array() && model.size() != n) {
+        r_.failValue(at / "contact_model",
+                     "a contact model, or an array of " + std::to_string(n) + " (one per contact)",
+                     model);
+      }
+      const Json& mj = model.is_array() ? model[c] : model;
       const Pointer mat = model.is_array() ? at / "contact_model" / c : at / "contact_model";
       const auto cm = parseContactModel(r_.string(mj, mat));
       if (!cm) r_.failValue(mat, "\"PC\", \"PCWF\" or \"SF\"", mj);
@@ -543,6 +575,12 @@ class SolutionReader {
     s.clearance = r_.number(r_.member(j, at, "clearance", "a number"), at / "clearance", true);
     if (j.contains("clearance_grasping")) {
       s.clearance_grasping = r_.number(j["clearance_grasping"], at / "clearance_grasping", true);
+    }
+    for (auto [key, field] : {std::pair{"clearance_finger_finger", &s.clearance_finger_finger},
+                              std::pair{"clearance_finger_palm", &s.clearance_finger_palm}}) {
+      if (!j.contains(key)) continue;  // not computed: stays NaN
+      *field =
+          j[key].is_null() ? std::numeric_limits<double>::infinity() : r_.number(j[key], at / key);
     }
     const Json& contacts = r_.member(j, at, "contacts", "an array of contacts");
     if (!contacts.is_array()) r_.failValue(at / "contacts", "an array", contacts);
@@ -622,14 +660,18 @@ class SolutionReader {
     if (j.contains("cancelled")) st.cancelled = r_.boolean(j["cancelled"], at / "cancelled");
   }
 
-  fs::path path_;
+  fs::path origin_;
   JsonReader r_;
 };
 
 }  // namespace
 
+SolutionDocument parseSolution(const std::string& text, const std::filesystem::path& origin) {
+  return SolutionReader(origin).read(text);
+}
+
 SolutionDocument readSolutionFile(const std::filesystem::path& path) {
-  return SolutionReader(path).read();
+  return parseSolution(internal::readTextFile(path), path);
 }
 
 SolutionQualities readSolutionQualities(const std::filesystem::path& path) {

@@ -6,13 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <unordered_map>
 
+#include "internal/json_helpers.hpp"
 #include "kinematics/urdf_loader.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 
@@ -70,7 +72,9 @@ class Sidecar {
   /// Rejects keys outside `allowed`, so that a misspelt field is not silently ignored.
   void checkKeys(const json& obj, std::initializer_list<const char*> allowed,
                  const std::string& prefix) const {
-    for (const auto& [key, value] : obj.items()) {
+    for (const auto& item : obj.items()) {
+      // item.key(), not a structured binding: clang 14 cannot capture those in a lambda.
+      const std::string& key = item.key();
       const bool known =
           std::any_of(allowed.begin(), allowed.end(), [&key](const char* a) { return key == a; });
       if (!known) fail(prefix + key, "unknown field");
@@ -102,36 +106,6 @@ class Sidecar {
  private:
   std::string file_;
 };
-
-json parseJson(const std::string& text, const Sidecar& sc) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    std::size_t line = 1, column = 1;
-    const std::size_t end = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    for (std::size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    // Keep nlohmann's description, without its id and its own position prefix.
-    std::string detail = e.what();
-    if (const auto p = detail.find("] "); p != std::string::npos) detail = detail.substr(p + 2);
-    if (detail.rfind("parse error", 0) == 0) {
-      if (const auto p = detail.find(": "); p != std::string::npos) detail = detail.substr(p + 2);
-    }
-    throw std::runtime_error(sc.file() + ": line " + std::to_string(line) + ", column " +
-                             std::to_string(column) + ": invalid JSON: " + detail);
-  } catch (const json::exception& e) {
-    // E.g. out_of_range.406 for 1e999, which carries no position.
-    std::string detail = e.what();
-    if (const auto p = detail.find("] "); p != std::string::npos) detail = detail.substr(p + 2);
-    throw std::runtime_error(sc.file() + ": invalid JSON: " + detail);
-  }
-}
 
 /// Reads a per-dof table: either one number for every dof or an object keyed by dof name
 /// that must name every dof exactly. `check` validates each value.
@@ -240,13 +214,14 @@ HandModel loadHand(const fs::path& sidecar_path) {
   const Sidecar sc(sidecar_path.string());
   std::string text;
   {
+    internal::checkInputFile(sidecar_path);
     std::ifstream in(sidecar_path, std::ios::binary);
     if (!in) throw std::runtime_error(sc.file() + ": cannot open file");
     std::ostringstream buffer;
     buffer << in.rdbuf();
     text = buffer.str();
   }
-  const json doc = parseJson(text, sc);
+  const json doc = internal::parsePlainJsonText(text, sc.file());
   if (!doc.is_object()) {
     throw std::runtime_error(sc.file() + ": expected a JSON object at the top level, got " +
                              doc.type_name());
@@ -268,9 +243,15 @@ HandModel loadHand(const fs::path& sidecar_path) {
 
   const std::string urdf_rel = sc.string(sc.member(doc, "urdf", "urdf"), "urdf");
   if (urdf_rel.empty()) sc.fail("urdf", "must not be empty");
+  // The file system would cut the name at the NUL and open another file.
+  if (urdf_rel.find('\0') != std::string::npos) sc.fail("urdf", "must not contain a NUL character");
   hand.urdf_path = (hand.sidecar_path.parent_path() / urdf_rel).lexically_normal();
-  if (!fs::is_regular_file(hand.urdf_path)) {
-    sc.fail("urdf", "cannot open '" + hand.urdf_path.string() + "'");
+  std::error_code ec;
+  if (!fs::is_regular_file(hand.urdf_path, ec)) {
+    sc.fail("urdf",
+            "cannot open '" + hand.urdf_path.string() + "'" +
+                (ec && ec != std::errc::no_such_file_or_directory ? " (" + ec.message() + ")"
+                                                                  : std::string()));
   }
   const std::string urdf_display =
       (sidecar_path.parent_path() / urdf_rel).lexically_normal().string();
@@ -350,8 +331,7 @@ HandModel loadHand(const fs::path& sidecar_path) {
       pad.axis_T.normalize();
       const double max_deg =
           sc.number(sc.member(pj, "max_angle_deg", at + ".max_angle_deg"), at + ".max_angle_deg");
-      if (!(max_deg >= 0 && max_deg < 90))
-        sc.fail(at + ".max_angle_deg", "must lie in [0, 90)");
+      if (!(max_deg >= 0 && max_deg < 90)) sc.fail(at + ".max_angle_deg", "must lie in [0, 90)");
       pad.max_angle = max_deg * std::numbers::pi / 180.0;
       // Tilt directions: in the plane for planar hands (v is the plane normal, unused).
       if (hand.planar) {

@@ -3,15 +3,19 @@
 
 #include "kinematics/urdf_loader.hpp"
 
+#include "internal/json_helpers.hpp"
+
 #include <console_bridge/console.h>
 
 #include <urdf_parser/urdf_parser.h>
 #include <cmath>
-#include <fstream>
+#include <map>
 #include <mutex>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 namespace prehensile::internal {
 namespace {
@@ -67,11 +71,43 @@ bool finite(const urdf::Vector3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+bool within(const urdf::Vector3& v, double limit) {
+  return std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;
+}
+
+// Names end up in JSON files (solution links, dofs), which must be UTF-8: checked by the
+// same rules the JSON writer applies.
+bool validUtf8(const std::string& s) {
+  try {
+    (void)nlohmann::json(s).dump();
+    return true;
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
+}
+
+void checkName(const std::string& name, const std::string& display, const char* kind) {
+  if (name.empty()) throw std::runtime_error(display + ": a " + kind + " has an empty name");
+  if (!validUtf8(name)) {
+    throw std::runtime_error(display + ": " + kind + " name '" + name + "' is not valid UTF-8");
+  }
+}
+
+std::string lengthLimitText() {
+  std::ostringstream s;
+  s << kMaxUrdfLength;
+  return s.str();
+}
+
 Eigen::Isometry3d toIsometry(const urdf::Pose& pose, const std::string& where) {
   const urdf::Rotation& r = pose.rotation;
   if (!finite(pose.position) || !std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.z) ||
       !std::isfinite(r.w)) {
     throw std::runtime_error(where + ": origin is not finite");
+  }
+  if (!within(pose.position, kMaxUrdfLength)) {
+    throw std::runtime_error(where + ": origin xyz: a coordinate exceeds " + lengthLimitText() +
+                             " in magnitude");
   }
   Eigen::Quaterniond quat(r.w, r.x, r.y, r.z);
   if (quat.norm() < 1e-12) throw std::runtime_error(where + ": origin rotation is degenerate");
@@ -84,6 +120,7 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& pose, const std::string& where) {
 fs::path resolveMesh(const std::string& filename, const fs::path& urdf_dir,
                      const std::string& where) {
   std::string name = filename;
+  if (name.empty()) throw std::runtime_error(where + ": mesh has an empty file name");
   if (name.rfind("package://", 0) == 0) {
     throw std::runtime_error(where + ": mesh '" + filename +
                              "': package:// URIs are not supported; use a path relative to the "
@@ -92,9 +129,19 @@ fs::path resolveMesh(const std::string& filename, const fs::path& urdf_dir,
   if (name.rfind("file://", 0) == 0) name = name.substr(7);
   fs::path p(name);
   if (p.is_relative()) p = urdf_dir / p;
-  p = fs::absolute(p).lexically_normal();
-  if (!fs::exists(p)) {
-    throw std::runtime_error(where + ": mesh file '" + p.string() + "' does not exist");
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(p, ec);
+  if (!ec) p = absolute;
+  p = p.lexically_normal();
+  const fs::file_status st = fs::status(p, ec);
+  if (!fs::exists(st)) {
+    throw std::runtime_error(where + ": mesh file '" + p.string() + "' does not exist" +
+                             (ec && ec != std::errc::no_such_file_or_directory
+                                  ? " (" + ec.message() + ")"
+                                  : std::string()));
+  }
+  if (!fs::is_regular_file(st)) {
+    throw std::runtime_error(where + ": mesh file '" + p.string() + "' is not a regular file");
   }
   return p;
 }
@@ -128,12 +175,25 @@ LinkShape toShape(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& ori
       shape.kind = LinkShape::Kind::kMesh;
       shape.mesh_path = resolveMesh(mesh.filename, urdf_dir, where);
       if (!finite(mesh.scale)) throw std::runtime_error(where + ": mesh scale is not finite");
+      if (mesh.scale.x == 0.0 || mesh.scale.y == 0.0 || mesh.scale.z == 0.0 ||
+          !within(mesh.scale, kMaxUrdfLength)) {
+        throw std::runtime_error(where + ": mesh scale: each factor must be non-zero and at most " +
+                                 lengthLimitText() + " in magnitude");
+      }
       shape.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
       break;
     }
   }
-  if (!shape.size.allFinite() || (shape.kind != LinkShape::Kind::kMesh && shape.size.x() <= 0.0)) {
-    throw std::runtime_error(where + ": geometry size must be finite and positive");
+  // The components a kind uses: box x y z, cylinder radius and length, sphere radius.
+  const int used = shape.kind == LinkShape::Kind::kBox        ? 3
+                   : shape.kind == LinkShape::Kind::kCylinder ? 2
+                   : shape.kind == LinkShape::Kind::kSphere   ? 1
+                                                              : 0;
+  for (int i = 0; i < used; ++i) {
+    if (!std::isfinite(shape.size[i]) || !(shape.size[i] > 0.0) || shape.size[i] > kMaxUrdfLength) {
+      throw std::runtime_error(where + ": geometry size must be finite, positive and at most " +
+                               lengthLimitText());
+    }
   }
   return shape;
 }
@@ -155,8 +215,18 @@ struct TreeBuilder {
   const fs::path& urdf_dir;
   const std::string& display;
   UrdfTree tree;
+  std::set<std::string> visited;
 
   void addLink(const urdf::Link& ulink, int parent_joint) {
+    if (!visited.insert(ulink.name).second) {
+      // urdfdom keeps the last parent it reads, so a joint back to an ancestor makes a cycle.
+      throw std::runtime_error(display + ": joint '" +
+                               tree.joints[static_cast<std::size_t>(parent_joint)].name +
+                               "': link '" + ulink.name +
+                               "' is reached twice from the root (a joint loop; a URDF must be a "
+                               "tree)");
+    }
+    checkName(ulink.name, display, "link");
     Link link;
     link.name = ulink.name;
     link.parent_joint = parent_joint;
@@ -175,14 +245,19 @@ struct TreeBuilder {
     tree.links.push_back(std::move(link));
     if (parent_joint >= 0) tree.joints[parent_joint].child_link = link_index;
     for (const auto& ujoint : ulink.child_joints) {
+      if (!ujoint) continue;
       const int j = addJoint(*ujoint, link_index);
       for (const auto& child : ulink.child_links) {
-        if (child->name == ujoint->child_link_name) addLink(*child, j);
+        if (child && child->name == ujoint->child_link_name) {
+          addLink(*child, j);
+          break;
+        }
       }
     }
   }
 
   int addJoint(const urdf::Joint& ujoint, int parent_link) {
+    checkName(ujoint.name, display, "joint");
     const std::string where = display + ": joint '" + ujoint.name + "'";
     Joint joint;
     joint.name = ujoint.name;
@@ -239,24 +314,73 @@ struct TreeBuilder {
 
 }  // namespace
 
-UrdfTree readUrdf(const fs::path& urdf_path, const std::string& display_path) {
-  std::ifstream in(urdf_path, std::ios::binary);
-  if (!in) throw std::runtime_error(display_path + ": cannot open file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-
+UrdfTree parseUrdf(const std::string& xml, const fs::path& urdf_dir,
+                   const std::string& display_path) {
+  if (xml.size() > kMaxInputFileBytes) {
+    throw std::runtime_error(display_path + ": is " + std::to_string(xml.size()) +
+                             " bytes; files over " + std::to_string(kMaxInputFileBytes >> 20) +
+                             " MiB are refused");
+  }
   std::string reason;
-  const urdf::ModelInterfaceSharedPtr model = parseCapturingErrors(buffer.str(), reason);
+  const urdf::ModelInterfaceSharedPtr model = parseCapturingErrors(xml, reason);
   if (!model) {
     throw std::runtime_error(display_path + ": malformed URDF: " +
                              (reason.empty() ? std::string("urdfdom gave no reason") : reason));
   }
+  // Links hold their children by shared_ptr, so a joint loop (which urdfdom accepts, see
+  // below) is a reference cycle: break every link's child list when the model goes.
+  struct BreakCycles {
+    const urdf::ModelInterface& m;
+    ~BreakCycles() {
+      for (const auto& [name, link] : m.links_) {
+        if (!link) continue;
+        link->child_links.clear();
+        link->child_joints.clear();
+      }
+    }
+  } break_cycles{*model};
+  if (model->links_.size() > kMaxUrdfLinks || model->joints_.size() > kMaxUrdfLinks) {
+    throw std::runtime_error(display_path + ": " + std::to_string(model->links_.size()) +
+                             " links and " + std::to_string(model->joints_.size()) +
+                             " joints; at most " + std::to_string(kMaxUrdfLinks) +
+                             " of each are accepted");
+  }
+  // urdfdom accepts a link that is the child of two joints (the last one wins), and a joint
+  // from a link to itself; neither is a tree.
+  std::map<std::string, std::string> parent_joint_of;
+  for (const auto& [name, joint] : model->joints_) {
+    if (!joint) continue;
+    if (joint->child_link_name == joint->parent_link_name) {
+      throw std::runtime_error(display_path + ": joint '" + name + "': link '" +
+                               joint->child_link_name + "' is both its parent and its child");
+    }
+    const auto [it, inserted] = parent_joint_of.emplace(joint->child_link_name, name);
+    if (!inserted) {
+      throw std::runtime_error(display_path + ": joint '" + name + "': link '" +
+                               joint->child_link_name + "' is already the child of joint '" +
+                               it->second + "' (a link has one parent)");
+    }
+  }
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw std::runtime_error(display_path + ": URDF has no root link");
 
-  TreeBuilder builder{urdf_path.parent_path(), display_path, {}};
+  TreeBuilder builder{urdf_dir, display_path, {}, {}};
   builder.addLink(*root, -1);
   return std::move(builder.tree);
+}
+
+UrdfTree readUrdf(const fs::path& urdf_path, const std::string& display_path) {
+  std::string xml;
+  try {
+    xml = readTextFile(urdf_path);
+  } catch (const std::runtime_error& e) {
+    // readTextFile names the resolved path; keep the name the caller uses.
+    const std::string msg = e.what();
+    const std::string prefix = urdf_path.string() + ": ";
+    throw std::runtime_error(display_path + ": " +
+                             (msg.rfind(prefix, 0) == 0 ? msg.substr(prefix.size()) : msg));
+  }
+  return parseUrdf(xml, urdf_path.parent_path(), display_path);
 }
 
 }  // namespace prehensile::internal

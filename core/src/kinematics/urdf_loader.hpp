@@ -2,6 +2,7 @@
 // Internal: reads a URDF into the plain structures of hand_model.hpp, so that urdfdom and
 // console_bridge stay inside urdf_loader.cpp. Not installed.
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -30,10 +31,23 @@ struct UrdfTree {
   std::vector<bool> continuous;                 ///< Per joint.
 };
 
-/// Parses the URDF at `urdf_path`. `display_path` is the name used in error messages.
-/// @throws std::runtime_error "<display_path>: <what>": unreadable file, malformed URDF (with
-/// urdfdom's reason), prismatic/floating/planar joints, zero or non-finite axes and origins,
-/// lower > upper, unresolvable mesh file names.
+/// More links or joints than this are refused (hands have a few dozen).
+inline constexpr std::size_t kMaxUrdfLinks = 1000;
+/// Geometry sizes, mesh scale factors and origin coordinates beyond this magnitude are
+/// refused, in the URDF's own unit (1e6 mm is a kilometre).
+inline constexpr double kMaxUrdfLength = 1e6;
+
+/// Parses URDF text; mesh file names are resolved against `urdf_dir`. `display_path` names
+/// the file in error messages.
+/// @throws std::runtime_error "<display_path>: <what>": malformed URDF (with urdfdom's
+/// reason), more than kMaxUrdfLinks links, a link with two parents or a joint loop,
+/// prismatic/floating/planar joints, zero or non-finite axes, non-finite or absurd origins
+/// and sizes, lower > upper, missing or non-regular mesh files.
+UrdfTree parseUrdf(const std::string& xml, const std::filesystem::path& urdf_dir,
+                   const std::string& display_path);
+
+/// Reads the URDF at `urdf_path` (at most 256 MiB, a regular file) and parses it.
+/// @throws std::runtime_error "<display_path>: <what>", as parseUrdf or for an unreadable file.
 UrdfTree readUrdf(const std::filesystem::path& urdf_path, const std::string& display_path);
 
 }  // namespace prehensile::internal

@@ -2,9 +2,17 @@
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+
+#include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <string_view>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "prehensile/core/object/mesh.hpp"
 
@@ -22,66 +30,405 @@ std::optional<double> lengthUnitInMetres(const std::string& unit) {
 
 namespace {
 
-/// Appends every triangle of the node's subtree, its accumulated transform applied. Walking
-/// the nodes ourselves (instead of aiProcess_PreTransformVertices) keeps one copy of the data.
-void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, double scale,
-             Mesh& out) {
-  const aiMatrix4x4 X = parent * node.mTransformation;
-  for (unsigned k = 0; k < node.mNumMeshes; ++k) {
-    const aiMesh& m = *scene.mMeshes[node.mMeshes[k]];
-    const int base = static_cast<int>(out.vertices.size());
-    out.vertices.reserve(out.vertices.size() + m.mNumVertices);
-    for (unsigned v = 0; v < m.mNumVertices; ++v) {
-      const aiVector3D p = X * m.mVertices[v];
-      out.vertices.emplace_back(scale * p.x, scale * p.y, scale * p.z);
-    }
-    out.triangles.reserve(out.triangles.size() + m.mNumFaces);
-    for (unsigned f = 0; f < m.mNumFaces; ++f) {
-      const aiFace& face = m.mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      out.triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
-                                 base + static_cast<int>(face.mIndices[1]),
-                                 base + static_cast<int>(face.mIndices[2]));
-    }
-  }
-  for (unsigned c = 0; c < node.mNumChildren; ++c)
-    collect(scene, *node.mChildren[c], X, scale, out);
+// How much of a file the STL and OFF header checks read (PLY files are read whole).
+constexpr std::size_t kHeadBytes = std::size_t{1} << 20;
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
-}  // namespace
+std::string_view skipSpace(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  return s;
+}
 
-Mesh loadMesh(const std::filesystem::path& path, const MeshImportOptions& options,
-              MeshRepairReport* report) {
-  const std::string name = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw MeshError(name + ": no such mesh file");
+// Reads a decimal count; false if there is none. Saturates instead of overflowing.
+bool readCount(std::string_view& s, std::uint64_t& out) {
+  s = skipSpace(s);
+  if (s.empty() || !std::isdigit(static_cast<unsigned char>(s.front()))) return false;
+  out = 0;
+  while (!s.empty() && std::isdigit(static_cast<unsigned char>(s.front()))) {
+    const auto digit = static_cast<std::uint64_t>(s.front() - '0');
+    out = out > (UINT64_MAX - digit) / 10 ? UINT64_MAX : out * 10 + digit;
+    s.remove_prefix(1);
   }
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale)) {
-    throw MeshError(name + ": the scale must be a positive number");
+  return true;
+}
+
+[[noreturn]] void refuseCount(const std::string& name, std::uint64_t count, const char* what,
+                              std::size_t limit) {
+  throw MeshError(name + ": the header declares " + std::to_string(count) + " " + what +
+                  "; more than " + std::to_string(limit) + " are refused");
+}
+
+// Binary STL: an 80-byte header, a 32-bit triangle count, 50 bytes per triangle.
+void checkBinaryStl(std::string_view head, std::uintmax_t size, const std::string& name) {
+  if (skipSpace(head).substr(0, 5) == "solid") return;  // ASCII
+  if (size < 84)
+    throw MeshError(name + ": too short for a binary STL (" + std::to_string(size) +
+                    " bytes, the header alone is 84)");
+  std::uint32_t count = 0;
+  for (int i = 3; i >= 0; --i) {
+    count = (count << 8) | static_cast<unsigned char>(head[80 + static_cast<std::size_t>(i)]);
   }
-  Mesh mesh;
-  {
-    Assimp::Importer importer;
-    // Points and lines are removed rather than split off: only faces bound an object.
-    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                                aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    // No JoinIdenticalVertices: it compares normals and UVs too, so it would not weld an STL's
-    // faces; repairMesh welds by position, faster.
-    const aiScene* scene = importer.ReadFile(name, aiProcess_Triangulate | aiProcess_SortByPType);
-    if (!scene || !scene->mRootNode) {
-      const std::string reason = importer.GetErrorString();
-      // assimp's words for a file with vertices but no faces.
-      if (reason.find("No meshes remaining") != std::string::npos)
-        throw MeshError(name + ": the file holds no triangles");
-      throw MeshError(name + ": cannot read the mesh: " + reason);
+  if (count > kMaxMeshTriangles) refuseCount(name, count, "triangles", kMaxMeshTriangles);
+  const std::uintmax_t needed = 84 + std::uintmax_t{50} * count;
+  if (needed != size) {
+    throw MeshError(name + ": a binary STL declaring " + std::to_string(count) + " triangles has " +
+                    std::to_string(needed) + " bytes, this one has " + std::to_string(size));
+  }
+}
+
+// PLY. The header declares elements ("element <name> <count>") and their properties; assimp
+// allocates each element's instances and each list ("property list <count type> <type>")
+// before it reads them, so every count is checked against the limits and the bytes left.
+struct PlyProperty {
+  bool list = false;
+  int count_bytes = 0;  ///< Of the list count.
+  bool count_signed = false;
+  int bytes = 0;  ///< Of a scalar or of one list entry.
+};
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+// Bytes of a PLY scalar type, 0 if unknown.
+int plyTypeBytes(std::string_view type, bool& is_signed) {
+  is_signed = !(type.substr(0, 1) == "u");
+  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+  if (type == "int" || type == "uint" || type == "int32" || type == "uint32") return 4;
+  if (type == "float" || type == "float32") return 4;
+  if (type == "double" || type == "float64") return 8;
+  return 0;
+}
+
+std::string_view nextWord(std::string_view& s) {
+  s = skipSpace(s);
+  std::size_t n = 0;
+  while (n < s.size() && !std::isspace(static_cast<unsigned char>(s[n]))) ++n;
+  const std::string_view word = s.substr(0, n);
+  s.remove_prefix(n);
+  return word;
+}
+
+[[noreturn]] void refuseList(const std::string& name, std::uint64_t count, std::uint64_t at) {
+  throw MeshError(name + ": a PLY list at byte " + std::to_string(at) + " declares " +
+                  std::to_string(count) + " entries, more than the rest of the file holds");
+}
+
+// Walks the body of a binary PLY, reading list counts only.
+void walkBinaryPly(std::string_view body, std::uint64_t offset, bool big_endian,
+                   const std::vector<PlyElement>& elements, const std::string& name) {
+  std::uint64_t pos = 0;
+  for (const PlyElement& e : elements) {
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      for (const PlyProperty& p : e.properties) {
+        if (!p.list) {
+          pos += static_cast<std::uint64_t>(p.bytes);
+          continue;
+        }
+        if (pos + static_cast<std::uint64_t>(p.count_bytes) > body.size()) return;  // truncated
+        std::uint64_t count = 0;
+        for (int k = 0; k < p.count_bytes; ++k) {
+          const int byte = big_endian ? k : p.count_bytes - 1 - k;
+          count = (count << 8) |
+                  static_cast<unsigned char>(body[pos + static_cast<std::uint64_t>(byte)]);
+        }
+        const bool negative = p.count_signed && (count >> (8 * p.count_bytes - 1)) != 0;
+        pos += static_cast<std::uint64_t>(p.count_bytes);
+        if (negative || count * static_cast<std::uint64_t>(p.bytes) > body.size() - pos) {
+          refuseList(name, count, offset + pos);
+        }
+        pos += count * static_cast<std::uint64_t>(p.bytes);
+      }
+      if (pos > body.size()) return;  // truncated: assimp says so
     }
-    collect(*scene, *scene->mRootNode, aiMatrix4x4(), options.scale, mesh);
-  }  // the importer's copy is freed before repair allocates its work arrays
+  }
+}
+
+// Walks the body of an ASCII PLY token by token; an entry takes at least two bytes.
+void walkAsciiPly(std::string_view body, std::uint64_t offset,
+                  const std::vector<PlyElement>& elements, const std::string& name) {
+  std::string_view rest = body;
+  for (const PlyElement& e : elements) {
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      for (const PlyProperty& p : e.properties) {
+        if (!p.list) {
+          if (nextWord(rest).empty()) return;
+          continue;
+        }
+        std::string_view word = skipSpace(rest);
+        const std::uint64_t at = offset + (body.size() - word.size());
+        std::uint64_t count = 0;
+        if (!word.empty() && word.front() == '-') refuseList(name, 0, at);
+        if (!readCount(word, count)) return;  // not a count: assimp says what is wrong
+        rest = word;
+        if (count > rest.size() / 2) refuseList(name, count, at);
+        for (std::uint64_t k = 0; k < count; ++k) nextWord(rest);
+      }
+    }
+  }
+}
+
+// The header is read strictly: a body can only be walked as assimp reads it if every line of
+// the header is understood, so anything else is refused.
+void checkPly(std::string_view data, std::uintmax_t size, const std::string& name) {
+  std::vector<PlyElement> elements;
+  std::string format;
+  std::string_view rest = data;
+  bool ended = false;
+  std::size_t line_no = 0;
+  const auto refuse = [&](const std::string& what) {
+    throw MeshError(name + ": PLY header line " + std::to_string(line_no) + ": " + what);
+  };
+  while (!rest.empty()) {
+    const std::size_t eol = rest.find('\n');
+    std::string_view line = rest.substr(0, eol);
+    rest = eol == std::string_view::npos ? std::string_view() : rest.substr(eol + 1);
+    ++line_no;
+    // assimp compares header words without regard to case; so must the check.
+    const std::string keyword = lower(std::string(nextWord(line)));
+    if (keyword == "end_header") {
+      ended = true;
+      break;
+    }
+    if (keyword == "ply" || keyword == "comment" || keyword == "obj_info" || keyword.empty()) {
+      continue;
+    }
+    if (keyword == "format") {
+      format = lower(std::string(nextWord(line)));
+      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
+        refuse("unknown format '" + format + "'");
+      }
+    } else if (keyword == "element") {
+      PlyElement e;
+      e.name = lower(std::string(nextWord(line)));
+      if (e.name.empty() || !readCount(line, e.count)) refuse("expected \"element NAME COUNT\"");
+      const bool faces = e.name == "face" || e.name == "tristrips";
+      const std::size_t limit = faces ? kMaxMeshTriangles : kMaxMeshVertices;
+      const std::string what = "'" + e.name + "' elements";
+      if (e.count > limit) refuseCount(name, e.count, what.c_str(), limit);
+      // Every instance with a property takes at least a byte.
+      if (e.count > size) {
+        throw MeshError(name + ": the header declares " + std::to_string(e.count) + " " + what +
+                        ", more than the file's " + std::to_string(size) + " bytes can hold");
+      }
+      elements.push_back(std::move(e));
+    } else if (keyword == "property") {
+      if (elements.empty()) refuse("a property before any element");
+      PlyProperty p;
+      std::string type = lower(std::string(nextWord(line)));
+      bool is_signed = false;
+      if (type == "list") {
+        p.list = true;
+        const std::string count_type = lower(std::string(nextWord(line)));
+        p.count_bytes = plyTypeBytes(count_type, is_signed);
+        p.count_signed = is_signed;
+        if (p.count_bytes == 0 || count_type.find("float") != std::string::npos ||
+            count_type == "double") {
+          refuse("list count type '" + count_type + "' is not an integer type");
+        }
+        type = lower(std::string(nextWord(line)));
+      }
+      p.bytes = plyTypeBytes(type, is_signed);
+      if (p.bytes == 0) refuse("unknown property type '" + type + "'");
+      if (nextWord(line).empty()) refuse("the property has no name");
+      elements.back().properties.push_back(p);
+    } else {
+      refuse("unknown keyword '" + keyword + "'");
+    }
+  }
+  if (!ended) {
+    throw MeshError(name + ": no PLY end_header in the " + std::to_string(data.size()) + " bytes");
+  }
+  const std::uint64_t offset = data.size() - rest.size();
+  if (format == "ascii") {
+    walkAsciiPly(rest, offset, elements, name);
+  } else if (format == "binary_little_endian" || format == "binary_big_endian") {
+    walkBinaryPly(rest, offset, format == "binary_big_endian", elements, name);
+  } else {
+    throw MeshError(name + ": the PLY header has no format line");
+  }
+}
+
+// OFF: a keyword ending in "OFF" (COFF, NOFF, ...), the vertex, face and edge counts, a line
+// per vertex and a line per face. assimp 5.2 reads it line by line (empty lines skipped,
+// nothing after a NUL) and keeps going after a face it drops, which trips an assertion in its
+// triangulation and aborts the process: so the file is read here the same way, strictly, and
+// refused unless every face is "n i_1 ... i_n" with 3 <= n <= 9 and every index a vertex.
+void checkOff(std::string_view data, std::uintmax_t size, const std::string& name) {
+  if (const std::size_t nul = data.find('\0'); nul != std::string_view::npos) {
+    data = data.substr(0, nul);
+  }
+  std::size_t line_no = 0;  // of non-empty lines, as assimp counts them
+  const auto nextLine = [&](std::string_view& line) {
+    while (!data.empty()) {
+      const std::size_t end = data.find_first_of("\r\n");
+      line = data.substr(0, end);
+      data = end == std::string_view::npos ? std::string_view() : data.substr(end + 1);
+      if (line.empty()) continue;
+      ++line_no;
+      if (line.size() > 4000) {
+        throw MeshError(name + ": OFF line " + std::to_string(line_no) +
+                        " is longer than 4000 characters");
+      }
+      return true;
+    }
+    return false;
+  };
+  const auto refuse = [&](const std::string& what) {
+    throw MeshError(name + ": OFF line " + std::to_string(line_no) + ": " + what);
+  };
+  std::string_view line;
+  if (!nextLine(line) || nextWord(line).find("OFF") == std::string_view::npos) {
+    refuse("expected the OFF keyword");
+  }
+  if (skipSpace(line).empty() && !nextLine(line)) refuse("expected the vertex and face counts");
+  std::uint64_t vertices = 0, faces = 0;
+  if (!readCount(line, vertices) || !readCount(line, faces)) {
+    refuse("expected the vertex and face counts");
+  }
+  if (vertices > kMaxMeshVertices) refuseCount(name, vertices, "vertices", kMaxMeshVertices);
+  if (faces > kMaxMeshTriangles) refuseCount(name, faces, "faces", kMaxMeshTriangles);
+  if (6 * vertices + 2 * faces > size) {
+    throw MeshError(name + ": the header declares " + std::to_string(vertices) + " vertices and " +
+                    std::to_string(faces) + " faces, more than the file's " + std::to_string(size) +
+                    " bytes can hold");
+  }
+  std::uint64_t held = 0;
+  for (; held < vertices + faces && nextLine(line); ++held) {
+    if (held < vertices) continue;
+    std::uint64_t n = 0;
+    if (!readCount(line, n) || n < 3 || n > 9) {
+      refuse("expected a face \"n i_1 ... i_n\" with 3 <= n <= 9");
+    }
+    for (std::uint64_t k = 0; k < n; ++k) {
+      std::uint64_t index = 0;
+      if (!readCount(line, index)) refuse("expected " + std::to_string(n) + " vertex indices");
+      if (index >= vertices) {
+        refuse("vertex index " + std::to_string(index) + " of " + std::to_string(vertices));
+      }
+    }
+  }
+  if (held < vertices + faces) {
+    throw MeshError(name + ": the header declares " + std::to_string(vertices) + " vertices and " +
+                    std::to_string(faces) + " faces, the file has " + std::to_string(held) +
+                    " lines after it");
+  }
+}
+
+bool startsWithOff(std::string_view head) {
+  std::string_view s = skipSpace(head);
+  std::size_t n = 0;
+  while (n < s.size() && n < 8 && std::isalpha(static_cast<unsigned char>(s[n]))) ++n;
+  return n >= 3 && s.substr(n - 3, 3) == "OFF";
+}
+
+// Counts that assimp would allocate for are checked against the limits and the size first.
+void checkDeclaredCounts(std::string_view head, std::uintmax_t size, const std::string& format,
+                         const std::string& name) {
+  if (size > kMaxMeshFileBytes) {
+    throw MeshError(name + ": is " + std::to_string(size) + " bytes; mesh files over " +
+                    std::to_string(kMaxMeshFileBytes >> 30) + " GiB are refused");
+  }
+  if (format == "stl") checkBinaryStl(head, size, name);
+  if (head.substr(0, 3) == "ply") checkPly(head, size, name);
+  if (format == "off" || startsWithOff(head)) checkOff(head, size, name);
+}
+
+/// Appends every triangle of the scene, node transforms applied, after checking what assimp
+/// returned: mesh and vertex indices in range, counts within the limits. Walking the nodes
+/// ourselves (instead of aiProcess_PreTransformVertices) keeps one copy of the data.
+void collect(const aiScene& scene, double scale, const std::string& name, Mesh& out) {
+  struct Item {
+    const aiNode* node;
+    aiMatrix4x4 parent;
+  };
+  // First pass: the sizes, so that nothing is allocated for a scene over the limits.
+  std::vector<Item> stack{{scene.mRootNode, aiMatrix4x4()}};
+  std::vector<Item> order;
+  std::uint64_t vertices = 0, triangles = 0;
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    if (!item.node) continue;
+    if (order.size() >= kMaxMeshVertices) throw MeshError(name + ": too many scene nodes");
+    order.push_back(item);
+    const aiNode& node = *item.node;
+    for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+      if (!node.mMeshes || node.mMeshes[k] >= scene.mNumMeshes || !scene.mMeshes ||
+          !scene.mMeshes[node.mMeshes[k]]) {
+        throw MeshError(name + ": a scene node refers to a mesh the file does not have");
+      }
+      const aiMesh& m = *scene.mMeshes[node.mMeshes[k]];
+      vertices += m.mNumVertices;
+      triangles += m.mNumFaces;
+    }
+    if (vertices > kMaxMeshVertices) refuseCount(name, vertices, "vertices", kMaxMeshVertices);
+    if (triangles > kMaxMeshTriangles) refuseCount(name, triangles, "faces", kMaxMeshTriangles);
+    const aiMatrix4x4 X = item.parent * node.mTransformation;
+    for (unsigned c = 0; c < node.mNumChildren && node.mChildren; ++c) {
+      stack.push_back({node.mChildren[c], X});
+    }
+  }
+  out.vertices.reserve(vertices);
+  out.triangles.reserve(triangles);
+  for (const Item& item : order) {
+    const aiNode& node = *item.node;
+    const aiMatrix4x4 X = item.parent * node.mTransformation;
+    for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+      const aiMesh& m = *scene.mMeshes[node.mMeshes[k]];
+      if (m.mNumVertices > 0 && !m.mVertices) {
+        throw MeshError(name + ": a mesh of the file has no vertex positions");
+      }
+      const int base = static_cast<int>(out.vertices.size());
+      for (unsigned v = 0; v < m.mNumVertices; ++v) {
+        const aiVector3D p = X * m.mVertices[v];
+        out.vertices.emplace_back(scale * static_cast<double>(p.x),
+                                  scale * static_cast<double>(p.y),
+                                  scale * static_cast<double>(p.z));
+      }
+      for (unsigned f = 0; f < m.mNumFaces && m.mFaces; ++f) {
+        const aiFace& face = m.mFaces[f];
+        if (face.mNumIndices != 3 || !face.mIndices) continue;  // points and lines: no surface
+        for (int i = 0; i < 3; ++i) {
+          if (face.mIndices[i] >= m.mNumVertices) {
+            throw MeshError(name + ": face " + std::to_string(f) + " refers to vertex " +
+                            std::to_string(face.mIndices[i]) + ", but its mesh has " +
+                            std::to_string(m.mNumVertices));
+          }
+        }
+        out.triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
+                                   base + static_cast<int>(face.mIndices[1]),
+                                   base + static_cast<int>(face.mIndices[2]));
+      }
+    }
+  }
+}
+
+Mesh importMesh(Assimp::Importer& importer, const aiScene* scene, const std::string& name,
+                const MeshImportOptions& options, MeshRepairReport* report) {
+  Mesh mesh;
+  if (!scene || !scene->mRootNode) {
+    const std::string reason = importer.GetErrorString();
+    // assimp's words for a file with vertices but no faces.
+    if (reason.find("No meshes remaining") != std::string::npos)
+      throw MeshError(name + ": the file holds no triangles");
+    throw MeshError(name + ": cannot read the mesh: " + reason);
+  }
+  collect(*scene, options.scale, name, mesh);
+  importer.FreeScene();  // the importer's copy goes before repair allocates its work arrays
   if (mesh.triangles.empty()) throw MeshError(name + ": the file holds no triangles");
   Eigen::AlignedBox3d box;
   for (const Eigen::Vector3d& v : mesh.vertices) {
     if (!v.allFinite()) throw MeshError(name + ": a vertex coordinate is not a finite number");
+    if (v.cwiseAbs().maxCoeff() > kMaxMeshCoordinate) {
+      throw MeshError(name + ": a vertex coordinate exceeds 1e9 in magnitude (after scaling)");
+    }
     box.extend(v);
   }
   const double diagonal = box.diagonal().norm();
@@ -93,6 +440,85 @@ Mesh loadMesh(const std::filesystem::path& path, const MeshImportOptions& option
   }
   if (report) *report = r;
   return mesh;
+}
+
+void checkOptions(const MeshImportOptions& options, const std::string& name) {
+  if (!(options.scale > 0.0) || !std::isfinite(options.scale)) {
+    throw MeshError(name + ": the scale must be a positive number");
+  }
+  if (!(options.weld_tolerance >= 0.0) || !std::isfinite(options.weld_tolerance)) {
+    throw MeshError(name + ": the weld tolerance must be a finite number >= 0");
+  }
+}
+
+void configure(Assimp::Importer& importer) {
+  // Points and lines are removed rather than split off: only faces bound an object.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+}
+
+// No JoinIdenticalVertices: it compares normals and UVs too, so it would not weld an STL's
+// faces; repairMesh welds by position, faster.
+constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_SortByPType;
+
+}  // namespace
+
+Mesh loadMesh(const std::filesystem::path& path, const MeshImportOptions& options,
+              MeshRepairReport* report) {
+  const std::string name = path.string();
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw MeshError(name + ": no such mesh file");
+  if (!std::filesystem::is_regular_file(status)) {
+    throw MeshError(name + ": is not a regular file");
+  }
+  checkOptions(options, name);
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw MeshError(name + ": cannot read the mesh: " + ec.message());
+  std::string head(static_cast<std::size_t>(std::min<std::uintmax_t>(size, kHeadBytes)), '\0');
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in || !in.read(head.data(), static_cast<std::streamsize>(head.size()))) {
+      throw MeshError(name + ": cannot read the mesh: " + std::strerror(errno));
+    }
+  }
+  std::string ext = path.extension().string();
+  if (!ext.empty()) ext = lower(ext.substr(1));
+  if ((head.substr(0, 3) == "ply" || ext == "off" || startsWithOff(head)) && size > head.size() &&
+      size <= kMaxMeshFileBytes) {
+    // PLY list counts and OFF faces sit throughout the body: the checks need all of it.
+    head.resize(static_cast<std::size_t>(size));
+    std::ifstream in(path, std::ios::binary);
+    if (!in || !in.read(head.data(), static_cast<std::streamsize>(head.size()))) {
+      throw MeshError(name + ": cannot read the mesh: " + std::strerror(errno));
+    }
+  }
+  checkDeclaredCounts(head, size, ext, name);
+  std::string().swap(head);
+  Assimp::Importer importer;
+  configure(importer);
+  const aiScene* scene = importer.ReadFile(name, kImportFlags);
+  return importMesh(importer, scene, name, options, report);
+}
+
+Mesh loadMeshFromMemory(const void* data, std::size_t size, const std::string& format,
+                        const std::string& name, const MeshImportOptions& options,
+                        MeshRepairReport* report) {
+  checkOptions(options, name);
+  // assimp takes the hint as an extension; keep it to one.
+  std::string hint = lower(format);
+  if (!hint.empty() && hint.front() == '.') hint.erase(0, 1);
+  if (hint.empty() || hint.size() > 16 || !std::all_of(hint.begin(), hint.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) != 0;
+      })) {
+    throw MeshError(name + ": '" + format + "' is not a mesh file extension");
+  }
+  if (!data || size == 0) throw MeshError(name + ": the mesh data is empty");
+  checkDeclaredCounts(std::string_view(static_cast<const char*>(data), size), size, hint, name);
+  Assimp::Importer importer;
+  configure(importer);
+  const aiScene* scene = importer.ReadFileFromMemory(data, size, kImportFlags, hint.c_str());
+  return importMesh(importer, scene, name, options, report);
 }
 
 }  // namespace prehensile

@@ -5,7 +5,9 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
+#include <string>
 
 #include "prehensile/core/object/mesh.hpp"
 
@@ -67,12 +69,29 @@ MeshRepairReport repairMesh(Mesh& mesh, double weld_distance) {
   MeshRepairReport r;
   r.input_triangles = mesh.triangles.size();
   const std::size_t nv = mesh.vertices.size();
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.triangles[f][k];
+      if (v < 0 || static_cast<std::size_t>(v) >= nv) {
+        throw MeshError("repairMesh: triangle " + std::to_string(f) + " refers to vertex " +
+                        std::to_string(v) + ", but the mesh has " + std::to_string(nv));
+      }
+    }
+  }
 
   // Weld: vertices in the same cell of a grid of weld_distance merge (exactly equal positions
   // always do; two near ones straddling a cell boundary stay apart and show as a crack).
   std::vector<int> remap(nv);
   {
-    const double inv = weld_distance > 0.0 ? 1.0 / weld_distance : 0.0;
+    double largest = 0.0;
+    for (const Eigen::Vector3d& v : mesh.vertices) {
+      largest = v.allFinite() ? std::max(largest, v.cwiseAbs().maxCoeff())
+                              : std::numeric_limits<double>::infinity();
+    }
+    // Cell numbers must fit in 64 bits; when they would not (a tolerance far below the
+    // coordinates, or non-finite input) positions must match exactly instead.
+    double inv = weld_distance > 0.0 ? 1.0 / weld_distance : 0.0;
+    if (!(largest * inv < 0x1p62)) inv = 0.0;
     std::vector<std::array<std::int64_t, 3>> keys(nv);
     for (std::size_t i = 0; i < nv; ++i) {
       for (int k = 0; k < 3; ++k) {

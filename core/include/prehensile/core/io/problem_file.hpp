@@ -16,7 +16,10 @@ struct ProblemSearchPaths {
   std::vector<std::filesystem::path> data_dirs;
 };
 
-/// Reads a problem file. @throws std::runtime_error naming the file and the field
+/// Reads a problem file. Refused up front: files over 256 MiB or that are not regular files,
+/// JSON nested deeper than 64 levels or with an object of over 10000 members,
+/// solver.starts over 1000000 and solver.threads over 1024.
+/// @throws std::runtime_error naming the file and the field
 /// (as a JSON pointer such as /contacts/1/region) and what was expected.
 GraspProblem readProblemFile(const std::filesystem::path& path,
                              const ProblemSearchPaths& search = {});

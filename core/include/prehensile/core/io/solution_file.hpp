@@ -26,11 +26,21 @@ namespace prehensile {
 /// A solution file read back: the hand (from the sidecar the file names in hand.sidecar, or
 /// the URDF's sidecar found beside it), the object, the problem settings and the solutions.
 struct SolutionDocument {
-  GraspProblem problem;     ///< Hand, object, contacts and limits as the file states them.
-  SynthesisResult result;   ///< Solutions as written (vectors decoded; y left empty).
+  GraspProblem problem;    ///< Hand, object, contacts and limits as the file states them.
+  SynthesisResult result;  ///< Solutions as written (vectors decoded; y left empty).
 };
 
-/// Reads a solution file. @throws std::runtime_error naming the file and the field.
+/// Parses a solution document from JSON text; `origin` names it in error messages, and
+/// relative hand and mesh paths are looked up below $PREHENSILE_DATA_DIR, the data folder
+/// of the build and `origin`'s folder. What it returns is consistent: the problem passes
+/// validate(), every solution's vectors have one entry per dof, its contacts name fingers and
+/// links of the hand and its palm pose is a rigid transform.
+/// @throws std::runtime_error naming `origin`, the field (a JSON pointer) and what was
+/// expected.
+SolutionDocument parseSolution(const std::string& text, const std::filesystem::path& origin);
+
+/// Reads a solution file (parseSolution of its text). @throws std::runtime_error naming the
+/// file and the field.
 SolutionDocument readSolutionFile(const std::filesystem::path& path);
 
 }  // namespace prehensile

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -47,15 +48,34 @@ struct MeshImportOptions {
   double weld_tolerance = 1e-7;
 };
 
+/// Limits of mesh import, checked before the mesh is allocated: a file (or the header of a
+/// binary STL, PLY or OFF file) declaring more is refused, so that a corrupt count cannot
+/// exhaust memory.
+inline constexpr std::size_t kMaxMeshTriangles = 20'000'000;
+inline constexpr std::size_t kMaxMeshVertices = 3 * kMaxMeshTriangles;
+inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{2} << 30;  ///< 2 GiB
+/// Vertex coordinates beyond this magnitude (after scaling) are refused: nothing that size
+/// is grasped, and squared distances of such points lose all precision.
+inline constexpr double kMaxMeshCoordinate = 1e9;
+
 /// Reads a mesh file with assimp (every mesh of the scene, node transforms applied, points and
 /// lines dropped), scales it and repairs it (repairMesh).
-/// @throws MeshError naming the file: unreadable, not a mesh format, or no triangle left.
+/// @throws MeshError naming the file: unreadable, not a regular file, over the limits above,
+/// not a mesh format, a face referring to a missing vertex, a non-finite or absurd
+/// coordinate, or no triangle left.
 Mesh loadMesh(const std::filesystem::path& path, const MeshImportOptions& options = {},
               MeshRepairReport* report = nullptr);
+
+/// As loadMesh, from the bytes of a file held in memory. `format` is the file extension that
+/// names the format ("stl", "obj", "ply", "off", ...); `name` names the data in errors.
+Mesh loadMeshFromMemory(const void* data, std::size_t size, const std::string& format,
+                        const std::string& name, const MeshImportOptions& options = {},
+                        MeshRepairReport* report = nullptr);
 
 /// Welds vertices closer than `weld_distance`, drops degenerate and duplicate faces and
 /// unreferenced vertices, orients each connected component consistently and outwards
 /// (positive volume) where its edges allow. Linear in the size up to a sort.
+/// @throws MeshError if a triangle refers to a vertex the mesh does not have.
 MeshRepairReport repairMesh(Mesh& mesh, double weld_distance);
 
 struct MeshStats {
