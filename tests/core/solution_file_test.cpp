@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -227,6 +229,29 @@ TEST_F(SolutionFileIo, ReadsBack) {
   EXPECT_EQ(doc.result.stats.starts, 64);
   // Writing the read document again gives the same text.
   EXPECT_EQ(serializeSolution(doc.problem, doc.result, kRoot), text);
+}
+
+TEST_F(SolutionFileIo, HandSelfClearanceRoundTrips) {
+  // Computed values, "no such pair" (infinite: null in the file) and "not computed" (NaN:
+  // no field) all come back as they were.
+  const GraspProblem p = example1();
+  SynthesisResult r = result(p);
+  r.solutions[0].clearance_finger_finger = 0.125;
+  r.solutions[0].clearance_finger_palm = std::numeric_limits<double>::infinity();
+  const json doc = json::parse(serializeSolution(p, r, kRoot));
+  // The file ranks by energy: the second solution given is the first written.
+  const json& written = doc.at("solutions").at(1);
+  EXPECT_EQ(written.at("clearance_finger_finger").get<double>(), 0.125);
+  EXPECT_TRUE(written.at("clearance_finger_palm").is_null());
+  EXPECT_FALSE(doc.at("solutions").at(0).contains("clearance_finger_finger"));
+  const fs::path file = dir_ / "self_clearance.json";
+  writeFileAtomically(file, doc.dump());
+  const SolutionDocument back = readSolutionFile(file);
+  const GraspSolution& b = back.result.solutions[1];
+  EXPECT_EQ(b.clearance_finger_finger, 0.125);
+  EXPECT_EQ(b.clearance_finger_palm, std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(back.result.solutions[0].clearance_finger_finger));
+  EXPECT_TRUE(std::isnan(back.result.solutions[0].clearance_finger_palm));
 }
 
 TEST_F(SolutionFileIo, ReadErrorsNameFileAndField) {

@@ -94,6 +94,12 @@ Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool 
   j["torques"] = internal::vectorJson(s.torques);
   j["clearance"] = internal::numberJson(s.clearance);
   j["clearance_grasping"] = internal::numberJson(s.clearance_grasping);
+  // Hand self-clearance, the smaller of touching and grasping: absent when not computed,
+  // null when the hand has no such pair of links.
+  if (!std::isnan(s.clearance_finger_finger))
+    j["clearance_finger_finger"] = internal::numberJson(s.clearance_finger_finger);
+  if (!std::isnan(s.clearance_finger_palm))
+    j["clearance_finger_palm"] = internal::numberJson(s.clearance_finger_palm);
   Json contacts = Json::array();
   for (const SolvedContact& c : s.contacts) contacts.push_back(contactJson(hand, c));
   j["contacts"] = contacts;
@@ -564,6 +570,13 @@ class SolutionReader {
         r_.number(r_.member(j, at, "max_violation", "a number"), at / "max_violation", true);
     const Eigen::MatrixXd X =
         r_.matrix(r_.member(j, at, "palm_pose", "a 4x4 matrix"), at / "palm_pose", 4, 4);
+    // Consumers take the pose as a rigid motion (rotation, translation).
+    const Eigen::Matrix3d R = X.topLeftCorner<3, 3>();
+    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 ||
+        R.determinant() < 0.0 || !X.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1), 1e-12)) {
+      r_.failMessage(at / "palm_pose",
+                     "expected a rigid transform (orthonormal rotation, last row 0 0 0 1)");
+    }
     s.X_WP.matrix() = X;
     const auto dofVector = [&](const char* key) {
       return r_.vector(r_.member(j, at, key, "one number per dof"), at / key, m);
@@ -688,7 +701,7 @@ SolutionQualities readSolutionQualities(const std::filesystem::path& path) {
     if (!s.is_object()) r.failValue(at, "a solution object", s);
     std::optional<GraspQuality> q;
     if (s.contains("quality")) q = analysis::readQualityJson(s["quality"], at / "quality", r);
-    if (s.value("best_infeasible", false)) {
+    if (s.contains("best_infeasible") && r.boolean(s["best_infeasible"], at / "best_infeasible")) {
       out.best_infeasible = q;
     } else {
       out.solutions.push_back(q);

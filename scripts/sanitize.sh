@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Builds the test suite with a sanitizer and runs it.
+#
+#   scripts/sanitize.sh address   AddressSanitizer + UndefinedBehaviorSanitizer over the whole
+#                                 suite (core, render, plugins, GUI), in build-asan/
+#   scripts/sanitize.sh thread    ThreadSanitizer over the multi-start solver, batch synthesis
+#                                 and the GUI's background solve, in build-tsan/
+#
+# Any report fails the run: UBSan does not recover, ASan and TSan stop at their first error.
+# Reports from system libraries we link but do not build (Mesa, Qt's X11 plumbing,
+# fontconfig) are suppressed by tests/sanitizers/*.supp, each entry with its reason.
+# Extra arguments go to ctest, e.g. -R core_tests.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+kind="${1:-address}"
+shift || true
+bash "$root/scripts/install-deps.sh"
+supp="$root/tests/sanitizers"
+# -O1 keeps Eigen-heavy code within a few times its Release speed; -g1 gives stack lines.
+flags=(-G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
+  -DPREHENSILE_WERROR=ON -DPREHENSILE_BUILD_BENCH=OFF)
+case "$kind" in
+  address)
+    build="${PREHENSILE_BUILD_DIR:-$root/build-asan}"
+    cmake -S "$root" -B "$build" "${flags[@]}" -DPREHENSILE_SANITIZE=address
+    cmake --build "$build" -j"$(nproc)"
+    export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+    export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+    export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
+    ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 1500 "$@"
+    ;;
+  thread)
+    build="${PREHENSILE_BUILD_DIR:-$root/build-tsan}"
+    cmake -S "$root" -B "$build" "${flags[@]}" -DPREHENSILE_SANITIZE=thread
+    targets=(core_tests prehensile-cli)
+    if grep -q '^PREHENSILE_BUILD_GUI:BOOL=ON' "$build/CMakeCache.txt"; then
+      targets+=(gui_tests prehensile)
+    fi
+    cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
+    # The threaded parts: the solver's thread pool, cancellation and progress, batch
+    # synthesis, and the workbench's background solve.
+    "$build/tests/core_tests" \
+      --gtest_filter='GraspSynthesis.*:SolverRobustness.*:Batch*.*:*Cancel*:*Thread*'
+    if [[ " ${targets[*]} " == *" gui_tests "* ]]; then
+      ctest --test-dir "$build" --output-on-failure -R '^gui_tests$' --timeout 1500 "$@"
+    fi
+    ;;
+  *)
+    echo "usage: scripts/sanitize.sh address|thread [ctest arguments]" >&2
+    exit 2
+    ;;
+esac
