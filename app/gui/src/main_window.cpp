@@ -316,7 +316,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
 // A clean exit: the autosave's destructor removes its files, so the next start offers
 // nothing to restore.
-MainWindow::~MainWindow() { object_loader_->waitForFinished(); }
+MainWindow::~MainWindow() {
+  object_loader_->waitForFinished();
+  // ~QWidget destroys the children after this body; what they emit then (QUndoStack's
+  // cleanChanged, for one) must not reach this half-destroyed window.
+  for (QObject* child : findChildren<QObject*>()) child->disconnect(this);
+}
 
 void MainWindow::pushProblemEdit(const QString& what, const GraspProblem& before,
                                  const GraspProblem& after) {
