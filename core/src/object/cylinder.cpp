@@ -10,7 +10,7 @@ namespace prehensile {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr int kSide = 0, kTop = 1, kBottom = 2;
+constexpr int kSide = 0, kTop = 1;  // and the bottom cap, patch 2
 }  // namespace
 
 Cylinder::Cylinder(double radius, double length) : radius_(radius), length_(length) {
