@@ -145,9 +145,10 @@ for t in "${targets[@]}"; do
   [[ "${status_of[$t]:-}" == skipped ]] && continue
   rc=$(cat "$out/logs/$t.rc" 2>/dev/null || echo "?")
   log="$out/logs/$t.log"
-  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  time_s=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | tail -1 | awk '{print $5}')
-  corpus=$(find "$out/work/$t" -type f | wc -l)
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1 || true)
+  # No "Done" line when the run stopped at a finding.
+  time_s=$(grep -ao 'Done [0-9]* runs in [0-9]* second' "$log" | tail -1 | awk '{print $5}' || true)
+  corpus=$(find "$out/work/$t" -type f | wc -l || true)
   # slow-unit-* files are reports of slow inputs, not findings.
   crashes=$(find "$out/crashes/$t" -type f -newer "$out/logs/$t.start" ! -name "slow-unit-*" | wc -l)
   result=ok

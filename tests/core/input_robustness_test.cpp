@@ -431,6 +431,19 @@ TEST_F(InputRobustness, OffWithShortFacesIsRefusedBeforeAssimpAborts) {
   meshError("#OF3OFFF\n3#OF3OFFF\n8", "off", {"OFF line 2", "expected the vertex and face counts"});
 }
 
+TEST_F(InputRobustness, PlyFilesAssimpMishandles) {
+  // Found by fuzz_mesh: a binary PLY cut short inside its vertices; assimp read on past the end
+  // and spent seconds in a face list of 4e9 garbage entries.
+  const fs::path truncated = kFuzzData / "mesh" / "ply_truncated_binary_slow.ply";
+  errorOf([&] { loadMesh(truncated); },
+          {truncated.string(), "the PLY data ends (at byte 220) before 'vertex' element 4"});
+  // Found by fuzz_mesh: a face line of garbage; assimp left the mesh's primitive types
+  // inconsistent with its faces and its triangulation aborted the process on an assertion.
+  const fs::path bad_face = kFuzzData / "mesh" / "ply_bad_face_assert.ply";
+  errorOf([&] { loadMesh(bad_face); },
+          {bad_face.string(), "expected a PLY list count at byte 312"});
+}
+
 TEST(MeshLimits, NonFiniteAndAbsurdCoordinates) {
   meshError("v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n", "obj", {"not a finite number"});
   meshError("v 0 0 0\nv 1 0 0\nv 1e12 1 0\nf 1 2 3\n", "obj", {"exceeds 1e9"});

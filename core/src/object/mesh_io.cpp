@@ -120,6 +120,12 @@ std::string_view nextWord(std::string_view& s) {
                   std::to_string(count) + " entries, more than the rest of the file holds");
 }
 
+[[noreturn]] void refuseTruncated(const std::string& name, const std::string& element,
+                                  std::uint64_t instance, std::uint64_t size) {
+  throw MeshError(name + ": the PLY data ends (at byte " + std::to_string(size) + ") before '" +
+                  element + "' element " + std::to_string(instance) + " is complete");
+}
+
 // Walks the body of a binary PLY, reading list counts only.
 void walkBinaryPly(std::string_view body, std::uint64_t offset, bool big_endian,
                    const std::vector<PlyElement>& elements, const std::string& name) {
@@ -131,7 +137,9 @@ void walkBinaryPly(std::string_view body, std::uint64_t offset, bool big_endian,
           pos += static_cast<std::uint64_t>(p.bytes);
           continue;
         }
-        if (pos + static_cast<std::uint64_t>(p.count_bytes) > body.size()) return;  // truncated
+        if (pos + static_cast<std::uint64_t>(p.count_bytes) > body.size()) {
+          refuseTruncated(name, e.name, i, offset + body.size());
+        }
         std::uint64_t count = 0;
         for (int k = 0; k < p.count_bytes; ++k) {
           const int byte = big_endian ? k : p.count_bytes - 1 - k;
@@ -145,7 +153,8 @@ void walkBinaryPly(std::string_view body, std::uint64_t offset, bool big_endian,
         }
         pos += count * static_cast<std::uint64_t>(p.bytes);
       }
-      if (pos > body.size()) return;  // truncated: assimp says so
+      // assimp 5.2 reads on past the end of a short binary PLY (for seconds, on garbage).
+      if (pos > body.size()) refuseTruncated(name, e.name, i, offset + body.size());
     }
   }
 }
@@ -158,14 +167,17 @@ void walkAsciiPly(std::string_view body, std::uint64_t offset,
     for (std::uint64_t i = 0; i < e.count; ++i) {
       for (const PlyProperty& p : e.properties) {
         if (!p.list) {
-          if (nextWord(rest).empty()) return;
+          if (nextWord(rest).empty()) refuseTruncated(name, e.name, i, offset + body.size());
           continue;
         }
         std::string_view word = skipSpace(rest);
         const std::uint64_t at = offset + (body.size() - word.size());
         std::uint64_t count = 0;
         if (!word.empty() && word.front() == '-') refuseList(name, 0, at);
-        if (!readCount(word, count)) return;  // not a count: assimp says what is wrong
+        if (word.empty()) refuseTruncated(name, e.name, i, offset + body.size());
+        if (!readCount(word, count)) {
+          throw MeshError(name + ": expected a PLY list count at byte " + std::to_string(at));
+        }
         rest = word;
         if (count > rest.size() / 2) refuseList(name, count, at);
         for (std::uint64_t k = 0; k < count; ++k) nextWord(rest);
@@ -410,6 +422,51 @@ void collect(const aiScene& scene, double scale, const std::string& name, Mesh& 
   }
 }
 
+// No JoinIdenticalVertices: it compares normals and UVs too, so it would not weld an STL's
+// faces; repairMesh welds by position, faster.
+constexpr unsigned kPostProcessing = aiProcess_Triangulate | aiProcess_SortByPType;
+
+// What a reader returned, checked before assimp's post-processing touches it: every face's
+// indices exist, and each mesh's primitive types are recomputed from its faces. assimp 5.2's
+// readers can leave these inconsistent on broken files (a face read short, a polygon flag
+// without polygons), and its triangulation then reads out of bounds or aborts the process on
+// an assertion.
+void checkRawScene(const aiScene& scene, const std::string& name) {
+  for (unsigned i = 0; i < scene.mNumMeshes && scene.mMeshes; ++i) {
+    aiMesh* m = scene.mMeshes[i];
+    if (!m) throw MeshError(name + ": the file holds an empty mesh slot");
+    if (m->mNumFaces > 0 && !m->mFaces) throw MeshError(name + ": a mesh has no face data");
+    unsigned types = 0;
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices == 0 || !face.mIndices) {
+        throw MeshError(name + ": face " + std::to_string(f) + " has no vertices");
+      }
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= m->mNumVertices) {
+          throw MeshError(name + ": face " + std::to_string(f) + " refers to vertex " +
+                          std::to_string(face.mIndices[k]) + ", but its mesh has " +
+                          std::to_string(m->mNumVertices));
+        }
+      }
+      types |= face.mNumIndices == 1   ? aiPrimitiveType_POINT
+               : face.mNumIndices == 2 ? aiPrimitiveType_LINE
+               : face.mNumIndices == 3 ? aiPrimitiveType_TRIANGLE
+                                       : aiPrimitiveType_POLYGON;
+    }
+    // A mesh without faces carries no surface: marked as points, it is dropped like them.
+    m->mPrimitiveTypes = types != 0 ? types : static_cast<unsigned>(aiPrimitiveType_POINT);
+  }
+}
+
+// Reads with no post-processing, checks and repairs what came back, then post-processes.
+const aiScene* postProcess(Assimp::Importer& importer, const aiScene* raw,
+                           const std::string& name) {
+  if (!raw) return nullptr;
+  checkRawScene(*raw, name);
+  return importer.ApplyPostProcessing(kPostProcessing);
+}
+
 Mesh importMesh(Assimp::Importer& importer, const aiScene* scene, const std::string& name,
                 const MeshImportOptions& options, MeshRepairReport* report) {
   Mesh mesh;
@@ -457,10 +514,6 @@ void configure(Assimp::Importer& importer) {
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
 }
 
-// No JoinIdenticalVertices: it compares normals and UVs too, so it would not weld an STL's
-// faces; repairMesh welds by position, faster.
-constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_SortByPType;
-
 }  // namespace
 
 Mesh loadMesh(const std::filesystem::path& path, const MeshImportOptions& options,
@@ -497,7 +550,7 @@ Mesh loadMesh(const std::filesystem::path& path, const MeshImportOptions& option
   std::string().swap(head);
   Assimp::Importer importer;
   configure(importer);
-  const aiScene* scene = importer.ReadFile(name, kImportFlags);
+  const aiScene* scene = postProcess(importer, importer.ReadFile(name, 0), name);
   return importMesh(importer, scene, name, options, report);
 }
 
@@ -517,7 +570,8 @@ Mesh loadMeshFromMemory(const void* data, std::size_t size, const std::string& f
   checkDeclaredCounts(std::string_view(static_cast<const char*>(data), size), size, hint, name);
   Assimp::Importer importer;
   configure(importer);
-  const aiScene* scene = importer.ReadFileFromMemory(data, size, kImportFlags, hint.c_str());
+  const aiScene* scene =
+      postProcess(importer, importer.ReadFileFromMemory(data, size, 0, hint.c_str()), name);
   return importMesh(importer, scene, name, options, report);
 }
 
