@@ -154,6 +154,29 @@ TEST(ProblemFile, RoundTrip) {
   }
 }
 
+// A registered hand is written by its id, so the file runs on any machine with the hand
+// installed; a hand from a folder of its own keeps its path.
+TEST(ProblemFile, HandIsWrittenByIdWhenRegistered) {
+  const GraspProblem p = example("example1");
+  const std::string text = serializeProblem(p);
+  EXPECT_NE(text.find("\"hand\": \"planar_two_finger\""), std::string::npos) << text;
+  const GraspProblem q = parseProblem(text, p.source_path, kSearch);
+  EXPECT_EQ(fs::canonical(q.hand->sidecar_path), fs::canonical(p.hand->sidecar_path));
+
+  const fs::path copy = fs::temp_directory_path() / "prehensile_problem_hand_copy";
+  fs::remove_all(copy);
+  fs::create_directories(copy / "planar_two_finger");
+  fs::copy(kRoot / "hands" / "planar_two_finger", copy / "planar_two_finger",
+           fs::copy_options::recursive);
+  std::string moved = text;
+  moved.replace(
+      moved.find("\"planar_two_finger\""), 19,
+      "\"" + (copy / "planar_two_finger" / "planar_two_finger.hand.json").string() + "\"");
+  const GraspProblem r = parseProblem(moved, "", kSearch);
+  EXPECT_NE(serializeProblem(r).find(copy.string()), std::string::npos);
+  fs::remove_all(copy);
+}
+
 TEST(ProblemFile, Defaults) {
   const std::string text = R"({
     "format": "prehensile-problem/1",

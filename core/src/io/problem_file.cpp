@@ -429,10 +429,21 @@ class ProblemParser {
   JsonReader r_;
 };
 
-// The hand path as the file should hold it: relative to the problem file's folder when the
-// problem has one (so a moved folder keeps working), else absolute.
-std::string handPathText(const GraspProblem& p) {
+// The hand as the file should name it. A registered hand (a plugin's or a data folder's) by its
+// id, which resolves on any machine with the hand installed; when the id would resolve to
+// another hand, or for a hand from elsewhere, its sidecar path: relative to the problem file's
+// folder when the problem has one (so a moved folder keeps working), else absolute.
+std::string handText(const GraspProblem& p) {
   const fs::path sidecar = fs::absolute(p.hand->sidecar_path).lexically_normal();
+  const plugin::HandRegistry& registry = plugin::processHandRegistry();
+  if (const plugin::HandEntry* e = registry.findBySidecar(sidecar);
+      e && registry.find(e->id) == e && e->id.find('/') == std::string::npos &&
+      !e->id.ends_with(".json")) {
+    // The reader takes a file of that name next to the problem before an id.
+    std::error_code ec;
+    if (p.source_path.empty() || !fs::exists(fs::absolute(p.source_path).parent_path() / e->id, ec))
+      return e->id;
+  }
   if (p.source_path.empty()) return sidecar.generic_string();
   const fs::path dir = fs::absolute(p.source_path).lexically_normal().parent_path();
   const fs::path rel = sidecar.lexically_relative(dir);
@@ -464,7 +475,7 @@ std::string serializeProblem(const GraspProblem& p) {
   Json root;
   root["format"] = kFormat;
   root["name"] = p.name;
-  root["hand"] = handPathText(p);
+  root["hand"] = handText(p);
 
   const Json object = internal::objectJson(*p.object);
   root["object"] = object;
