@@ -4,6 +4,7 @@
 // feasible passes the independent checker.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -197,6 +198,24 @@ TEST(SolverRobustness, TimeBudgetBoundsEveryStart) {
     // the decoding may run over, never several budgets.
     EXPECT_LT(o.time_ms, 1000.0 * 4 * p.solver.max_seconds_per_start + 200.0) << "start " << i;
   }
+}
+
+TEST(SolverRobustness, CancelStopsAStartAtItsNextEvaluation) {
+  // The printed Example 1 never lands, so an uncancelled start runs all its attempts; a start
+  // whose flag is already set stops in its first optimiser run.
+  GraspProblem p = example("example1_paper.json");
+  p.solver.max_seconds_per_start = 30;
+  KinestaticProblem formulation(std::make_shared<const GraspProblem>(p));
+  const StartOutcome full = runStart(formulation, 0);
+  EXPECT_FALSE(full.cancelled);
+  const std::atomic<bool> cancel{true};
+  const StartOutcome stopped = runStart(formulation, 0, &cancel);
+  EXPECT_TRUE(stopped.cancelled);
+  EXPECT_FALSE(stopped.solution.feasible);
+  expectFinite(stopped.solution, "cancelled start");
+  EXPECT_LT(stopped.evaluations, full.evaluations / 4)
+      << "a cancelled start ran " << stopped.evaluations << " evaluations, an uncancelled "
+      << full.evaluations;
 }
 
 TEST(SolverRobustness, IterationBudgetEndsEveryStart) {

@@ -8,6 +8,7 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <thread>
 
 #include "prehensile/core/clearance/clearance.hpp"
@@ -593,7 +594,7 @@ bool stagedGuess(KinestaticProblem& formulation, GraspOptimizer& optimizer,
 
 }  // namespace
 
-StartOutcome runStart(KinestaticProblem& formulation, int index) {
+StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atomic<bool>* cancel) {
   const auto t0 = std::chrono::steady_clock::now();
   const GraspProblem& P = formulation.problem();
   const SolverSettings& S = P.solver;
@@ -603,6 +604,7 @@ StartOutcome runStart(KinestaticProblem& formulation, int index) {
   opt.max_evaluations = S.max_iterations;
   opt.max_seconds = S.max_seconds_per_start;
   opt.constraint_tolerance = 0.1 * S.feasibility_tolerance;
+  opt.cancel = cancel;
   StartOutcome out;
   FullProgram full(formulation);
   bool have = false;
@@ -674,6 +676,27 @@ bool sameGrasp(const GraspSolution& a, const GraspSolution& b, double length_sca
   return std::abs(d.angle()) < angle_tol;
 }
 
+namespace {
+
+// The solution's clearances at the touching and grasping hands, each fingertip excluded around
+// its actual contact point (the pad point for pads).
+void fillClearance(const GraspProblem& problem, const ClearanceChecker& checker, HandState& state,
+                   GraspSolution& s) {
+  ClearanceRequest request;
+  for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
+  for (const SolvedContact& c : s.contacts) request.p_T_contacts[c.finger] = c.p_T;
+  forwardKinematics(*problem.hand, s.q_touching, state);
+  const ClearanceResult touching = checker.compute(state, s.X_WP, request);
+  forwardKinematics(*problem.hand, s.q_grasping, state);
+  const ClearanceResult grasping = checker.compute(state, s.X_WP, request);
+  s.clearance = touching.min_distance;
+  s.clearance_grasping = grasping.min_distance;
+  s.clearance_finger_finger = std::min(touching.min_finger_finger, grasping.min_finger_finger);
+  s.clearance_finger_palm = std::min(touching.min_finger_palm, grasping.min_finger_palm);
+}
+
+}  // namespace
+
 SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOptions& options) {
   validate(problem);
   const auto t0 = std::chrono::steady_clock::now();
@@ -695,11 +718,22 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   auto worker = [&]() {
     try {
       KinestaticProblem formulation(shared);
+      // Clearance is measured as each feasible start ends, in parallel and while the search
+      // runs, so that a Cancel returns at once and a best-so-far grasp carries it.
+      std::optional<ClearanceChecker> checker;
+      std::optional<HandState> state;
       for (;;) {
         if (options.cancel && options.cancel->load()) return;
         const int i = next.fetch_add(1);
         if (i >= starts) return;
-        StartOutcome o = runStart(formulation, i);
+        StartOutcome o = runStart(formulation, i, options.cancel);
+        if (options.compute_clearance && !o.cancelled && o.solution.feasible) {
+          if (!checker) {
+            checker.emplace(*problem.hand, *problem.object);
+            state.emplace(*problem.hand);
+          }
+          fillClearance(problem, *checker, *state, o.solution);
+        }
         std::lock_guard<std::mutex> lock(mutex);
         if (o.cancelled) return;  // an interrupted start says nothing
         outcomes[i] = std::move(o);
@@ -782,25 +816,12 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
       starts > 0)
     result.diagnosis = diagnoseInfeasibility(problem, options);
 
-  if (options.compute_clearance) {
+  // Feasible starts got theirs in the workers; the best attempt of an infeasible search is
+  // reported with its clearance too.
+  if (options.compute_clearance && result.has_best_infeasible) {
     const ClearanceChecker checker(*problem.hand, *problem.object);
-    HandState st(*problem.hand);
-    auto clearanceOf = [&](GraspSolution& s) {
-      // Exclude each fingertip around its actual contact point (the pad point for pads).
-      ClearanceRequest request;
-      for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
-      for (const SolvedContact& c : s.contacts) request.p_T_contacts[c.finger] = c.p_T;
-      forwardKinematics(*problem.hand, s.q_touching, st);
-      const ClearanceResult touching = checker.compute(st, s.X_WP, request);
-      forwardKinematics(*problem.hand, s.q_grasping, st);
-      const ClearanceResult grasping = checker.compute(st, s.X_WP, request);
-      s.clearance = touching.min_distance;
-      s.clearance_grasping = grasping.min_distance;
-      s.clearance_finger_finger = std::min(touching.min_finger_finger, grasping.min_finger_finger);
-      s.clearance_finger_palm = std::min(touching.min_finger_palm, grasping.min_finger_palm);
-    };
-    for (GraspSolution& s : result.solutions) clearanceOf(s);
-    if (result.has_best_infeasible) clearanceOf(result.best_infeasible);
+    HandState state(*problem.hand);
+    fillClearance(problem, checker, state, result.best_infeasible);
   }
   result.stats.wall_time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -43,7 +43,10 @@ struct StartOutcome {
 
 /// Runs one start: initial guess from the start's own seeded RNG, staged if the settings say
 /// so, then the full problem. Deterministic for a given (problem, settings.seed, index).
-StartOutcome runStart(KinestaticProblem& formulation, int index);
+/// A set `cancel` flag stops it at the optimiser's next evaluation (the outcome is then marked
+/// cancelled and says nothing).
+StartOutcome runStart(KinestaticProblem& formulation, int index,
+                      const std::atomic<bool>* cancel = nullptr);
 
 /// Runs problem.solver.starts starts on problem.solver.threads threads (0: all cores).
 /// Results do not depend on the thread count.
