@@ -442,6 +442,12 @@ TEST_F(InputRobustness, PlyFilesAssimpMishandles) {
   const fs::path bad_face = kFuzzData / "mesh" / "ply_bad_face_assert.ply";
   errorOf([&] { loadMesh(bad_face); },
           {bad_face.string(), "expected a PLY list count at byte 312"});
+  // Found by fuzz_mesh: "plY" as the magic word escaped the strict header check, and assimp
+  // spun on the header that followed.
+  const fs::path mixed_case = kFuzzData / "mesh" / "ply_mixed_case_magic_hang.ply";
+  errorOf([&] { loadMesh(mixed_case); },
+          {mixed_case.string(), "PLY header line 3", "unknown keyword"});
+  meshError("solid x\nendsolid x\n", "ply", {"a PLY file starts with the line \"ply\""});
 }
 
 TEST(MeshLimits, NonFiniteAndAbsurdCoordinates) {

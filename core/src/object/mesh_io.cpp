@@ -348,7 +348,13 @@ void checkDeclaredCounts(std::string_view head, std::uintmax_t size, const std::
                     std::to_string(kMaxMeshFileBytes >> 30) + " GiB are refused");
   }
   if (format == "stl") checkBinaryStl(head, size, name);
-  if (head.substr(0, 3) == "ply") checkPly(head, size, name);
+  // assimp takes the magic word in any case ("PLY", "plY"), and hangs on some headers it
+  // then cannot end; a .ply that is not PLY at all is refused here too.
+  const bool ply_magic = lower(std::string(head.substr(0, 3))) == "ply";
+  if (format == "ply" && !ply_magic) {
+    throw MeshError(name + ": a PLY file starts with the line \"ply\"");
+  }
+  if (ply_magic) checkPly(head, size, name);
   if (format == "off" || startsWithOff(head)) checkOff(head, size, name);
 }
 
