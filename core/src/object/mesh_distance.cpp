@@ -338,7 +338,7 @@ MeshClosestPoint MeshDistanceField::closest(const Eigen::Vector3d& x) const {
     double d_sq = std::numeric_limits<double>::infinity();
     int t = -1;
     Feature f = Feature::kFace;
-    Eigen::Vector3d c;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();  // set by query() whenever t >= 0
     I.query(s, x, d_sq, t, f, c);
     if (t < 0) continue;
     const Eigen::Vector3d n = I.pseudoNormal(t, f);
