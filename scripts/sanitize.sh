@@ -37,7 +37,9 @@ case "$kind" in
       targets+=(gui_tests prehensile)
     fi
     cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
-    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
+    # die_after_fork=0: QProcess (the autosave test starts the real workbench) forks a
+    # threaded process and execs at once.
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:die_after_fork=0:suppressions=$supp/tsan.supp"
     # The threaded parts: the solver's thread pool, cancellation and progress, batch
     # synthesis, and the workbench's background solve.
     "$build/tests/core_tests" \
