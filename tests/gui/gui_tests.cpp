@@ -220,7 +220,14 @@ class GuiTests : public QObject {
     QVERIFY2(
         window->lastCancelLatencyMs() < 1000.0,
         qPrintable(QString("the search took %1 ms to stop").arg(window->lastCancelLatencyMs())));
-    QVERIFY2(ms < 1000, qPrintable(QString("the window took %1 ms to be idle").arg(ms)));
+    // The window's part (results list, redraw) runs instrumented code in sanitizer builds,
+    // several times slower; the search itself must stop within the second in every build.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    const qint64 idle_bound_ms = 3000;
+#else
+    const qint64 idle_bound_ms = 1000;
+#endif
+    QVERIFY2(ms < idle_bound_ms, qPrintable(QString("the window took %1 ms to be idle").arg(ms)));
     QVERIFY(window->session().result.stats.cancelled);
     QVERIFY(!window->solving());
     QVERIFY(window->solveButton()->isEnabled());
