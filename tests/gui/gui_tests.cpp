@@ -25,6 +25,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
@@ -328,6 +329,37 @@ class GuiTests : public QObject {
     QVERIFY(window->logPanel()->toPlainText().contains("contactz"));
     QCOMPARE(serializeSession(window->session(), "/tmp/x.json"), before);
     QVERIFY(window->resultsPanel()->count() >= 1);
+  }
+
+  // Found by fuzz_session: numbers a hand-edited session may hold that the reader once took
+  // on trust (a count of 1e95, undefined behaviour as an int; a finger the hand lacks).
+  void sessionNumbersOutOfRangeAreRefused() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QVERIFY(solveAndWait(*window));
+    QVERIFY(window->resultsPanel()->count() >= 1);
+    const std::string origin = "/tmp/edited.json";
+    const nlohmann::json saved = nlohmann::json::parse(serializeSession(window->session(), origin));
+    auto refusal = [&](const std::function<void(nlohmann::json&)>& edit) {
+      nlohmann::json j = saved;
+      edit(j);
+      try {
+        parseSession(j.dump(), origin, {dataDirs()});
+      } catch (const std::exception& e) {
+        return std::string(e.what());
+      }
+      return std::string("accepted");
+    };
+    QVERIFY(refusal([](nlohmann::json&) {}) == "accepted");
+    const std::string huge =
+        refusal([](nlohmann::json& j) { j["results"]["stats"]["starts"] = 8.9e94; });
+    QVERIFY2(huge.find("stats/starts: expected a whole number") != std::string::npos, huge.c_str());
+    const std::string finger = refusal(
+        [](nlohmann::json& j) { j["results"]["solutions"][0]["contacts"][0]["finger"] = 7; });
+    QVERIFY2(finger.find("names finger 7") != std::string::npos, finger.c_str());
+    const std::string selected = refusal([](nlohmann::json& j) { j["selected"] = 2.5; });
+    QVERIFY2(selected.find("selected: expected a whole number") != std::string::npos,
+             selected.c_str());
   }
 
   void problemFilesRoundTripThroughTheCliFormat() {

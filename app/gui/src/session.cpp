@@ -21,6 +21,27 @@ double number(const Json& j) {
   return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
 }
 
+// A whole number in [lo, hi]. nlohmann's get<int>() of 1e95 is undefined behaviour and of
+// 2.5 a silent truncation, so a hand-edited session could smuggle either in.
+int integer(const Json& j, const char* field, long long lo = std::numeric_limits<int>::min(),
+            long long hi = std::numeric_limits<int>::max()) {
+  bool ok = j.is_number_integer();
+  long long v = 0;
+  if (ok && j.is_number_unsigned()) {
+    const unsigned long long u = j.get<unsigned long long>();
+    ok = u <= static_cast<unsigned long long>(hi);
+    v = ok ? static_cast<long long>(u) : 0;
+  } else if (ok) {
+    v = j.get<long long>();
+  }
+  if (!ok || v < lo || v > hi) {
+    throw std::runtime_error(std::string(field) + ": expected a whole number from " +
+                             std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
+                             j.dump());
+  }
+  return static_cast<int>(v);
+}
+
 template <typename Derived>
 Json vec(const Eigen::MatrixBase<Derived>& v) {
   Json a = Json::array();
@@ -59,14 +80,14 @@ Json contactJson(const SolvedContact& c) {
 
 SolvedContact contactFrom(const Json& j) {
   SolvedContact c;
-  c.finger = j.at("finger").get<int>();
-  c.link = j.at("link").get<int>();
+  c.finger = integer(j.at("finger"), "finger", 0);
+  c.link = integer(j.at("link"), "link", -1);
   c.p_T = vecN<3>(j.at("p_T"));
   c.n_T = vecN<3>(j.at("n_T"));
   c.gamma = vecN<2>(j.at("gamma"));
-  c.gamma_size = j.at("gamma_size").get<int>();
+  c.gamma_size = integer(j.at("gamma_size"), "gamma_size", 0, 2);
   c.beta = vecN<2>(j.at("beta"));
-  c.beta_size = j.at("beta_size").get<int>();
+  c.beta_size = integer(j.at("beta_size"), "beta_size", 0, 2);
   c.point = vecN<3>(j.at("point"));
   c.normal = vecN<3>(j.at("normal"));
   c.point_touching = vecN<3>(j.at("point_touching"));
@@ -121,9 +142,9 @@ GraspSolution solutionFrom(const Json& j) {
   s.clearance = number(j.at("clearance"));
   s.clearance_grasping = number(j.at("clearance_grasping"));
   for (const auto& c : j.at("contacts")) s.contacts.push_back(contactFrom(c));
-  s.iterations = j.at("iterations").get<int>();
+  s.iterations = integer(j.at("iterations"), "iterations", 0);
   s.solve_time_ms = number(j.at("solve_time_ms"));
-  s.start_index = j.at("start_index").get<int>();
+  s.start_index = integer(j.at("start_index"), "start_index", -1);
   s.y = vecX(j.at("y"));
   return s;
 }
@@ -157,11 +178,11 @@ SynthesisResult resultFrom(const Json& j) {
   SynthesisResult r;
   for (const auto& s : j.at("solutions")) r.solutions.push_back(solutionFrom(s));
   const Json& st = j.at("stats");
-  r.stats.starts = st.at("starts").get<int>();
-  r.stats.feasible = st.at("feasible").get<int>();
-  r.stats.distinct = st.at("distinct").get<int>();
+  r.stats.starts = integer(st.at("starts"), "stats/starts", 0);
+  r.stats.feasible = integer(st.at("feasible"), "stats/feasible", 0);
+  r.stats.distinct = integer(st.at("distinct"), "stats/distinct", 0);
   r.stats.wall_time_ms = number(st.at("wall_time_ms"));
-  r.stats.threads = st.at("threads").get<int>();
+  r.stats.threads = integer(st.at("threads"), "stats/threads", 0);
   r.stats.seed = st.at("seed").get<unsigned long long>();
   r.stats.cancelled = st.at("cancelled").get<bool>();
   r.has_best_infeasible = j.at("has_best_infeasible").get<bool>();
@@ -218,7 +239,7 @@ Session parseSession(const std::string& text, const fs::path& origin,
       session.result = resultFrom(j["results"]);
       session.has_result = true;
     }
-    session.selected = j.value("selected", -1);
+    session.selected = j.contains("selected") ? integer(j["selected"], "selected", -1) : -1;
   } catch (const Json::exception& e) {
     throw std::runtime_error(where + "/results: " + e.what());
   } catch (const std::runtime_error& e) {
@@ -230,6 +251,13 @@ Session parseSession(const std::string& text, const fs::path& origin,
         s->q_reference.size() != dofs || s->torques.size() != dofs) {
       throw std::runtime_error(where + "/results: joint vectors do not match the hand's " +
                                std::to_string(dofs) + " dofs");
+    }
+    for (const SolvedContact& c : s->contacts) {
+      if (c.finger >= session.problem.hand->fingerCount()) {
+        throw std::runtime_error(where + "/results: a contact names finger " +
+                                 std::to_string(c.finger) + ", but the hand has " +
+                                 std::to_string(session.problem.hand->fingerCount()));
+      }
     }
   }
   const int listed = static_cast<int>(listedSolutions(session.result).size());
