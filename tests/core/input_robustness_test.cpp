@@ -416,6 +416,12 @@ TEST(MeshLimits, PlyListCountsAreCheckedBeforeAssimpAllocates) {
   binary += std::string("\x00\x28\x6b\xee", 4);  // 4000000000, little endian
   binary += std::string(12, '\0');
   meshError(binary, "ply", {"declares 4000000000 entries"});
+  // Found by fuzz_mesh: a vertex line a word short. Read word by word the huge count falls
+  // into the last vertex; assimp reads a line per instance and took it as the face's count.
+  std::string short_line = head;
+  short_line.replace(short_line.find("0 0 0\n"), 6, "-10 0\n");
+  meshError(short_line + "4000000000 0 1 2\n", "ply",
+            {"a PLY list at byte 171 declares 4000000000 entries"});
 }
 
 TEST_F(InputRobustness, OffWithShortFacesIsRefusedBeforeAssimpAborts) {

@@ -186,6 +186,44 @@ void walkAsciiPly(std::string_view body, std::uint64_t offset,
   }
 }
 
+// The same body as assimp 5.2 reads it: one instance per line (empty lines skipped), however
+// many words the line holds. On a well-formed file both walks agree; on a broken one (a
+// vertex line short of a word) the list counts can sit elsewhere, and each reading's are
+// checked. A line short of its properties ends that instance; the token walk reports it.
+void walkAsciiPlyByLines(std::string_view body, std::uint64_t offset,
+                         const std::vector<PlyElement>& elements, const std::string& name) {
+  std::string_view rest = body;
+  const auto nextLine = [&rest]() {
+    std::string_view line;
+    while (line.empty() && !rest.empty()) {
+      const std::size_t eol = rest.find('\n');
+      line = skipSpace(rest.substr(0, eol));
+      rest = eol == std::string_view::npos ? std::string_view() : rest.substr(eol + 1);
+    }
+    return line;
+  };
+  for (const PlyElement& e : elements) {
+    for (std::uint64_t i = 0; i < e.count && !rest.empty(); ++i) {
+      std::string_view line = nextLine();
+      for (const PlyProperty& p : e.properties) {
+        std::string_view word = skipSpace(line);
+        if (word.empty()) break;
+        if (!p.list) {
+          nextWord(line);
+          continue;
+        }
+        const auto pos = static_cast<std::uint64_t>(word.data() - body.data());
+        std::uint64_t count = 0;
+        if (word.front() == '-') refuseList(name, 0, offset + pos);
+        if (!readCount(word, count)) break;
+        if (count > (body.size() - pos) / 2) refuseList(name, count, offset + pos);
+        line = word;
+        for (std::uint64_t k = 0; k < count && !line.empty(); ++k) nextWord(line);
+      }
+    }
+  }
+}
+
 // The header is read strictly: a body can only be walked as assimp reads it if every line of
 // the header is understood, so anything else is refused.
 void checkPly(std::string_view data, std::uintmax_t size, const std::string& name) {
@@ -260,6 +298,7 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
   const std::uint64_t offset = data.size() - rest.size();
   if (format == "ascii") {
     walkAsciiPly(rest, offset, elements, name);
+    walkAsciiPlyByLines(rest, offset, elements, name);
   } else if (format == "binary_little_endian" || format == "binary_big_endian") {
     walkBinaryPly(rest, offset, format == "binary_big_endian", elements, name);
   } else {
