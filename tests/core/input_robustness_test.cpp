@@ -407,7 +407,10 @@ TEST(MeshLimits, PlyListCountsAreCheckedBeforeAssimpAllocates) {
   // lists are: refused (found with a property type "floaN\0...").
   std::string garbage = head;
   garbage.replace(garbage.find("float y"), 5, std::string("floaN\0\0", 7));
-  meshError(garbage + "4000000000 0 1 2\n", "ply", {"PLY header line 5", "unknown property type"});
+  meshError(garbage + "4000000000 0 1 2\n", "ply", {"PLY header line 5", "control character 0"});
+  std::string typo = head;
+  typo.replace(typo.find("float y"), 5, "floaN");
+  meshError(typo + "4000000000 0 1 2\n", "ply", {"PLY header line 5", "unknown property type"});
   std::string binary =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
       "property float y\nproperty float z\nelement face 1\n"
@@ -452,7 +455,16 @@ TEST_F(InputRobustness, PlyFilesAssimpMishandles) {
   // spun on the header that followed.
   const fs::path mixed_case = kFuzzData / "mesh" / "ply_mixed_case_magic_hang.ply";
   errorOf([&] { loadMesh(mixed_case); },
-          {mixed_case.string(), "PLY header line 3", "unknown keyword"});
+          {mixed_case.string(), "PLY header line 3", "control character 27"});
+  // Found by the CI fuzz stage: "end_header" followed by a vertical tab; assimp did not see
+  // the header end and spun at the end of the file.
+  meshError("ply\nformat ascii 1.0\nend_header\v-1 -1 -1\n3\n", "ply",
+            {"PLY header line 3", "control character 11"});
+  // Found by fuzz_mesh: headers that declare no element; assimp crashed on the binary one.
+  meshError("ply\nformat binary_little_endian 1.0\nend_header\n" + std::string(16, '\0'), "ply",
+            {"the PLY header declares no elements"});
+  meshError("ply\nformat binary_little_endian 1.0~elet vertex_indices\nend_header\n", "ply",
+            {"PLY header line 2", "expected \"format binary_little_endian 1.0\""});
   meshError("solid x\nendsolid x\n", "ply", {"a PLY file starts with the line \"ply\""});
 }
 

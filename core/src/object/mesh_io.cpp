@@ -240,6 +240,16 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
     std::string_view line = rest.substr(0, eol);
     rest = eol == std::string_view::npos ? std::string_view() : rest.substr(eol + 1);
     ++line_no;
+    // Words are separated by spaces and tabs only: assimp did not take "end_header" followed
+    // by a vertical tab as the header's end, and spun at the end of the file looking for it.
+    std::string_view bare = line;
+    if (!bare.empty() && bare.back() == '\r') bare.remove_suffix(1);
+    for (const char c : bare) {
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
+        refuse("control character " + std::to_string(static_cast<int>(c)) +
+               " in the header (only spaces and tabs separate words)");
+      }
+    }
     // assimp compares header words without regard to case; so must the check.
     const std::string keyword = lower(std::string(nextWord(line)));
     if (keyword == "end_header") {
@@ -253,6 +263,11 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
       format = lower(std::string(nextWord(line)));
       if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
         refuse("unknown format '" + format + "'");
+      }
+      // The version and nothing else: assimp read past a format line with more on it.
+      const std::string_view version = nextWord(line);
+      if (version.empty() || !nextWord(line).empty()) {
+        refuse("expected \"format " + format + " 1.0\"");
       }
     } else if (keyword == "element") {
       PlyElement e;
@@ -295,6 +310,8 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
   if (!ended) {
     throw MeshError(name + ": no PLY end_header in the " + std::to_string(data.size()) + " bytes");
   }
+  // assimp 5.2 crashed on a binary PLY and spun on an ASCII one that declares nothing.
+  if (elements.empty()) throw MeshError(name + ": the PLY header declares no elements");
   const std::uint64_t offset = data.size() - rest.size();
   if (format == "ascii") {
     walkAsciiPly(rest, offset, elements, name);
