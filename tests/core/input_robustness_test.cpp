@@ -425,6 +425,11 @@ TEST(MeshLimits, PlyListCountsAreCheckedBeforeAssimpAllocates) {
   short_line.replace(short_line.find("0 0 0\n"), 6, "-10 0\n");
   meshError(short_line + "4000000000 0 1 2\n", "ply",
             {"a PLY list at byte 171 declares 4000000000 entries"});
+  // Found by the CI fuzz stage: a backspace between two vertex lines, where assimp ended a line.
+  std::string backspace = head;
+  backspace.replace(backspace.find("0 0 0\n"), 6, "0 0 0\b");
+  meshError(backspace + "4000000000 0 1 2\n", "ply",
+            {"control character 8 at byte 158 of the ASCII PLY data"});
 }
 
 TEST_F(InputRobustness, OffWithShortFacesIsRefusedBeforeAssimpAborts) {
@@ -450,7 +455,7 @@ TEST_F(InputRobustness, PlyFilesAssimpMishandles) {
   // inconsistent with its faces and its triangulation aborted the process on an assertion.
   const fs::path bad_face = kFuzzData / "mesh" / "ply_bad_face_assert.ply";
   errorOf([&] { loadMesh(bad_face); },
-          {bad_face.string(), "expected a PLY list count at byte 312"});
+          {bad_face.string(), "control character 127 at byte 279"});
   // Found by fuzz_mesh: "plY" as the magic word escaped the strict header check, and assimp
   // spun on the header that followed.
   const fs::path mixed_case = kFuzzData / "mesh" / "ply_mixed_case_magic_hang.ply";

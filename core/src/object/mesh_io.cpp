@@ -314,6 +314,15 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
   if (elements.empty()) throw MeshError(name + ": the PLY header declares no elements");
   const std::uint64_t offset = data.size() - rest.size();
   if (format == "ascii") {
+    // Numbers and white space only: assimp ends a line at control characters we cannot
+    // predict (a backspace between two vertices let a face's count of 4e9 through).
+    for (std::size_t i = 0; i < rest.size(); ++i) {
+      const auto c = static_cast<unsigned char>(rest[i]);
+      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+        throw MeshError(name + ": control character " + std::to_string(c) + " at byte " +
+                        std::to_string(offset + i) + " of the ASCII PLY data");
+      }
+    }
     walkAsciiPly(rest, offset, elements, name);
     walkAsciiPlyByLines(rest, offset, elements, name);
   } else if (format == "binary_little_endian" || format == "binary_big_endian") {
