@@ -454,8 +454,7 @@ TEST_F(InputRobustness, PlyFilesAssimpMishandles) {
   // Found by fuzz_mesh: a face line of garbage; assimp left the mesh's primitive types
   // inconsistent with its faces and its triangulation aborted the process on an assertion.
   const fs::path bad_face = kFuzzData / "mesh" / "ply_bad_face_assert.ply";
-  errorOf([&] { loadMesh(bad_face); },
-          {bad_face.string(), "control character 127 at byte 279"});
+  errorOf([&] { loadMesh(bad_face); }, {bad_face.string(), "control character 127 at byte 279"});
   // Found by fuzz_mesh: "plY" as the magic word escaped the strict header check, and assimp
   // spun on the header that followed.
   const fs::path mixed_case = kFuzzData / "mesh" / "ply_mixed_case_magic_hang.ply";
@@ -465,6 +464,14 @@ TEST_F(InputRobustness, PlyFilesAssimpMishandles) {
   // the header end and spun at the end of the file.
   meshError("ply\nformat ascii 1.0\nend_header\v-1 -1 -1\n3\n", "ply",
             {"PLY header line 3", "control character 11"});
+  // Found by the CI fuzz stage: assimp reads header words, not lines, and took this for the
+  // header's end (then crashed); every header line must hold exactly its words.
+  meshError(
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "element face 1end_header list uchar int vertex_indices\nend_header\n",
+      "ply", {"PLY header line 5", "expected \"element NAME COUNT\""});
+  meshError("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x end_header\nend_header\n",
+            "ply", {"PLY header line 4", "more words after the property's name"});
   // Found by fuzz_mesh: headers that declare no element; assimp crashed on the binary one.
   meshError("ply\nformat binary_little_endian 1.0\nend_header\n" + std::string(16, '\0'), "ply",
             {"the PLY header declares no elements"});

@@ -272,7 +272,13 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
     } else if (keyword == "element") {
       PlyElement e;
       e.name = lower(std::string(nextWord(line)));
-      if (e.name.empty() || !readCount(line, e.count)) refuse("expected \"element NAME COUNT\"");
+      // Nothing may follow the count: assimp reads the header word by word, not line by line,
+      // and took "element face 1end_header ..." as the end of the header.
+      std::string_view count_word = nextWord(line);
+      if (e.name.empty() || !readCount(count_word, e.count) || !count_word.empty() ||
+          !nextWord(line).empty()) {
+        refuse("expected \"element NAME COUNT\"");
+      }
       const bool faces = e.name == "face" || e.name == "tristrips";
       const std::size_t limit = faces ? kMaxMeshTriangles : kMaxMeshVertices;
       const std::string what = "'" + e.name + "' elements";
@@ -302,6 +308,7 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
       p.bytes = plyTypeBytes(type, is_signed);
       if (p.bytes == 0) refuse("unknown property type '" + type + "'");
       if (nextWord(line).empty()) refuse("the property has no name");
+      if (!nextWord(line).empty()) refuse("more words after the property's name");
       elements.back().properties.push_back(p);
     } else {
       refuse("unknown keyword '" + keyword + "'");
