@@ -478,6 +478,39 @@ TEST_F(InputRobustness, PlyFilesAssimpMishandles) {
   meshError("ply\nformat binary_little_endian 1.0~elet vertex_indices\nend_header\n", "ply",
             {"PLY header line 2", "expected \"format binary_little_endian 1.0\""});
   meshError("solid x\nendsolid x\n", "ply", {"a PLY file starts with the line \"ply\""});
+  // Found by the CI fuzz stage: one line short of the declared elements; assimp read the last
+  // line again as the face, whose list count became 4e9 (a 32 GB allocation).
+  meshError(
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement extra 1\nproperty float w\nelement face 1\n"
+      "property list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+      "4000000000 0\n",
+      "ply", {"no line left for 'face' element 0"});
+}
+
+TEST(MeshImportFiles, ObjMaterialLibrariesAreNeverRead) {
+  // Found by fuzz_mesh: "mtllib" naming a missing file made assimp fall back to the mesh's
+  // own stem with ".mtl", which for an in-memory mesh is the mesh itself; read as a material
+  // library, its "map_d" line without a material made assimp follow a wild pointer (seen
+  // under AddressSanitizer). Geometry is all we read, so no material library is opened.
+  const std::string material_lines = std::string("mtllib x\nmap_d \0", 16);
+  meshError(material_lines, "obj", {"the file holds no triangles"});
+  const std::string tetrahedron =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  const std::string with_library =
+      "mtllib robustness.mtl\nusemtl m\n" + tetrahedron + "newmtl m\nmap_d \n";
+  const Mesh from_memory =
+      loadMeshFromMemory(with_library.data(), with_library.size(), "obj", "robustness.obj");
+  EXPECT_EQ(from_memory.triangles.size(), 4u);
+  // On disk, a broken library beside the mesh (the name it gives, and the stem's fallback)
+  // is not read either.
+  const fs::path dir = fs::path(testing::TempDir()) / "prehensile_obj_mtl";
+  fs::create_directories(dir);
+  const fs::path obj = dir / "tetra.obj";
+  std::ofstream(obj) << "mtllib tetra.mtl\nusemtl m\n" << tetrahedron;
+  std::ofstream(dir / "tetra.mtl") << std::string("map_d \0\nnewmtl", 14);
+  EXPECT_EQ(loadMesh(obj).triangles.size(), 4u);
+  fs::remove_all(dir);
 }
 
 TEST(MeshLimits, NonFiniteAndAbsurdCoordinates) {

@@ -3,7 +3,10 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <assimp/DefaultIOSystem.h>
+#include <assimp/MemoryIOWrapper.h>
 #include <algorithm>
+#include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
@@ -190,6 +193,9 @@ void walkAsciiPly(std::string_view body, std::uint64_t offset,
 // many words the line holds. On a well-formed file both walks agree; on a broken one (a
 // vertex line short of a word) the list counts can sit elsewhere, and each reading's are
 // checked. A line short of its properties ends that instance; the token walk reports it.
+// Lines must not run out before the instances do: at the end of the data assimp read the last
+// line again, as the next instance (a face's list count of 4e9 from a number meant for
+// another element).
 void walkAsciiPlyByLines(std::string_view body, std::uint64_t offset,
                          const std::vector<PlyElement>& elements, const std::string& name) {
   std::string_view rest = body;
@@ -203,8 +209,12 @@ void walkAsciiPlyByLines(std::string_view body, std::uint64_t offset,
     return line;
   };
   for (const PlyElement& e : elements) {
-    for (std::uint64_t i = 0; i < e.count && !rest.empty(); ++i) {
+    for (std::uint64_t i = 0; i < e.count; ++i) {
       std::string_view line = nextLine();
+      if (line.empty() && !e.properties.empty()) {
+        throw MeshError(name + ": the ASCII PLY data has no line left for '" + e.name +
+                        "' element " + std::to_string(i) + " (one element per line)");
+      }
       for (const PlyProperty& p : e.properties) {
         std::string_view word = skipSpace(line);
         if (word.empty()) break;
@@ -586,7 +596,44 @@ void checkOptions(const MeshImportOptions& options, const std::string& name) {
   }
 }
 
-void configure(Assimp::Importer& importer) {
+bool namesMaterialLibrary(std::string_view file) {
+  return file.size() >= 4 && lower(std::string(file.substr(file.size() - 4))) == ".mtl";
+}
+
+/// The files assimp may open while it reads one mesh. Only geometry is used, so OBJ material
+/// libraries are never read: assimp's MTL reader is the part that broke on fuzzed input, and
+/// when `mtllib` names a file that does not exist, assimp's OBJ reader falls back to
+/// `<file stem>.mtl`, which for an in-memory mesh is the mesh itself. An in-memory mesh is
+/// served under one name and nothing else can be opened; a mesh on disk may open the files
+/// beside it (a glTF's buffers) except material libraries.
+class GeometryIOSystem : public Assimp::IOSystem {
+ public:
+  GeometryIOSystem() = default;  // the file system, material libraries excepted
+  GeometryIOSystem(std::string name, const void* data, std::size_t size)
+      : name_(std::move(name)), data_(static_cast<const std::uint8_t*>(data)), size_(size) {}
+
+  bool Exists(const char* file) const override {
+    if (!file || namesMaterialLibrary(file)) return false;
+    if (data_) return name_ == file;
+    return disk_.Exists(file);
+  }
+  char getOsSeparator() const override { return disk_.getOsSeparator(); }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (!Exists(file)) return nullptr;
+    if (data_) return new Assimp::MemoryIOStream(data_, size_);
+    return disk_.Open(file, mode);
+  }
+  void Close(Assimp::IOStream* stream) override { delete stream; }
+
+ private:
+  std::string name_;
+  const std::uint8_t* data_ = nullptr;
+  std::size_t size_ = 0;
+  mutable Assimp::DefaultIOSystem disk_;
+};
+
+void configure(Assimp::Importer& importer, GeometryIOSystem* files) {
+  importer.SetIOHandler(files);  // the importer owns and deletes it
   // Points and lines are removed rather than split off: only faces bound an object.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -627,7 +674,7 @@ Mesh loadMesh(const std::filesystem::path& path, const MeshImportOptions& option
   checkDeclaredCounts(head, size, ext, name);
   std::string().swap(head);
   Assimp::Importer importer;
-  configure(importer);
+  configure(importer, new GeometryIOSystem());
   const aiScene* scene = postProcess(importer, importer.ReadFile(name, 0), name);
   return importMesh(importer, scene, name, options, report);
 }
@@ -646,10 +693,12 @@ Mesh loadMeshFromMemory(const void* data, std::size_t size, const std::string& f
   }
   if (!data || size == 0) throw MeshError(name + ": the mesh data is empty");
   checkDeclaredCounts(std::string_view(static_cast<const char*>(data), size), size, hint, name);
+  // Read through our own file system rather than ReadFileFromMemory, whose file system
+  // serves the buffer under any name that starts with its magic word.
+  const std::string served = "mesh." + hint;
   Assimp::Importer importer;
-  configure(importer);
-  const aiScene* scene =
-      postProcess(importer, importer.ReadFileFromMemory(data, size, 0, hint.c_str()), name);
+  configure(importer, new GeometryIOSystem(served, data, size));
+  const aiScene* scene = postProcess(importer, importer.ReadFile(served, 0), name);
   return importMesh(importer, scene, name, options, report);
 }
 
