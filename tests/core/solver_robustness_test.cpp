@@ -4,11 +4,14 @@
 // feasible passes the independent checker.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -226,6 +229,32 @@ TEST(SolverRobustness, IterationBudgetEndsEveryStart) {
   const SynthesisResult r = synthesizeGrasps(p, quick());
   EXPECT_EQ(r.stats.starts, 4);
   expectClearOutcome(p, r, "iteration_budget");
+}
+
+TEST(SolverRobustness, AThrowingPluginHookIsReportedAndStopsTheSearch) {
+  // A hand plugin's initial-guess hook runs inside the search, on the worker threads. What it
+  // throws ends the solve with an error that names the hook; the other workers stop rather
+  // than run the remaining starts.
+  GraspProblem p = example("example2.json");
+  p.solver.starts = 200;
+  p.solver.threads = 2;
+  auto calls = std::make_shared<std::atomic<int>>(0);
+  p.initial_guess = [calls](const GraspProblem&, std::mt19937_64&, InitialGuess&) -> bool {
+    if (calls->fetch_add(1) == 2) throw std::runtime_error("calibration table is empty");
+    return false;  // declined: the generic guess is used
+  };
+  try {
+    synthesizeGrasps(p, quick());
+    ADD_FAILURE() << "the hook's exception was swallowed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("initial-guess hook failed: calibration table is empty"),
+              std::string::npos)
+        << e.what();
+  }
+  // The hook runs once per attempt of a start. After the third call threw, the other worker
+  // finishes the start it holds (at most staged_attempts calls) and takes no new one.
+  EXPECT_LE(calls->load(), 3 + std::max(1, p.solver.staged_attempts))
+      << "starts went on after the hook failed";
 }
 
 TEST(SolverRobustness, AbsurdBudgetsAreRefusedNamingTheField) {

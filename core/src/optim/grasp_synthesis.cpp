@@ -9,6 +9,8 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "prehensile/core/clearance/clearance.hpp"
@@ -260,7 +262,18 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
       if (!gamma.allFinite()) return false;
     return true;
   };
-  const bool hooked = P.initial_guess && P.initial_guess(P, rng, hook) && usable(hook);
+  bool hooked = false;
+  if (P.initial_guess) {
+    // The hook is a plugin's code: what it throws is reported as the hook's, not the solver's.
+    try {
+      hooked = P.initial_guess(P, rng, hook) && usable(hook);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("the hand's initial-guess hook failed: ") + e.what());
+    } catch (...) {
+      throw std::runtime_error(
+          "the hand's initial-guess hook failed with a non-standard exception");
+    }
+  }
   for (int k = 0; k < L.dofs; ++k)
     y(L.q_touching + k) =
         hooked ? hook.q_touching(k) : middleBiased(rng, lb(L.q_touching + k), ub(L.q_touching + k));
@@ -714,6 +727,7 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   GraspSolution best;
   bool has_best = false;
   std::exception_ptr error;
+  std::atomic<bool> failed{false};  // once a start throws, the other workers stop too
 
   auto worker = [&]() {
     try {
@@ -724,6 +738,7 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
       std::optional<HandState> state;
       for (;;) {
         if (options.cancel && options.cancel->load()) return;
+        if (failed.load()) return;
         const int i = next.fetch_add(1);
         if (i >= starts) return;
         StartOutcome o = runStart(formulation, i, options.cancel);
@@ -758,6 +773,7 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
         }
       }
     } catch (...) {
+      failed = true;
       std::lock_guard<std::mutex> lock(mutex);
       if (!error) error = std::current_exception();
     }
