@@ -486,6 +486,12 @@ TEST_F(InputRobustness, PlyFilesAssimpMishandles) {
       "property list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
       "4000000000 0\n",
       "ply", {"no line left for 'face' element 0"});
+  // Found by fuzz_mesh: assimp took the digits of an element name for its count (4e9
+  // vertices); names must start with a letter or '_'.
+  meshError("ply\nformat ascii 1.0\nelement 3333333333vertex 3\nproperty float x\nend_header\n",
+            "ply", {"PLY header line 3", "element name '3333333333vertex' is not a name"});
+  meshError("ply\nformat ascii 1.0\nelement vertex 3\nproperty float 1x\nend_header\n", "ply",
+            {"PLY header line 4", "property name '1x' is not a name"});
 }
 
 TEST(MeshImportFiles, ObjMaterialLibrariesAreNeverRead) {

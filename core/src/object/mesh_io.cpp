@@ -234,6 +234,17 @@ void walkAsciiPlyByLines(std::string_view body, std::uint64_t offset,
   }
 }
 
+// Element and property names are words that start with a letter or '_': assimp read a name
+// that starts with digits ("element 3333vertex 3") as the element's count.
+bool isPlyName(std::string_view word) {
+  const auto ok = [](char c, bool first) {
+    const auto u = static_cast<unsigned char>(c);
+    return std::isalpha(u) || c == '_' || (!first && (std::isdigit(u) || c == '-' || c == '.'));
+  };
+  if (word.empty() || !ok(word.front(), true)) return false;
+  return std::all_of(word.begin() + 1, word.end(), [&](char c) { return ok(c, false); });
+}
+
 // The header is read strictly: a body can only be walked as assimp reads it if every line of
 // the header is understood, so anything else is refused.
 void checkPly(std::string_view data, std::uintmax_t size, const std::string& name) {
@@ -282,6 +293,10 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
     } else if (keyword == "element") {
       PlyElement e;
       e.name = lower(std::string(nextWord(line)));
+      if (!e.name.empty() && !isPlyName(e.name)) {
+        refuse("the element name '" + e.name +
+               "' is not a name (a letter or '_', then letters, digits, '_', '-' or '.')");
+      }
       // Nothing may follow the count: assimp reads the header word by word, not line by line,
       // and took "element face 1end_header ..." as the end of the header.
       std::string_view count_word = nextWord(line);
@@ -317,7 +332,12 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
       }
       p.bytes = plyTypeBytes(type, is_signed);
       if (p.bytes == 0) refuse("unknown property type '" + type + "'");
-      if (nextWord(line).empty()) refuse("the property has no name");
+      const std::string_view property_name = nextWord(line);
+      if (property_name.empty()) refuse("the property has no name");
+      if (!isPlyName(property_name)) {
+        refuse("the property name '" + std::string(property_name) +
+               "' is not a name (a letter or '_', then letters, digits, '_', '-' or '.')");
+      }
       if (!nextWord(line).empty()) refuse("more words after the property's name");
       elements.back().properties.push_back(p);
     } else {
