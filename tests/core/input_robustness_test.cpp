@@ -399,10 +399,17 @@ TEST(MeshLimits, PlyListCountsAreCheckedBeforeAssimpAllocates) {
   meshError(head + "4000000000 0 1 2\n", "ply",
             {"a PLY list at byte 171 declares 4000000000 entries"});
   meshError(head + "-3 0 1 2\n", "ply", {"a PLY list at byte 171"});
-  // The fuzzer's variant: assimp reads header words regardless of case, so must the check.
+  // The fuzzer's variants: assimp compares header words to the letter and skips a line it
+  // does not know, so a "prOperty" or a "floAt" changes the layout it reads; refused.
   std::string mixed = head;
   mixed.replace(mixed.find("property float y"), 8, "prOperty");
-  meshError(mixed + "4000000000 0 1 2\n", "ply", {"declares 4000000000 entries"});
+  meshError(mixed + "4000000000 0 1 2\n", "ply", {"PLY header line 5", "keyword 'prOperty'"});
+  std::string mixed_type = head;
+  mixed_type.replace(mixed_type.find("float y"), 5, "floAt");
+  meshError(mixed_type + "4000000000 0 1 2\n", "ply",
+            {"PLY header line 5", "unknown property type 'floAt'"});
+  meshError("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nEND_HEADER\n0\n1\n2\n",
+            "ply", {"PLY header line 5", "keyword 'END_HEADER'"});
   // And when the header holds a line the check does not understand, it cannot know where the
   // lists are: refused (found with a property type "floaN\0...").
   std::string garbage = head;
@@ -459,7 +466,7 @@ TEST_F(InputRobustness, PlyFilesAssimpMishandles) {
   // spun on the header that followed.
   const fs::path mixed_case = kFuzzData / "mesh" / "ply_mixed_case_magic_hang.ply";
   errorOf([&] { loadMesh(mixed_case); },
-          {mixed_case.string(), "PLY header line 3", "control character 27"});
+          {mixed_case.string(), "PLY header line 1", "expected \"ply\" (in lowercase)"});
   // Found by the CI fuzz stage: "end_header" followed by a vertical tab; assimp did not see
   // the header end and spun at the end of the file.
   meshError("ply\nformat ascii 1.0\nend_header\v-1 -1 -1\n3\n", "ply",

@@ -271,8 +271,11 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
                " in the header (only spaces and tabs separate words)");
       }
     }
-    // assimp compares header words without regard to case; so must the check.
-    const std::string keyword = lower(std::string(nextWord(line)));
+    // Words are compared as assimp 5.2 compares them: to the letter. It ignores a "Property"
+    // line (so the layout it reads differs from the declared one), does not know a "Float",
+    // and never finds an "END_HEADER"; the PLY format's words are lowercase.
+    if (line_no == 1 && bare != "ply") refuse("expected \"ply\" (in lowercase) on the first line");
+    const std::string keyword(nextWord(line));
     if (keyword == "end_header") {
       ended = true;
       break;
@@ -281,7 +284,7 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
       continue;
     }
     if (keyword == "format") {
-      format = lower(std::string(nextWord(line)));
+      format = std::string(nextWord(line));
       if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
         refuse("unknown format '" + format + "'");
       }
@@ -292,7 +295,7 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
       }
     } else if (keyword == "element") {
       PlyElement e;
-      e.name = lower(std::string(nextWord(line)));
+      e.name = std::string(nextWord(line));
       if (!e.name.empty() && !isPlyName(e.name)) {
         refuse("the element name '" + e.name +
                "' is not a name (a letter or '_', then letters, digits, '_', '-' or '.')");
@@ -317,18 +320,18 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
     } else if (keyword == "property") {
       if (elements.empty()) refuse("a property before any element");
       PlyProperty p;
-      std::string type = lower(std::string(nextWord(line)));
+      std::string type(nextWord(line));
       bool is_signed = false;
       if (type == "list") {
         p.list = true;
-        const std::string count_type = lower(std::string(nextWord(line)));
+        const std::string count_type(nextWord(line));
         p.count_bytes = plyTypeBytes(count_type, is_signed);
         p.count_signed = is_signed;
         if (p.count_bytes == 0 || count_type.find("float") != std::string::npos ||
             count_type == "double") {
           refuse("list count type '" + count_type + "' is not an integer type");
         }
-        type = lower(std::string(nextWord(line)));
+        type = std::string(nextWord(line));
       }
       p.bytes = plyTypeBytes(type, is_signed);
       if (p.bytes == 0) refuse("unknown property type '" + type + "'");
@@ -341,7 +344,7 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
       if (!nextWord(line).empty()) refuse("more words after the property's name");
       elements.back().properties.push_back(p);
     } else {
-      refuse("unknown keyword '" + keyword + "'");
+      refuse("unknown keyword '" + keyword + "' (PLY keywords, formats and types are lowercase)");
     }
   }
   if (!ended) {
@@ -451,7 +454,8 @@ void checkDeclaredCounts(std::string_view head, std::uintmax_t size, const std::
   }
   if (format == "stl") checkBinaryStl(head, size, name);
   // assimp takes the magic word in any case ("PLY", "plY"), and hangs on some headers it
-  // then cannot end; a .ply that is not PLY at all is refused here too.
+  // then cannot end: such files are checked (and refused, the magic word being "ply"). A .ply
+  // that is not PLY at all is refused here too.
   const bool ply_magic = lower(std::string(head.substr(0, 3))) == "ply";
   if (format == "ply" && !ply_magic) {
     throw MeshError(name + ": a PLY file starts with the line \"ply\"");
