@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -268,6 +269,20 @@ class UrdfRobustness : public InputRobustness {
 TEST_F(UrdfRobustness, ValidHandLoads) {
   write("h.urdf", urdf(kTipJoint));
   EXPECT_EQ(loadHand(write("h.hand.json", kSidecar)).dofCount(), 1);
+}
+
+TEST_F(UrdfRobustness, HugeAxisComponentsGiveAUnitAxis) {
+  // Found by fuzz_hand_urdf: an axis "1e308 0 1" is a direction, but its plain norm overflowed
+  // to infinity and the joint's axis came out as zeros. The same holds for a contact normal.
+  write("h.urdf", urdf(R"(<link name="palm"/><link name="tip"/>
+    <joint name="j" type="revolute"><parent link="palm"/><child link="tip"/>
+    <axis xyz="1e308 0 1e308"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>)"));
+  std::string sidecar = kSidecar;
+  sidecar.replace(sidecar.find("[1, 0, 0]"), 9, "[0, 1e308, 0]");
+  const HandModel hand = loadHand(write("h.hand.json", sidecar));
+  EXPECT_NEAR(hand.joints.back().axis.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(hand.joints.back().axis.x(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(hand.fingers[0].contact.n_T.y(), 1.0, 1e-12);
 }
 
 TEST_F(UrdfRobustness, JointLoopIsRefused) {

@@ -314,8 +314,9 @@ HandModel loadHand(const fs::path& sidecar_path) {
         sc.vector3(sc.member(cj, "point", prefix + ".contact.point"), prefix + ".contact.point");
     const Eigen::Vector3d n =
         sc.vector3(sc.member(cj, "normal", prefix + ".contact.normal"), prefix + ".contact.normal");
-    if (n.norm() < 1e-12) sc.fail(prefix + ".contact.normal", "has zero length");
-    finger.contact.n_T = n.normalized();
+    // Stable norms: a component near 1e308 must not overflow the length to infinity.
+    if (n.stableNorm() < 1e-12) sc.fail(prefix + ".contact.normal", "has zero length");
+    finger.contact.n_T = n.stableNormalized();
     if (cj.contains("pad")) {
       const std::string at = prefix + ".contact.pad";
       const json& pj = cj["pad"];
@@ -327,8 +328,8 @@ HandModel loadHand(const fs::path& sidecar_path) {
       pad.radius = sc.number(sc.member(pj, "radius", at + ".radius"), at + ".radius");
       if (!(pad.radius > 0)) sc.fail(at + ".radius", "must be positive");
       pad.axis_T = pj.contains("axis") ? sc.vector3(pj["axis"], at + ".axis") : finger.contact.n_T;
-      if (pad.axis_T.norm() < 1e-12) sc.fail(at + ".axis", "has zero length");
-      pad.axis_T.normalize();
+      if (pad.axis_T.stableNorm() < 1e-12) sc.fail(at + ".axis", "has zero length");
+      pad.axis_T.stableNormalize();
       const double max_deg =
           sc.number(sc.member(pj, "max_angle_deg", at + ".max_angle_deg"), at + ".max_angle_deg");
       if (!(max_deg >= 0 && max_deg < 90)) sc.fail(at + ".max_angle_deg", "must lie in [0, 90)");

@@ -274,8 +274,9 @@ struct TreeBuilder {
         joint.type = JointType::kRevolute;
         if (!finite(ujoint.axis)) throw std::runtime_error(where + ": axis is not finite");
         const Eigen::Vector3d axis(ujoint.axis.x, ujoint.axis.y, ujoint.axis.z);
-        if (axis.norm() < 1e-9) throw std::runtime_error(where + ": axis has zero length");
-        joint.axis = axis.normalized();
+        // Stable norm: "1e308 0 1" is a direction, and its plain norm overflows to infinity.
+        if (axis.stableNorm() < 1e-9) throw std::runtime_error(where + ": axis has zero length");
+        joint.axis = axis.stableNormalized();
         continuous = ujoint.type == urdf::Joint::CONTINUOUS;
         if (continuous) {
           // A full turn either way covers every pose; callers may narrow it.
