@@ -541,6 +541,39 @@ TEST(MeshImportFiles, ObjMaterialLibrariesAreNeverRead) {
   fs::remove_all(dir);
 }
 
+TEST_F(InputRobustness, BinaryPlyWhoseDataStartsWithALineFeedIsReadRight) {
+  // assimp 5.2 skips a line feed right after "end_header\n": binary data whose first byte is
+  // 10 was read a byte late (a vertex of 1.0000012 starts 0a 00 80 3f). The data is served to
+  // assimp after "end_header\r\n", which it reads right.
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const auto put = [&ply](std::uint32_t bits) {
+    for (int i = 0; i < 4; ++i) ply += static_cast<char>((bits >> (8 * i)) & 0xff);
+  };
+  const std::uint32_t one = 0x3f800000, just_over_one = 0x3f80000a;
+  for (std::uint32_t bits : {just_over_one, 0u, 0u, 0u, one, 0u, 0u, 0u, one}) put(bits);
+  ply += '\3';
+  for (std::uint32_t index : {0u, 1u, 2u}) put(index);
+  ASSERT_EQ(ply[ply.find("end_header\n") + 11], '\n');
+  const fs::path file = write("lf.ply", ply);
+  for (const Mesh& m :
+       {loadMeshFromMemory(ply.data(), ply.size(), "ply", "lf.ply"), loadMesh(file)}) {
+    ASSERT_EQ(m.triangles.size(), 1u);
+    ASSERT_EQ(m.vertices.size(), 3u);
+    EXPECT_NEAR(m.vertices[0].x(), 1.0000012, 1e-7);
+    EXPECT_EQ(m.vertices[1], Eigen::Vector3d(0, 1, 0));
+    EXPECT_EQ(m.vertices[2], Eigen::Vector3d(0, 0, 1));
+  }
+  // The same file with "end_header\r\n" needs no help.
+  std::string crlf = ply;
+  crlf.insert(crlf.find("end_header\n") + 10, 1, '\r');
+  const Mesh m = loadMeshFromMemory(crlf.data(), crlf.size(), "ply", "crlf.ply");
+  ASSERT_EQ(m.vertices.size(), 3u);
+  EXPECT_NEAR(m.vertices[0].x(), 1.0000012, 1e-7);
+}
+
 TEST(MeshLimits, NonFiniteAndAbsurdCoordinates) {
   meshError("v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n", "obj", {"not a finite number"});
   meshError("v 0 0 0\nv 1 0 0\nv 1e12 1 0\nf 1 2 3\n", "obj", {"exceeds 1e9"});

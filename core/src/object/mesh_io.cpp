@@ -247,7 +247,7 @@ bool isPlyName(std::string_view word) {
 
 // The header is read strictly: a body can only be walked as assimp reads it if every line of
 // the header is understood, so anything else is refused.
-void checkPly(std::string_view data, std::uintmax_t size, const std::string& name) {
+std::size_t checkPly(std::string_view data, std::uintmax_t size, const std::string& name) {
   std::vector<PlyElement> elements;
   std::string format;
   std::string_view rest = data;
@@ -367,9 +367,17 @@ void checkPly(std::string_view data, std::uintmax_t size, const std::string& nam
     walkAsciiPlyByLines(rest, offset, elements, name);
   } else if (format == "binary_little_endian" || format == "binary_big_endian") {
     walkBinaryPly(rest, offset, format == "binary_big_endian", elements, name);
+    // assimp 5.2 skips a line feed right after "end_header\n", so binary data whose first
+    // byte is 10 (one float in 256) is read a byte late. After "end_header\r\n" it skips
+    // just the header's own line feed; that is the form the data is served to it in.
+    const bool bare_lf = offset < 2 || data[static_cast<std::size_t>(offset) - 2] != '\r';
+    if (!rest.empty() && rest.front() == '\n' && bare_lf) {
+      return static_cast<std::size_t>(offset) - 1;
+    }
   } else {
     throw MeshError(name + ": the PLY header has no format line");
   }
+  return std::string::npos;
 }
 
 // OFF: a keyword ending in "OFF" (COFF, NOFF, ...), the vertex, face and edge counts, a line
@@ -445,9 +453,19 @@ bool startsWithOff(std::string_view head) {
   return n >= 3 && s.substr(n - 3, 3) == "OFF";
 }
 
+bool hasPlyMagic(std::string_view head) { return lower(std::string(head.substr(0, 3))) == "ply"; }
+
+/// PLY and OFF files refer to no other file and are checked whole: assimp reads them from the
+/// very bytes that were checked.
+bool isSelfContained(std::string_view head, const std::string& format) {
+  return hasPlyMagic(head) || format == "off" || startsWithOff(head);
+}
+
 // Counts that assimp would allocate for are checked against the limits and the size first.
-void checkDeclaredCounts(std::string_view head, std::uintmax_t size, const std::string& format,
-                         const std::string& name) {
+// Returns where a carriage return must go for assimp to read the data right (see checkPly),
+// or npos.
+std::size_t checkDeclaredCounts(std::string_view head, std::uintmax_t size,
+                                const std::string& format, const std::string& name) {
   if (size > kMaxMeshFileBytes) {
     throw MeshError(name + ": is " + std::to_string(size) + " bytes; mesh files over " +
                     std::to_string(kMaxMeshFileBytes >> 30) + " GiB are refused");
@@ -456,12 +474,13 @@ void checkDeclaredCounts(std::string_view head, std::uintmax_t size, const std::
   // assimp takes the magic word in any case ("PLY", "plY"), and hangs on some headers it
   // then cannot end: such files are checked (and refused, the magic word being "ply"). A .ply
   // that is not PLY at all is refused here too.
-  const bool ply_magic = lower(std::string(head.substr(0, 3))) == "ply";
+  const bool ply_magic = hasPlyMagic(head);
   if (format == "ply" && !ply_magic) {
     throw MeshError(name + ": a PLY file starts with the line \"ply\"");
   }
-  if (ply_magic) checkPly(head, size, name);
+  if (ply_magic) return checkPly(head, size, name);
   if (format == "off" || startsWithOff(head)) checkOff(head, size, name);
+  return std::string::npos;
 }
 
 /// Appends every triangle of the scene, node transforms applied, after checking what assimp
@@ -686,8 +705,8 @@ Mesh loadMesh(const std::filesystem::path& path, const MeshImportOptions& option
   }
   std::string ext = path.extension().string();
   if (!ext.empty()) ext = lower(ext.substr(1));
-  if ((head.substr(0, 3) == "ply" || ext == "off" || startsWithOff(head)) && size > head.size() &&
-      size <= kMaxMeshFileBytes) {
+  const bool self_contained = isSelfContained(head, ext);
+  if (self_contained && size > head.size() && size <= kMaxMeshFileBytes) {
     // PLY list counts and OFF faces sit throughout the body: the checks need all of it.
     head.resize(static_cast<std::size_t>(size));
     std::ifstream in(path, std::ios::binary);
@@ -695,11 +714,20 @@ Mesh loadMesh(const std::filesystem::path& path, const MeshImportOptions& option
       throw MeshError(name + ": cannot read the mesh: " + std::strerror(errno));
     }
   }
-  checkDeclaredCounts(head, size, ext, name);
-  std::string().swap(head);
+  const std::size_t guard = checkDeclaredCounts(head, size, ext, name);
   Assimp::Importer importer;
-  configure(importer, new GeometryIOSystem());
-  const aiScene* scene = postProcess(importer, importer.ReadFile(name, 0), name);
+  const aiScene* raw = nullptr;
+  if (self_contained) {
+    if (guard != std::string::npos) head.insert(guard, 1, '\r');
+    const std::string served = hasPlyMagic(head) ? "mesh.ply" : "mesh.off";
+    configure(importer, new GeometryIOSystem(served, head.data(), head.size()));
+    raw = importer.ReadFile(served, 0);
+  } else {
+    configure(importer, new GeometryIOSystem());
+    raw = importer.ReadFile(name, 0);
+  }
+  std::string().swap(head);  // assimp holds its own copy now
+  const aiScene* scene = postProcess(importer, raw, name);
   return importMesh(importer, scene, name, options, report);
 }
 
@@ -716,7 +744,15 @@ Mesh loadMeshFromMemory(const void* data, std::size_t size, const std::string& f
     throw MeshError(name + ": '" + format + "' is not a mesh file extension");
   }
   if (!data || size == 0) throw MeshError(name + ": the mesh data is empty");
-  checkDeclaredCounts(std::string_view(static_cast<const char*>(data), size), size, hint, name);
+  const std::size_t guard =
+      checkDeclaredCounts(std::string_view(static_cast<const char*>(data), size), size, hint, name);
+  std::string patched;
+  if (guard != std::string::npos) {
+    patched.assign(static_cast<const char*>(data), size);
+    patched.insert(guard, 1, '\r');
+    data = patched.data();
+    size = patched.size();
+  }
   // Read through our own file system rather than ReadFileFromMemory, whose file system
   // serves the buffer under any name that starts with its magic word.
   const std::string served = "mesh." + hint;
