@@ -330,7 +330,20 @@ TEST_F(UrdfRobustness, NonUtf8NameIsRefused) {
                  "<joint name=\"j\" type=\"fixed\"><parent link=\"palm\"/><child link=\"tip\"/>"
                  "</joint><joint name=\"k\" type=\"fixed\"><parent link=\"palm\"/>"
                  "<child link=\"tip\xe9\"/></joint>"),
-            {"not valid UTF-8"});
+            {"line 1, column 51", "byte 233 is not UTF-8 text"});
+}
+
+TEST_F(UrdfRobustness, TextThatIsNotXmlCharactersIsRefusedBeforeParsing) {
+  // Found by fuzz_hand_urdf: a file ending inside a multi-byte character made TinyXML (under
+  // urdfdom) step past the end of the text. The whole file is checked first.
+  handError("<robot name=\"r\">\n<link name=\"a\xf4", {"line 2, column 14", "byte 244"});
+  handError("<robot name=\"r\">\n  <link name=\"a\xc0\x80\"/>", {"line 2, column 16", "byte 192"});
+  handError("<robot name=\"r\">\x01</robot>", {"line 1, column 17", "byte 1", "control character"});
+  // Valid UTF-8 passes the check (and this name is fine JSON too).
+  write("h.urdf", urdf(R"(<link name="palm"/><link name="tip"/>
+    <joint name="j" type="revolute"><parent link="palm"/><child link="tip"/><axis xyz="0 0 1"/>
+    <limit lower="0" upper="1" effort="1" velocity="1"/></joint><!-- Größe ✓ 𝄞 -->)"));
+  EXPECT_EQ(loadHand(write("h.hand.json", kSidecar)).dofCount(), 1);
 }
 
 TEST_F(UrdfRobustness, TooManyLinksAreRefused) {

@@ -8,6 +8,7 @@
 #include <console_bridge/console.h>
 
 #include <urdf_parser/urdf_parser.h>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -15,6 +16,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 
 namespace prehensile::internal {
@@ -84,6 +86,47 @@ bool validUtf8(const std::string& s) {
   } catch (const nlohmann::json::type_error&) {
     return false;
   }
+}
+
+/// Where the text stops being XML characters in UTF-8: the offset of the first byte that
+/// starts no valid UTF-8 sequence (or a truncated one), or a control character XML forbids;
+/// npos if there is none. TinyXML 2.6, under urdfdom, steps over a multi-byte character by
+/// its lead byte's length and so read past the end of a text that ends inside one.
+std::size_t firstNonXmlByte(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') return i;
+      ++i;
+      continue;
+    }
+    // Lead byte: its length and the range its first continuation byte must lie in (which
+    // excludes overlong forms, surrogates and code points above U+10FFFF).
+    std::size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xbf;
+    if (c >= 0xc2 && c <= 0xdf) {
+      n = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      n = 3;
+      if (c == 0xe0) lo = 0xa0;
+      if (c == 0xed) hi = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      n = 4;
+      if (c == 0xf0) lo = 0x90;
+      if (c == 0xf4) hi = 0x8f;
+    } else {
+      return i;
+    }
+    if (i + n > s.size()) return i;
+    for (std::size_t k = 1; k < n; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      const unsigned char first_lo = k == 1 ? lo : 0x80, first_hi = k == 1 ? hi : 0xbf;
+      if (b < first_lo || b > first_hi) return i;
+    }
+    i += n;
+  }
+  return std::string_view::npos;
 }
 
 void checkName(const std::string& name, const std::string& display, const char* kind) {
@@ -321,6 +364,16 @@ UrdfTree parseUrdf(const std::string& xml, const fs::path& urdf_dir,
     throw std::runtime_error(display_path + ": is " + std::to_string(xml.size()) +
                              " bytes; files over " + std::to_string(kMaxInputFileBytes >> 20) +
                              " MiB are refused");
+  }
+  if (const std::size_t bad = firstNonXmlByte(xml); bad != std::string_view::npos) {
+    const auto before = xml.begin() + static_cast<std::ptrdiff_t>(bad);
+    const std::size_t newline = bad == 0 ? std::string::npos : xml.rfind('\n', bad - 1);
+    const std::size_t column = newline == std::string::npos ? bad + 1 : bad - newline;
+    throw std::runtime_error(display_path + ": line " +
+                             std::to_string(1 + std::count(xml.begin(), before, '\n')) +
+                             ", column " + std::to_string(column) + ": byte " +
+                             std::to_string(static_cast<unsigned char>(xml[bad])) +
+                             " is not UTF-8 text, or is a control character XML does not allow");
   }
   std::string reason;
   const urdf::ModelInterfaceSharedPtr model = parseCapturingErrors(xml, reason);
