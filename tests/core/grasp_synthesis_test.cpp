@@ -5,11 +5,14 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
+#include "prehensile/core/optim/kinestatic_problem.hpp"
 #include "support/solution_checker.hpp"
 
 namespace prehensile {
@@ -53,6 +56,70 @@ TEST(GraspSynthesis, Example1FindsVerifiedGrasps) {
     }
   }
   expectIndependentlyVerified(p, r, "example1");
+}
+
+// kinestatic-model.md quotes an independent search: lowest energy about 0.766, then 0.872, in
+// mirror-image pairs. Those are the optima of phalanges without thickness; the shipped hand's
+// phalanges are cylinders of radius 0.05 cm that must clear the ellipse, which 0.766 does not.
+// With hair-thin phalanges the solver must find the quoted optimum, and that grasp must be
+// infeasible for the shipped hand because of interpenetration (3) alone.
+TEST(GraspSynthesis, Example1WithLineThinPhalangesReachesTheIndependentOptimum) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "prehensile_thin_planar_hand";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path shipped = kRoot / "hands/planar_two_finger";
+  fs::copy_file(shipped / "planar_two_finger.hand.json", dir / "planar_two_finger.hand.json");
+  std::string urdf;
+  {
+    std::ifstream in(shipped / "planar_two_finger.urdf");
+    urdf.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  int thinned = 0;
+  const std::string thick = "radius=\"0.05\"", thin = "radius=\"0.0001\"";
+  for (auto at = urdf.find(thick); at != std::string::npos; at = urdf.find(thick, at)) {
+    urdf.replace(at, thick.size(), thin);
+    ++thinned;
+  }
+  ASSERT_EQ(thinned, 8) << "each phalanx: a visual and a collision cylinder of radius 0.05";
+  std::ofstream(dir / "planar_two_finger.urdf") << urdf;
+
+  const GraspProblem shipped_problem = example("example1.json");
+  GraspProblem p;
+  {
+    std::string text;
+    std::ifstream in(kRoot / "resources/problems/example1.json");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    const std::string rel = "hands/planar_two_finger/planar_two_finger.hand.json";
+    const auto at = text.find(rel);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, rel.size(), (dir / "planar_two_finger.hand.json").string());
+    std::ofstream(dir / "example1_thin.json") << text;
+    p = readProblemFile(dir / "example1_thin.json", ProblemSearchPaths{{kRoot}});
+  }
+  p.solver.starts = 24;
+  p.solver.threads = 2;
+  p.solver.seed = 1;
+  const SynthesisResult r = synthesizeGrasps(p);
+  ASSERT_GE(r.solutions.size(), 2u);
+  const GraspSolution& best = r.solutions[0];
+  EXPECT_NEAR(best.energy, 0.766, 1e-3);
+  // Its mirror image: finger 1 and finger 2 swap their configurations.
+  const GraspSolution& mirror = r.solutions[1];
+  EXPECT_NEAR(mirror.energy, best.energy, 1e-6);
+  EXPECT_TRUE(mirror.q_touching.head(2).isApprox(best.q_touching.tail(2), 1e-3));
+  EXPECT_TRUE(mirror.q_touching.tail(2).isApprox(best.q_touching.head(2), 1e-3));
+  expectIndependentlyVerified(p, r, "example1_thin");
+
+  // The same point, judged with the shipped hand's phalanges: only (3) is violated.
+  KinestaticProblem shipped_nlp(std::make_shared<const GraspProblem>(shipped_problem));
+  ASSERT_EQ(shipped_nlp.variableCount(), static_cast<int>(best.y.size()));
+  const auto violated =
+      shipped_nlp.violations(best.y, shipped_problem.solver.feasibility_tolerance);
+  ASSERT_FALSE(violated.empty());
+  for (const ConstraintViolation& v : violated)
+    EXPECT_EQ(v.group, toString(ConstraintGroup::kPenetration)) << v.detail;
+  fs::remove_all(dir);
 }
 
 TEST(GraspSynthesis, Example2FindsVerifiedGrasps) {
