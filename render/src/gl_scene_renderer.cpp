@@ -155,24 +155,15 @@ struct GlSceneRenderer::Impl {
 
   GpuMesh upload(const Mesh& mesh) {
     GpuMesh gpu;
-    if (mesh.positions.empty() || mesh.normals.size() != mesh.positions.size()) return gpu;
-    std::vector<float> interleaved;
-    interleaved.reserve(6 * mesh.positions.size());
-    Eigen::Vector3f lo = mesh.positions.front(), hi = lo;
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-      const auto& p = mesh.positions[i];
-      const auto& n = mesh.normals[i];
-      interleaved.insert(interleaved.end(), {p.x(), p.y(), p.z(), n.x(), n.y(), n.z()});
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    gpu.centre = 0.5f * (lo + hi);
+    const InterleavedVertices vertices = interleavedVertices(mesh);
+    if (vertices.data.empty()) return gpu;
+    gpu.centre = vertices.centre;
     gl.GenVertexArrays(1, &gpu.vao);
     gl.BindVertexArray(gpu.vao);
     gl.GenBuffers(1, &gpu.vbo);
     gl.BindBuffer(GL_ARRAY_BUFFER, gpu.vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)),
-                  interleaved.data(), GL_STATIC_DRAW);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.data.size() * sizeof(float)),
+                  vertices.data.data(), GL_STATIC_DRAW);
     gl.GenBuffers(1, &gpu.ebo);
     gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.ebo);
     gl.BufferData(GL_ELEMENT_ARRAY_BUFFER,

@@ -4,6 +4,22 @@
 
 namespace prehensile::render {
 
+InterleavedVertices interleavedVertices(const Mesh& mesh) {
+  InterleavedVertices v;
+  if (mesh.positions.empty() || mesh.normals.size() != mesh.positions.size()) return v;
+  v.data.reserve(6 * mesh.positions.size());
+  Eigen::Vector3f lo = mesh.positions.front(), hi = lo;
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    const auto& p = mesh.positions[i];
+    const auto& n = mesh.normals[i];
+    v.data.insert(v.data.end(), {p.x(), p.y(), p.z(), n.x(), n.y(), n.z()});
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  v.centre = 0.5f * (lo + hi);
+  return v;
+}
+
 int Scene::addMesh(Mesh mesh) {
   meshes.push_back(std::move(mesh));
   return static_cast<int>(meshes.size()) - 1;

@@ -24,6 +24,11 @@ GraspProblem example(const std::string& file) {
   return readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}});
 }
 
+std::string readText(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 /// Writes the result as a solution file and runs the independent checker on it.
 void expectIndependentlyVerified(const GraspProblem& problem, const SynthesisResult& result,
                                  const std::string& name) {
@@ -70,11 +75,7 @@ TEST(GraspSynthesis, Example1WithLineThinPhalangesReachesTheIndependentOptimum) 
   fs::create_directories(dir);
   const fs::path shipped = kRoot / "hands/planar_two_finger";
   fs::copy_file(shipped / "planar_two_finger.hand.json", dir / "planar_two_finger.hand.json");
-  std::string urdf;
-  {
-    std::ifstream in(shipped / "planar_two_finger.urdf");
-    urdf.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string urdf = readText(shipped / "planar_two_finger.urdf");
   int thinned = 0;
   const std::string thick = "radius=\"0.05\"", thin = "radius=\"0.0001\"";
   for (auto at = urdf.find(thick); at != std::string::npos; at = urdf.find(thick, at)) {
@@ -85,18 +86,13 @@ TEST(GraspSynthesis, Example1WithLineThinPhalangesReachesTheIndependentOptimum) 
   std::ofstream(dir / "planar_two_finger.urdf") << urdf;
 
   const GraspProblem shipped_problem = example("example1.json");
-  GraspProblem p;
-  {
-    std::string text;
-    std::ifstream in(kRoot / "resources/problems/example1.json");
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    const std::string rel = "hands/planar_two_finger/planar_two_finger.hand.json";
-    const auto at = text.find(rel);
-    ASSERT_NE(at, std::string::npos);
-    text.replace(at, rel.size(), (dir / "planar_two_finger.hand.json").string());
-    std::ofstream(dir / "example1_thin.json") << text;
-    p = readProblemFile(dir / "example1_thin.json", ProblemSearchPaths{{kRoot}});
-  }
+  std::string text = readText(kRoot / "resources/problems/example1.json");
+  const std::string rel = "hands/planar_two_finger/planar_two_finger.hand.json";
+  const auto at = text.find(rel);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, rel.size(), (dir / "planar_two_finger.hand.json").string());
+  std::ofstream(dir / "example1_thin.json") << text;
+  GraspProblem p = readProblemFile(dir / "example1_thin.json", ProblemSearchPaths{{kRoot}});
   p.solver.starts = 24;
   p.solver.threads = 2;
   p.solver.seed = 1;

@@ -204,24 +204,15 @@ struct ViewRenderer::Impl {
   std::unique_ptr<GpuMesh> upload(const render::Mesh& mesh, std::size_t* bytes) {
     auto gpu = std::make_unique<GpuMesh>();
     gpu->source = mesh;
-    if (mesh.positions.empty() || mesh.normals.size() != mesh.positions.size()) return gpu;
-    std::vector<float> interleaved;
-    interleaved.reserve(6 * mesh.positions.size());
-    Eigen::Vector3f lo = mesh.positions.front(), hi = lo;
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-      const auto& p = mesh.positions[i];
-      const auto& n = mesh.normals[i];
-      interleaved.insert(interleaved.end(), {p.x(), p.y(), p.z(), n.x(), n.y(), n.z()});
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    gpu->centre = 0.5f * (lo + hi);
+    const render::InterleavedVertices vertices = render::interleavedVertices(mesh);
+    if (vertices.data.empty()) return gpu;
+    gpu->centre = vertices.centre;
     gl->glGenVertexArrays(1, &gpu->vao);
     gl->glBindVertexArray(gpu->vao);
     gl->glGenBuffers(1, &gpu->vbo);
     gl->glBindBuffer(GL_ARRAY_BUFFER, gpu->vbo);
-    const auto vbytes = static_cast<GLsizeiptr>(interleaved.size() * sizeof(float));
-    gl->glBufferData(GL_ARRAY_BUFFER, vbytes, interleaved.data(), GL_STATIC_DRAW);
+    const auto vbytes = static_cast<GLsizeiptr>(vertices.data.size() * sizeof(float));
+    gl->glBufferData(GL_ARRAY_BUFFER, vbytes, vertices.data.data(), GL_STATIC_DRAW);
     gl->glGenBuffers(1, &gpu->ebo);
     gl->glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu->ebo);
     const auto ibytes = static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t));

@@ -30,6 +30,16 @@ struct Mesh {
   std::size_t triangleCount() const { return indices.size() / 3; }
 };
 
+/// A mesh's vertices as the GL front ends upload them: position then normal, six floats a
+/// vertex, and the centre of their bounding box (for sorting translucent meshes by depth).
+struct InterleavedVertices {
+  std::vector<float> data;
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+};
+
+/// Empty when the mesh has no vertices or its normals do not match its positions.
+InterleavedVertices interleavedVertices(const Mesh& mesh);
+
 /// One placement of a mesh.
 struct MeshInstance {
   int mesh = -1;  ///< Index into Scene::meshes.
