@@ -25,8 +25,9 @@ const char* kRenderHelp =
     "\n"
     "  --out PNG            the picture to write\n"
     "  --size WxH           picture size in pixels, 16..8192 each (default 1280x960)\n"
-    "  --view V             front, side, top, iso, or all (a 2x2 sheet of the four);\n"
-    "                       default top for planar hands, iso otherwise\n"
+    "  --view V             front, side, top, iso, grasp (from the object's side towards\n"
+    "                       the palm, above at an angle), or all (a 2x2 sheet of the first\n"
+    "                       four); default grasp (top for a planar hand)\n"
     "  --show LIST          configurations to draw, comma-separated from touching,grasping,\n"
     "                       reference (default all three: black, green, blue)\n"
     "  --solution K         which solution of the file, 0 = best (default 0)\n"
@@ -128,7 +129,7 @@ int runRender(const std::vector<std::string>& args) {
       for (pr::ViewPreset preset : pr::kAllViewPresets) {
         known += std::string(pr::toString(preset)) + ", ";
       }
-      return usageError("unknown view '" + view_text + "' (known: " + known + "all)");
+      return usageError("unknown view '" + view_text + "' (known: " + known + "grasp, all)");
     }
   }
   pr::GraspSceneOptions options;
@@ -174,7 +175,6 @@ int runRender(const std::vector<std::string>& args) {
   try {
     const auto start = std::chrono::steady_clock::now();
     auto renderer = pr::makeOsMesaRenderer();
-    const bool planar = document.problem.hand->planar;
     pr::Image image;
     if (sheet) {
       std::vector<pr::Image> tiles;
@@ -190,7 +190,7 @@ int runRender(const std::vector<std::string>& args) {
         std::copy_n(sheet_image.pixel(0, y), 4 * sheet_image.width, image.pixel(0, y));
       }
     } else {
-      options.camera.preset = view ? *view : planar ? pr::ViewPreset::kTop : pr::ViewPreset::kIso;
+      options.camera.preset = view.value_or(pr::ViewPreset::kGrasp);
       const pr::Scene scene = pr::buildGraspScene(document.problem, solutions[index], options);
       image = renderer->render(scene, width, height);
     }

@@ -37,13 +37,16 @@ std::string_view toString(ViewPreset preset) {
       return "top";
     case ViewPreset::kIso:
       return "iso";
+    case ViewPreset::kGrasp:
+      return "grasp";
   }
   return "iso";
 }
 
 ViewPreset parseViewPreset(std::string_view name) {
   std::string known;
-  for (ViewPreset preset : kAllViewPresets) {
+  for (ViewPreset preset : {ViewPreset::kFront, ViewPreset::kSide, ViewPreset::kTop,
+                            ViewPreset::kIso, ViewPreset::kGrasp}) {
     if (name == toString(preset)) return preset;
     known += (known.empty() ? "" : ", ") + std::string(toString(preset));
   }
@@ -64,9 +67,36 @@ void presetDirection(ViewPreset preset, Eigen::Vector3d& forward, Eigen::Vector3
       up = Eigen::Vector3d::UnitY();
       break;
     case ViewPreset::kIso:
+    case ViewPreset::kGrasp:
       forward = Eigen::Vector3d(-1.0, 1.0, -1.0).normalized();
       break;
   }
+}
+
+Eigen::Vector3d graspViewDirection(const Eigen::Vector3d& palm,
+                                   const Eigen::Vector3d& grasp_centre) {
+  const Eigen::Vector3d towards_palm = palm - grasp_centre;
+  const double distance = towards_palm.norm();
+  if (!(distance > 1e-9 * std::max(1.0, palm.norm()))) {
+    Eigen::Vector3d forward, up;
+    presetDirection(ViewPreset::kIso, forward, up);
+    return forward;
+  }
+  const Eigen::Vector3d a = towards_palm / distance;
+  // The direction perpendicular to a that points most downwards: tilting towards it puts the
+  // eye above the grasp. When a is vertical, any horizontal direction serves.
+  Eigen::Vector3d down = -Eigen::Vector3d::UnitZ() + a.z() * a;
+  if (down.norm() < 1e-6) down = Eigen::Vector3d::UnitY() - a.y() * a;
+  down.normalize();
+  const Eigen::Vector3d aside = a.cross(down);
+  const double tilt = 40.0 * kPi / 180.0, turn = 30.0 * kPi / 180.0;
+  return (std::cos(tilt) * a + std::sin(tilt) * (std::cos(turn) * down + std::sin(turn) * aside))
+      .normalized();
+}
+
+Eigen::Vector3d viewUp(const Eigen::Vector3d& forward) {
+  return std::abs(forward.normalized().z()) > 0.99 ? Eigen::Vector3d::UnitY()
+                                                   : Eigen::Vector3d::UnitZ();
 }
 
 Camera framePoints(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& forward,
@@ -132,6 +162,11 @@ Camera resolveCamera(const CameraSpec& spec, const std::vector<Eigen::Vector3d>&
     }
     Eigen::Vector3d forward, up;
     presetDirection(spec.preset, forward, up);
+    if (spec.preset == ViewPreset::kGrasp && spec.grasp_forward &&
+        spec.grasp_forward->allFinite() && spec.grasp_forward->norm() > 0.0) {
+      forward = spec.grasp_forward->normalized();
+      up = viewUp(forward);
+    }
     camera = framePoints(framing_points, forward, up, spec.fov_y_deg, aspect, spec.margin, region);
   }
   if (camera.z_near <= 0.0 || camera.z_far <= camera.z_near) {

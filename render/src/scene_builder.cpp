@@ -162,6 +162,29 @@ LineSet makeGroundGrid(const Bounds& bounds, double z, const Color& color) {
   return grid;
 }
 
+namespace {
+
+/// Where the palm is, for the grasp view: the centre of its shapes, or its frame's origin.
+Eigen::Vector3d palmCentre(const HandModel& hand, const Eigen::Isometry3d& X_WP) {
+  if (hand.links.empty()) return X_WP.translation();
+  const Link& palm = hand.links.front();
+  const auto& shapes = palm.visuals.empty() ? palm.collisions : palm.visuals;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const LinkShape& shape : shapes) sum += shape.X_LS.translation();
+  return X_WP * (shapes.empty() ? sum : Eigen::Vector3d(sum / double(shapes.size())));
+}
+
+/// What the hand holds: the centre of the contact points, or the world origin, where the
+/// object is.
+Eigen::Vector3d graspCentre(const GraspSolution& solution) {
+  if (solution.contacts.empty()) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& contact : solution.contacts) sum += contact.point;
+  return sum / double(solution.contacts.size());
+}
+
+}  // namespace
+
 Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
                       const GraspSolution& solution, const std::vector<double>& friction,
                       const GraspSceneOptions& options) {
@@ -297,6 +320,12 @@ Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
     }
   }
   if (!options.show_legend) scene.legend.clear();
+  if (!options.configurations.empty()) {
+    // A planar hand's grasp is seen best in its plane: from above, as the top preset.
+    scene.camera.grasp_forward =
+        hand.planar ? Eigen::Vector3d(-Eigen::Vector3d::UnitZ())
+                    : graspViewDirection(palmCentre(hand, solution.X_WP), graspCentre(solution));
+  }
   return scene;
 }
 

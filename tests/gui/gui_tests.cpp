@@ -20,6 +20,7 @@
 #include <QTest>
 #include <QTextBrowser>
 #include <QUndoStack>
+#include <QWheelEvent>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -264,6 +265,39 @@ class GuiTests : public QObject {
     QVERIFY(window->exportSolution(out + "/exported-solution.json"));
     QVERIFY(window->exportPng(out + "/exported-view.png"));
     QVERIFY(!QImage(out + "/exported-view.png").isNull());
+  }
+
+  void viewFacesEachGraspUntilTheUserMovesIt() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QVERIFY(solveAndWait(*window));
+    GraspView* view = window->view();
+    ResultsPanel* results = window->resultsPanel();
+    QVERIFY(results->count() >= 2);
+    const auto direction = [&] {
+      const render::Camera c = view->camera();
+      return Eigen::Vector3d((c.target - c.eye).normalized());
+    };
+    const auto faced = [&] { return view->scene().camera.grasp_forward.value().normalized(); };
+    QVERIFY(view->followsGrasp());
+    QVERIFY(view->scene().camera.grasp_forward.has_value());
+    QVERIFY((direction() - faced()).norm() < 1e-6);
+    results->select(1);
+    QVERIFY((direction() - faced()).norm() < 1e-6);
+    // A turn of the wheel (zoom) is the user's: the view stays where they put it.
+    const QPointF centre(view->width() / 2.0, view->height() / 2.0);
+    QWheelEvent wheel(centre, view->mapToGlobal(centre), QPoint(), QPoint(0, 120), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QCoreApplication::sendEvent(view, &wheel);
+    QVERIFY(!view->followsGrasp());
+    const Eigen::Vector3d kept = direction();
+    results->select(0);
+    QVERIFY2((faced() - kept).norm() > 1e-3, "grasps 1 and 2 are seen from different sides");
+    QVERIFY((direction() - kept).norm() < 1e-9);
+    // The grasp preset (key 5) faces it again and follows.
+    view->setViewPreset(render::ViewPreset::kGrasp);
+    QVERIFY(view->followsGrasp());
+    QVERIFY((direction() - faced()).norm() < 1e-6);
   }
 
   void sessionRoundTripRestoresItExactly() {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "prehensile/render/camera.hpp"
@@ -13,6 +14,7 @@ TEST(ViewPreset, ParsesKnownNamesAndListsThemOtherwise) {
   for (ViewPreset preset : kAllViewPresets) {
     EXPECT_EQ(parseViewPreset(toString(preset)), preset);
   }
+  EXPECT_EQ(parseViewPreset("grasp"), ViewPreset::kGrasp);
   try {
     parseViewPreset("diagonal");
     FAIL();
@@ -57,6 +59,54 @@ TEST(Camera, PresetsFrameEveryPointTightly) {
       EXPECT_GT(camera.z_far, camera.z_near);
     }
   }
+}
+
+TEST(Camera, GraspViewLooksTowardsThePalmFromAbove) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double cos40 = std::cos(40.0 * std::acos(-1.0) / 180.0);
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d centre(u(rng), u(rng), u(rng));
+    Eigen::Vector3d palm = centre + 100.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    if (i == 0) palm = centre + Eigen::Vector3d(0, 0, 50);  // straight above
+    if (i == 1) palm = centre - Eigen::Vector3d(0, 0, 50);  // straight below
+    const Eigen::Vector3d f = graspViewDirection(palm, centre);
+    const Eigen::Vector3d a = (palm - centre).normalized();
+    SCOPED_TRACE(i);
+    ASSERT_TRUE(f.allFinite());
+    EXPECT_NEAR(f.norm(), 1.0, 1e-12);
+    // 40 degrees off the line to the palm: the palm lies behind the grasp, seen at an angle.
+    EXPECT_NEAR(f.dot(a), cos40, 1e-9);
+    // Turned towards the ground (never up), so the eye rises above the line to the palm.
+    EXPECT_LE(f.z(), cos40 * a.z() + 1e-12);
+  }
+  Eigen::Vector3d iso, up;
+  presetDirection(ViewPreset::kIso, iso, up);
+  EXPECT_TRUE(graspViewDirection(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3)).isApprox(iso));
+}
+
+TEST(Camera, GraspPresetLooksAlongTheScenesGraspDirection) {
+  const std::vector<Eigen::Vector3d> points = {{-1, -1, -1}, {1, 1, 1}};
+  Bounds bounds;
+  for (const auto& p : points) bounds.extend(p);
+  CameraSpec spec;
+  spec.preset = ViewPreset::kGrasp;
+  spec.grasp_forward = Eigen::Vector3d(2, 0, -1);
+  Camera camera = resolveCamera(spec, points, bounds, 4.0 / 3.0);
+  EXPECT_TRUE(
+      (camera.target - camera.eye).normalized().isApprox(Eigen::Vector3d(2, 0, -1).normalized()));
+  EXPECT_GT(camera.up.z(), 0.0);  // world z points up in the picture
+  EXPECT_NEAR(camera.up.y(), 0.0, 1e-12);
+  // Straight down (a planar hand's grasp view): +y is up in the picture, as for top.
+  spec.grasp_forward = -Eigen::Vector3d::UnitZ();
+  camera = resolveCamera(spec, points, bounds, 1.0);
+  EXPECT_TRUE(camera.up.isApprox(Eigen::Vector3d::UnitY()));
+  // No grasp in the scene: iso.
+  spec.grasp_forward.reset();
+  camera = resolveCamera(spec, points, bounds, 1.0);
+  Eigen::Vector3d iso, up;
+  presetDirection(ViewPreset::kIso, iso, up);
+  EXPECT_TRUE((camera.target - camera.eye).normalized().isApprox(iso));
 }
 
 TEST(Camera, TopViewShowsPlusYUp) {

@@ -73,7 +73,7 @@ TEST(RenderCommand, BadInputExitsWithTwoAndSaysWhy) {
       {fixture() + " --out " + png + " --size 8x100", "16 to 8192"},
       {fixture() + " --out " + png + " --size 9000x100", "16 to 8192"},
       {fixture() + " --out " + png + " --size big", "WxH"},
-      {fixture() + " --out " + png + " --view diagonal", "front, side, top, iso, all"},
+      {fixture() + " --out " + png + " --view diagonal", "front, side, top, iso, grasp, all"},
       {fixture() + " --out " + png + " --solution 7", "out of range"},
       {fixture() + " --out " + png + " --show touching,holding", "holding"},
       {"/nonexistent/solution.json --out " + png, "/nonexistent/solution.json"},

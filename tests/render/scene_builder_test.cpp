@@ -58,6 +58,33 @@ TEST(GraspScene, HasEveryPartAndThePalmOnce) {
   EXPECT_GE(longest + 1e-12, 0.7 * ellipse->boundingRadius());
 }
 
+TEST(GraspScene, GraspViewHasThePalmBehindTheContacts) {
+  const HandModel hand = loadShippedHand("schunk_sah");
+  GraspSolution solution = test::sahSolution(hand);
+  test::addTipContacts(hand, solution, 1.0);
+  const auto ellipsoid = makeParametricSurface("ellipsoid", {{"semi_axes", {60.0, 40.0, 20.0}}});
+  Scene scene = buildGraspScene(hand, ellipsoid.get(), solution, {0.25, 0.25, 0.25});
+  ASSERT_TRUE(scene.camera.grasp_forward.has_value());
+  scene.camera.preset = ViewPreset::kGrasp;
+  const Camera camera = sceneCamera(scene, 640, 480);
+  const Eigen::Vector3d f = (camera.target - camera.eye).normalized();
+  EXPECT_TRUE(f.isApprox(scene.camera.grasp_forward->normalized(), 1e-9));
+  // The palm box's centre is farther from the eye than every contact.
+  Eigen::Vector3d palm = Eigen::Vector3d::Zero();
+  for (const LinkShape& s : hand.links[0].visuals) palm += s.X_LS.translation();
+  palm = solution.X_WP * Eigen::Vector3d(palm / double(hand.links[0].visuals.size()));
+  for (const SolvedContact& c : solution.contacts)
+    EXPECT_GT(f.dot(palm - camera.eye), f.dot(c.point - camera.eye));
+
+  // A planar hand is seen in its plane, from above.
+  const HandModel planar = loadShippedHand("planar_two_finger");
+  GraspSolution planar_solution = test::planarSolution(planar);
+  const auto ellipse = makeParametricSurface("ellipse", {{"semi_axes", {0.8, 0.7}}});
+  const Scene top = buildGraspScene(planar, ellipse.get(), planar_solution, {0.5, 0.5});
+  ASSERT_TRUE(top.camera.grasp_forward.has_value());
+  EXPECT_TRUE(top.camera.grasp_forward->isApprox(-Eigen::Vector3d::UnitZ()));
+}
+
 TEST(GraspScene, OptionsRemoveParts) {
   const HandModel hand = loadShippedHand("planar_two_finger");
   GraspSolution solution = test::planarSolution(hand);

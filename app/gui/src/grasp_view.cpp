@@ -136,7 +136,11 @@ void GraspView::setScene(render::Scene scene, bool refit) {
   scene_ = std::move(scene);
   scene_uploaded_ = false;  // uploaded on the next paint, with the context current
   updateLegend();
-  if (refit) {
+  const auto& grasp_forward = scene_.camera.grasp_forward;
+  if (follow_grasp_ && grasp_forward && (forward() - grasp_forward->normalized()).norm() > 1e-3) {
+    lookAlong(*grasp_forward, render::viewUp(*grasp_forward));
+    fitToScene();
+  } else if (refit) {
     fitToScene();
   } else {
     scene_.camera.pose = camera();
@@ -159,6 +163,16 @@ void GraspView::fitToScene() {
 void GraspView::setViewPreset(render::ViewPreset preset) {
   Eigen::Vector3d f, u;
   render::presetDirection(preset, f, u);
+  follow_grasp_ = preset == render::ViewPreset::kGrasp;
+  if (follow_grasp_ && scene_.camera.grasp_forward) {
+    f = scene_.camera.grasp_forward->normalized();
+    u = render::viewUp(f);
+  }
+  lookAlong(f, u);
+  fitToScene();
+}
+
+void GraspView::lookAlong(const Eigen::Vector3d& f, const Eigen::Vector3d& u) {
   pitch_deg_ = std::asin(std::clamp(-f.z(), -1.0, 1.0)) / kDeg;
   if (std::abs(f.z()) > 0.999) {
     // Straight down: the yaw is fixed by the picture's up (+y for "top").
@@ -166,7 +180,12 @@ void GraspView::setViewPreset(render::ViewPreset preset) {
   } else {
     yaw_deg_ = std::atan2(-f.y(), -f.x()) / kDeg;
   }
-  fitToScene();
+}
+
+void GraspView::userMoved() {
+  follow_grasp_ = false;
+  interacting();
+  update();
 }
 
 void GraspView::initializeGL() {
@@ -254,8 +273,7 @@ void GraspView::mouseMoveEvent(QMouseEvent* event) {
   } else {
     return;
   }
-  interacting();
-  update();
+  userMoved();
 }
 
 void GraspView::interacting() {
@@ -269,8 +287,7 @@ void GraspView::wheelEvent(QWheelEvent* event) {
                                                     : event->pixelDelta().y() / 40.0;
   distance_ *= std::pow(0.85, steps);
   distance_ = std::max(distance_, 1e-6);
-  interacting();
-  update();
+  userMoved();
 }
 
 void GraspView::mouseDoubleClickEvent(QMouseEvent*) { fitToScene(); }

@@ -1,7 +1,7 @@
 #pragma once
 // The 3D view: a ViewRenderer (GlSceneRenderer's shading, with the scene kept in GPU buffers)
 // drawing into a QOpenGLWidget, an orbit camera about a target (left drag orbits, right or
-// middle drag pans, wheel zooms), fit-to-scene, the four view presets, and clicks on the
+// middle drag pans, wheel zooms), fit-to-scene, the view presets, and clicks on the
 // picture reported for picking.
 
 #include <QImage>
@@ -26,13 +26,17 @@ class GraspView : public QOpenGLWidget {
   ~GraspView() override;
 
   /// Shows a new scene. `refit`: frame it with the current view direction (otherwise the
-  /// camera stays, so a grasp updating during a solve does not jump).
+  /// camera stays, so a grasp updating during a solve does not jump). While the view follows
+  /// the grasp (the grasp preset, until the user turns, pans or zooms the view), a scene whose
+  /// grasp is seen from another direction is faced and framed.
   void setScene(render::Scene scene, bool refit);
   const render::Scene& scene() const { return scene_; }
 
   /// Frames the scene along the current view direction.
   void fitToScene();
+  /// Looks along a preset; the grasp preset also makes the view follow the grasp shown.
   void setViewPreset(render::ViewPreset preset);
+  bool followsGrasp() const { return follow_grasp_; }
   /// The camera that draws the next frame.
   render::Camera camera() const;
   /// The view as a picture, legend included (for PNG export).
@@ -62,6 +66,10 @@ class GraspView : public QOpenGLWidget {
   void interacting();
   Eigen::Vector3d forward() const;
   Eigen::Vector3d up() const;
+  /// Sets yaw and pitch to look along `forward` (with `up` when looking straight down).
+  void lookAlong(const Eigen::Vector3d& forward, const Eigen::Vector3d& up);
+  /// The user moved the camera: stop following the grasp.
+  void userMoved();
 
   render::Scene scene_;
   std::unique_ptr<ViewRenderer> renderer_;
@@ -76,6 +84,7 @@ class GraspView : public QOpenGLWidget {
   double distance_ = 1.0;
   double yaw_deg_ = -45.0, pitch_deg_ = 35.26;
   double fov_y_deg_ = 30.0;
+  bool follow_grasp_ = true;
   QPoint last_mouse_;
   QWidget* legend_ = nullptr;  // a child widget: QPainter on the renderer's GL state is unsafe
 };

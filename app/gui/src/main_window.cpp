@@ -402,6 +402,8 @@ void MainWindow::buildMenus() {
     view->addAction(tr("View from %1").arg(name), QKeySequence(QString::number(key++)), this,
                     [this, preset] { view_->setViewPreset(preset); });
   }
+  view->addAction(tr("Face the &grasp (follow it)"), QKeySequence(QString::number(key++)), this,
+                  [this] { view_->setViewPreset(render::ViewPreset::kGrasp); });
 
   QMenu* solve = menuBar()->addMenu(tr("&Solve"));
   solve_action_ = solve->addAction(tr("&Solve"), QKeySequence(tr("F5")), this, &MainWindow::solve);

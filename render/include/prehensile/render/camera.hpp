@@ -34,14 +34,19 @@ struct Bounds {
 };
 
 /// Named views. front: from -y looking along +y; side: from +x; top: from +z looking down
-/// with +y up in the picture; iso: from (+1, -1, +1).
-enum class ViewPreset { kFront, kSide, kTop, kIso };
+/// with +y up in the picture; iso: from (+1, -1, +1). grasp: depends on the grasp shown, from
+/// the object's side towards the palm and from above at an angle (graspViewDirection()), so
+/// that the palm does not hide the fingers and the object; for a planar hand, top. Iso when
+/// the scene has no grasp.
+enum class ViewPreset { kFront, kSide, kTop, kIso, kGrasp };
+
+/// The world-fixed presets, the four tiles of a contact sheet.
 
 inline constexpr std::array<ViewPreset, 4> kAllViewPresets = {ViewPreset::kFront, ViewPreset::kSide,
                                                               ViewPreset::kTop, ViewPreset::kIso};
 
 std::string_view toString(ViewPreset preset);
-/// "front", "side", "top" or "iso".
+/// "front", "side", "top", "iso" or "grasp".
 /// @throws std::invalid_argument naming the text and listing the known presets.
 ViewPreset parseViewPreset(std::string_view name);
 
@@ -70,12 +75,24 @@ struct PictureRegion {
 struct CameraSpec {
   ViewPreset preset = ViewPreset::kIso;
   std::optional<Camera> pose;
+  /// The grasp preset's view direction, set by the scene builder from the grasp drawn.
+  std::optional<Eigen::Vector3d> grasp_forward;
   double fov_y_deg = 30.0;  ///< For presets.
   double margin = 1.08;     ///< For presets: > 1 leaves a border around the framed points.
 };
 
 /// Unit view direction (from the eye towards the target) and picture-up vector of a preset.
+/// The grasp preset gives iso's here; resolveCamera() uses CameraSpec::grasp_forward.
 void presetDirection(ViewPreset preset, Eigen::Vector3d& forward, Eigen::Vector3d& up);
+
+/// The grasp preset's view direction: towards `palm` from `grasp_centre` (so that the palm is
+/// behind what it holds), turned 40 degrees to come from above and 30 degrees about that, so
+/// that depth reads. Iso's direction when the two points (nearly) coincide.
+Eigen::Vector3d graspViewDirection(const Eigen::Vector3d& palm,
+                                   const Eigen::Vector3d& grasp_centre);
+/// The picture-up vector for a view direction: world z, or world y when looking (nearly)
+/// straight up or down.
+Eigen::Vector3d viewUp(const Eigen::Vector3d& forward);
 
 /// A camera looking along `forward` that shows every point of `points` inside `region` of a
 /// picture of the given aspect ratio (width / height), centred on their projection there.
