@@ -41,7 +41,6 @@ struct Bounds {
 enum class ViewPreset { kFront, kSide, kTop, kIso, kGrasp };
 
 /// The world-fixed presets, the four tiles of a contact sheet.
-
 inline constexpr std::array<ViewPreset, 4> kAllViewPresets = {ViewPreset::kFront, ViewPreset::kSide,
                                                               ViewPreset::kTop, ViewPreset::kIso};
 
