@@ -126,10 +126,10 @@ int runRender(const std::vector<std::string>& args) {
       view = pr::parseViewPreset(view_text);
     } catch (const std::invalid_argument&) {
       std::string known;
-      for (pr::ViewPreset preset : pr::kAllViewPresets) {
+      for (pr::ViewPreset preset : pr::kNamedViewPresets) {
         known += std::string(pr::toString(preset)) + ", ";
       }
-      return usageError("unknown view '" + view_text + "' (known: " + known + "grasp, all)");
+      return usageError("unknown view '" + view_text + "' (known: " + known + "all)");
     }
   }
   pr::GraspSceneOptions options;

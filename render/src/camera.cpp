@@ -45,8 +45,7 @@ std::string_view toString(ViewPreset preset) {
 
 ViewPreset parseViewPreset(std::string_view name) {
   std::string known;
-  for (ViewPreset preset : {ViewPreset::kFront, ViewPreset::kSide, ViewPreset::kTop,
-                            ViewPreset::kIso, ViewPreset::kGrasp}) {
+  for (ViewPreset preset : kNamedViewPresets) {
     if (name == toString(preset)) return preset;
     known += (known.empty() ? "" : ", ") + std::string(toString(preset));
   }

@@ -11,7 +11,7 @@ namespace prehensile::render {
 namespace {
 
 TEST(ViewPreset, ParsesKnownNamesAndListsThemOtherwise) {
-  for (ViewPreset preset : kAllViewPresets) {
+  for (ViewPreset preset : kNamedViewPresets) {
     EXPECT_EQ(parseViewPreset(toString(preset)), preset);
   }
   EXPECT_EQ(parseViewPreset("grasp"), ViewPreset::kGrasp);

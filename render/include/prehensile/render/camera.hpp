@@ -43,6 +43,9 @@ enum class ViewPreset { kFront, kSide, kTop, kIso, kGrasp };
 /// The world-fixed presets, the four tiles of a contact sheet.
 inline constexpr std::array<ViewPreset, 4> kAllViewPresets = {ViewPreset::kFront, ViewPreset::kSide,
                                                               ViewPreset::kTop, ViewPreset::kIso};
+/// Every preset, in the order their names are listed.
+inline constexpr std::array<ViewPreset, 5> kNamedViewPresets = {
+    ViewPreset::kFront, ViewPreset::kSide, ViewPreset::kTop, ViewPreset::kIso, ViewPreset::kGrasp};
 
 std::string_view toString(ViewPreset preset);
 /// "front", "side", "top", "iso" or "grasp".
