@@ -320,3 +320,47 @@ TEST(ParametricSurface, FactoryRejectsBadDimensions) {
 
 }  // namespace
 }  // namespace prehensile
+
+namespace prehensile {
+namespace {
+
+// The exact signed distance of the quadrics against the nearest of a dense sample of their
+// surface points, inside and outside, and its gradient against central differences.
+TEST(SignedDistance, EllipsoidEllipseAndSphereAreExact) {
+  const auto ellipsoid = makeParametricSurface("ellipsoid", {{"semi_axes", {50, 30, 95}}});
+  const auto ellipse = makeParametricSurface("ellipse", {{"semi_axes", {0.8, 0.7}}});
+  const auto sphere = makeParametricSurface("sphere", {{"radius", {40}}});
+  std::mt19937_64 rng(3);
+  for (const auto* object : {ellipsoid.get(), ellipse.get(), sphere.get()}) {
+    const TriangleMesh mesh = object->tessellate(400);
+    const double R = object->boundingRadius();
+    std::uniform_real_distribution<double> u(-1.6 * R, 1.6 * R);
+    for (int k = 0; k < 40; ++k) {
+      Eigen::Vector3d x(u(rng), u(rng), object->planar() ? 0.0 : u(rng));
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3d& v : mesh.vertices) {
+        // The planar band's caps have a centre vertex, off the curve.
+        if (std::abs(object->insideOutside(v).value) > 1e-6 * R) continue;
+        Eigen::Vector3d d = v - x;
+        if (object->planar()) d.z() = 0.0;
+        nearest = std::min(nearest, d.norm());
+      }
+      const InsideOutside sd = object->signedDistance(x);
+      const double sign = object->insideOutside(x).value < 0 ? -1.0 : 1.0;
+      // The tessellation's vertices lie on the surface, a little apart.
+      EXPECT_NEAR(sd.value, sign * nearest, 0.01 * R) << object->type() << " at " << x.transpose();
+      EXPECT_LE(std::abs(sd.value), nearest + 1e-9 * R) << object->type();
+      const double h = 1e-6 * R;
+      for (int i = 0; i < (object->planar() ? 2 : 3); ++i) {
+        Eigen::Vector3d e = Eigen::Vector3d::Zero();
+        e(i) = h;
+        const double fd =
+            (object->signedDistance(x + e).value - object->signedDistance(x - e).value) / (2 * h);
+        EXPECT_NEAR(sd.gradient(i), fd, 1e-5) << object->type() << " at " << x.transpose();
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace prehensile

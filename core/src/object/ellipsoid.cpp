@@ -9,6 +9,69 @@
 namespace prehensile {
 
 namespace {
+
+// Exact signed distance to the ellipsoid sum (y_i / a_i)^2 = 1 in n = 2 or 3 dimensions. The
+// closest point is y_i = a_i^2 x_i / (a_i^2 + t) with t the root of
+// F(t) = sum (a_i x_i / (a_i^2 + t))^2 - 1 in (-a_min^2, inf), where F decreases; found by
+// Newton steps kept inside a shrinking bracket. The gradient is the outward unit normal at y.
+// Returns false when x lies on the smallest axis' plane deep inside, where no root exists in
+// that interval (the caller falls back on the inside/outside function there).
+bool ellipsoidDistance(const double* a, const double* x, int n, double& value, double* grad) {
+  double amin2 = a[0] * a[0];
+  for (int i = 1; i < n; ++i) amin2 = std::min(amin2, a[i] * a[i]);
+  auto F = [&](double t, double& dF) {
+    double f = -1.0;
+    dF = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double r = a[i] * x[i] / (a[i] * a[i] + t);
+      f += r * r;
+      dF -= 2.0 * r * r / (a[i] * a[i] + t);
+    }
+    return f;
+  };
+  double norm = 0.0, amax = 0.0;
+  for (int i = 0; i < n; ++i) {
+    norm += x[i] * x[i];
+    amax = std::max(amax, a[i]);
+  }
+  norm = std::sqrt(norm);
+  double lo = -amin2 * (1.0 - 1e-12), hi = amax * norm + 1e-12 * amax * amax;
+  double d = 0.0;
+  if (F(lo, d) < 0.0) return false;
+  // From t = 0 (x on the surface): F is convex, so after at most one step Newton approaches
+  // the root from below, monotonically.
+  double t = 0.0;
+  for (int it = 0; it < 60; ++it) {
+    const double f = F(t, d);
+    if (std::abs(f) <= 1e-15) break;
+    if (f > 0.0)
+      lo = t;
+    else
+      hi = t;
+    double next = d < 0.0 ? t - f / d : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool done = std::abs(next - t) <= 1e-13 * (std::abs(t) + amin2);
+    t = next;
+    if (done) break;
+  }
+  double dist2 = 0.0, q = 0.0, gn = 0.0;
+  double y[3], g[3];
+  for (int i = 0; i < n; ++i) {
+    y[i] = a[i] * a[i] * x[i] / (a[i] * a[i] + t);
+    dist2 += (x[i] - y[i]) * (x[i] - y[i]);
+    q += x[i] * x[i] / (a[i] * a[i]);
+    g[i] = y[i] / (a[i] * a[i]);
+    gn += g[i] * g[i];
+  }
+  gn = std::sqrt(gn);
+  value = (q >= 1.0 ? 1.0 : -1.0) * std::sqrt(dist2);
+  for (int i = 0; i < n; ++i) grad[i] = g[i] / gn;
+  return true;
+}
+
+}  // namespace
+
+namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }  // namespace
 
@@ -49,6 +112,15 @@ InsideOutside Ellipse::insideOutside(const Eigen::Vector3d& x) const {
   const Eigen::Vector3d grad_q(2.0 * x.x() * ia2, 2.0 * x.y() * ib2, 0.0);
   const Eigen::Matrix3d hess_q = Eigen::Vector3d(2.0 * ia2, 2.0 * ib2, 0.0).asDiagonal();
   return internal::normalisedInsideOutside(q, grad_q, hess_q, std::min(a_, b_));
+}
+
+InsideOutside Ellipse::signedDistance(const Eigen::Vector3d& x) const {
+  const double a[2] = {a_, b_}, p[2] = {x.x(), x.y()};
+  double g[2];
+  InsideOutside r;
+  if (!ellipsoidDistance(a, p, 2, r.value, g)) return insideOutside(x);
+  r.gradient = Eigen::Vector3d(g[0], g[1], 0.0);
+  return r;
 }
 
 double Ellipse::boundingRadius() const { return std::max(a_, b_); }
@@ -147,6 +219,14 @@ InsideOutside Ellipsoid::insideOutside(const Eigen::Vector3d& x) const {
   const double q = x.dot(scaled);
   return internal::normalisedInsideOutside(
       q, 2.0 * scaled, (2.0 * inv_sq_).asDiagonal().toDenseMatrix(), semi_axes_.minCoeff());
+}
+
+InsideOutside Ellipsoid::signedDistance(const Eigen::Vector3d& x) const {
+  double g[3];
+  InsideOutside r;
+  if (!ellipsoidDistance(semi_axes_.data(), x.data(), 3, r.value, g)) return insideOutside(x);
+  r.gradient = Eigen::Vector3d(g[0], g[1], g[2]);
+  return r;
 }
 
 double Ellipsoid::boundingRadius() const { return semi_axes_.maxCoeff(); }

@@ -24,6 +24,7 @@ class Ellipse final : public ParametricSurface {
   /// Normalised 2-D quadric function (see the .cpp): unit gradient on the curve, -min(a, b)
   /// at the centre, C-infinity. The z component of the gradient is 0.
   InsideOutside insideOutside(const Eigen::Vector3d& x) const override;
+  InsideOutside signedDistance(const Eigen::Vector3d& x) const override;
   double boundingRadius() const override;
   /// An elliptic band of thickness 0.05 * boundingRadius() centred on z = 0.
   TriangleMesh tessellate(int resolution) const override;
@@ -56,6 +57,7 @@ class Ellipsoid final : public ParametricSurface {
   /// Normalised quadric function (see the .cpp): unit gradient on the surface, -min(a, b, c)
   /// at the centre, C-infinity.
   InsideOutside insideOutside(const Eigen::Vector3d& x) const override;
+  InsideOutside signedDistance(const Eigen::Vector3d& x) const override;
   double boundingRadius() const override;
   TriangleMesh tessellate(int resolution) const override;
 

@@ -20,8 +20,8 @@ struct ParameterBox {
 
 /// A point of the surface and its first derivatives. Columns beyond parameterCount() are 0.
 struct SurfacePoint {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();  ///< s(gamma)
-  Eigen::Vector3d n = Eigen::Vector3d::UnitZ(); ///< Outward unit normal at s(gamma).
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();   ///< s(gamma)
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();  ///< Outward unit normal at s(gamma).
   Eigen::Matrix<double, 3, 2> dp = Eigen::Matrix<double, 3, 2>::Zero();  ///< ds/dgamma
   Eigen::Matrix<double, 3, 2> dn = Eigen::Matrix<double, 3, 2>::Zero();  ///< dn/dgamma
 };
@@ -64,6 +64,10 @@ class ParametricSurface {
   /// Smooth inside/outside function, with |gradient| close to 1 near the surface (so its value
   /// approximates a signed distance in length units there).
   virtual InsideOutside insideOutside(const Eigen::Vector3d& x) const = 0;
+  /// The signed distance to the surface and its gradient where the object can give it
+  /// exactly (ellipse, ellipsoid, sphere, meshes); elsewhere insideOutside. The solver's
+  /// non-penetration rows measure the hand with it.
+  virtual InsideOutside signedDistance(const Eigen::Vector3d& x) const { return insideOutside(x); }
   /// Radius of a ball about the origin that contains the object.
   virtual double boundingRadius() const = 0;
   /// A closed triangle mesh of the surface (a polyline fan for planar objects is not
