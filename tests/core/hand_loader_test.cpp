@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <ostream>
 #include <stdexcept>
@@ -249,4 +252,51 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 }  // namespace
+
+// A collision mesh comes with its convex hull, scale applied; an unreadable one is an error
+// naming the link.
+TEST(HandLoader, CollisionMeshesCarryTheirConvexHull) {
+  const fs::path dir = fs::temp_directory_path() / "prehensile_mesh_collision_hand";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(kFixtures / "mini.hand.json", dir / "mini.hand.json");
+  std::ifstream in(kFixtures / "mini.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string palm = "<link name=\"palm\"/>";
+  const auto at = urdf.find(palm);
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(
+      at, palm.size(),
+      "<link name=\"palm\"><collision><origin xyz=\"0 0 0.5\"/><geometry><mesh filename=\"" +
+          (kRoot / "tests/data/meshes/cube.obj").string() +
+          "\" scale=\"2 3 4\"/></geometry></collision></link>");
+  std::ofstream(dir / "mini.urdf") << urdf;
+  const HandModel hand = loadHand(dir / "mini.hand.json");
+  ASSERT_EQ(hand.links[0].collisions.size(), 1u);
+  const LinkShape& s = hand.links[0].collisions[0];
+  EXPECT_EQ(s.kind, LinkShape::Kind::kMesh);
+  ASSERT_EQ(s.hull_vertices.size(), 8u);
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& v : s.hull_vertices) box.extend(v);
+  // The fixture cube is 2 wide, centred: scaled to 4 x 6 x 8.
+  EXPECT_TRUE(box.sizes().isApprox(Eigen::Vector3d(4, 6, 8), 1e-9)) << box.sizes().transpose();
+  ASSERT_GE(s.hull_planes.size(), 6u);
+  for (const Eigen::Vector4d& pl : s.hull_planes) {
+    EXPECT_NEAR(pl.head<3>().norm(), 1.0, 1e-9);
+    // Every vertex on the inner side of every face.
+    for (const Eigen::Vector3d& v : s.hull_vertices) EXPECT_LE(pl.head<3>().dot(v), pl(3) + 1e-9);
+  }
+  EXPECT_GE(s.hull_edges.size(), 12u);
+
+  urdf.replace(urdf.find("cube.obj"), 8, "broken.stl");
+  std::ofstream(dir / "mini.urdf") << urdf;
+  try {
+    loadHand(dir / "mini.hand.json");
+    FAIL() << "an unreadable collision mesh must be refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("link 'palm' collision[0]"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace prehensile

@@ -4,6 +4,8 @@
 #include "kinematics/urdf_loader.hpp"
 
 #include "internal/json_helpers.hpp"
+#include "kinematics/convex_hull.hpp"
+#include "prehensile/core/object/mesh.hpp"
 
 #include <console_bridge/console.h>
 
@@ -189,6 +191,26 @@ fs::path resolveMesh(const std::string& filename, const fs::path& urdf_dir,
   return p;
 }
 
+// A collision mesh's convex hull, scale applied: the solver's in-loop geometry for it.
+void addHull(LinkShape& shape, const std::string& where) {
+  Mesh mesh;
+  try {
+    mesh = loadMesh(shape.mesh_path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(where + ": collision mesh: " + e.what());
+  }
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) points.push_back(v.cwiseProduct(shape.mesh_scale));
+  internal::ConvexHull hull = internal::convexHull(points);
+  if (hull.vertices.empty())
+    throw std::runtime_error(where + ": collision mesh '" + shape.mesh_path.string() +
+                             "' spans no volume (flat or degenerate)");
+  shape.hull_vertices = std::move(hull.vertices);
+  shape.hull_planes = std::move(hull.planes);
+  shape.hull_edges = std::move(hull.edges);
+}
+
 LinkShape toShape(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin,
                   const fs::path& urdf_dir, const std::string& where) {
   if (!geometry) throw std::runtime_error(where + ": has no geometry");
@@ -276,8 +298,10 @@ struct TreeBuilder {
     const std::string where = display + ": link '" + ulink.name + "'";
     for (std::size_t i = 0; i < ulink.collision_array.size(); ++i) {
       const auto& c = ulink.collision_array[i];
-      link.collisions.push_back(toShape(c->geometry, c->origin, urdf_dir,
-                                        where + " collision[" + std::to_string(i) + "]"));
+      const std::string at = where + " collision[" + std::to_string(i) + "]";
+      link.collisions.push_back(toShape(c->geometry, c->origin, urdf_dir, at));
+      if (link.collisions.back().kind == LinkShape::Kind::kMesh)
+        addHull(link.collisions.back(), at);
     }
     for (std::size_t i = 0; i < ulink.visual_array.size(); ++i) {
       const auto& v = ulink.visual_array[i];
