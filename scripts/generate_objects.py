@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Writes the project's mesh objects (objects/) and the small mesh test fixtures
-(tests/data/meshes/). Deterministic, standard library only. Lengths in millimetres.
+"""Writes the project's mesh objects (objects/), the small mesh test fixtures and the large
+test objects for the interpenetration tests (tests/data/meshes/). Deterministic, standard
+library only. Lengths in millimetres.
 
     python3 scripts/generate_objects.py          # from the repository root
 """
@@ -273,6 +274,70 @@ def blob():
     return v, orient_outward(v, t)
 
 
+def loft(rings, n):
+    """Closed surface through rings of elliptic section [(a, b, z), ...] about z, from a bottom
+    pole (a = b = 0) to a top pole; orientation as revolve()."""
+    vertices = [(0.0, 0.0, rings[0][2])]
+    inner = rings[1:-1]
+    for a, b, z in inner:
+        for i in range(n):
+            t = 2 * math.pi * i / n
+            vertices.append((a * math.cos(t), b * math.sin(t), z))
+    vertices.append((0.0, 0.0, rings[-1][2]))
+    last = len(vertices) - 1
+
+    def idx(i, j):
+        return 1 + j * n + (i % n)
+
+    tris = [(0, idx(i + 1, 0), idx(i, 0)) for i in range(n)]
+    for j in range(len(inner) - 1):
+        for i in range(n):
+            a, b, c, d = idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)
+            tris += [(a, b, c), (a, c, d)]
+    tris += [(last, idx(i, len(inner) - 1), idx(i + 1, len(inner) - 1)) for i in range(n)]
+    return vertices, orient_outward(vertices, tris)
+
+
+def bottle():
+    """Mustard-bottle-like body, 96 x 58 x 191, its bounding box centred at the origin: an
+    elliptic section 96 x 58 with a rounded bottom edge up to 120 mm, rounded shoulders
+    narrowing to a round neck of radius 13, a domed cap on top."""
+    A, B, H, f, neck, n = 48.0, 29.0, 191.0, 6.0, 13.0, 64
+    rings = [(0.0, 0.0, 0.0)]
+    for k in range(0, 7):  # flat bottom, then its rounded edge
+        t = (math.pi / 2) * k / 6
+        rings.append((A - f + f * math.sin(t), B - f + f * math.sin(t), f - f * math.cos(t)))
+    for k in range(1, 13):
+        rings.append((A, B, f + (120.0 - f) * k / 12))
+    for k in range(1, 17):  # shoulders: a quarter ellipse from the body into the neck
+        t = (math.pi / 2) * k / 16
+        rings.append((neck + (A - neck) * math.cos(t), neck + (B - neck) * math.cos(t),
+                      120.0 + 40.0 * math.sin(t)))
+    for k in range(1, 7):
+        rings.append((neck, neck, 160.0 + 23.0 * k / 6))
+    for k in range(1, 8):  # domed cap
+        t = (math.pi / 2) * k / 8
+        rings.append((neck * math.cos(t), neck * math.cos(t), 183.0 + (H - 183.0) * math.sin(t)))
+    rings.append((0.0, 0.0, H))
+    rings = [(a, b, z - H / 2) for a, b, z in rings]
+    return loft(rings, n)
+
+
+def cup():
+    """Cup: a thick-walled open cylinder, outer radius 40, wall 5, height 90, bottom 5 thick,
+    flat rim; one closed solid (concave), its bounding box centred at the origin."""
+    R, wall, H, bottom, n = 40.0, 5.0, 90.0, 5.0, 64
+    z0 = -H / 2
+    prof = [(0.0, z0)]
+    for k in range(0, 11):  # outer wall, bottom edge to rim
+        prof.append((R, z0 + H * k / 10))
+    for k in range(0, 10):  # inner wall, rim to the inside bottom
+        prof.append((R - wall, z0 + H - (H - bottom) * k / 9))
+    prof.append((0.0, z0 + bottom))
+    v, t = revolve(prof, n)
+    return v, orient_outward(v, t)
+
+
 def triangulate(faces):
     out = []
     for f in faces:
@@ -328,6 +393,13 @@ def main():
         f.write(b"solid broken\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 \x00\x7f garbage")
     with open(os.path.join(data, "no_faces.obj"), "w") as f:
         f.write("# vertices only\nv 0 0 0\nv 1 0 0\nv 0 1 0\n")
+    # Large objects for the SAH's interpenetration tests (tests/data/problems/).
+    v, q = box(100.0, 60.0, 190.0)
+    write_obj(os.path.join(data, "large_box.obj"), v, q)
+    v, t = bottle()
+    write_stl_binary(os.path.join(data, "bottle.stl"), v, t)
+    v, t = cup()
+    write_obj(os.path.join(data, "cup.obj"), v, t)
     return 0
 
 

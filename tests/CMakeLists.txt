@@ -1,8 +1,9 @@
 include(GoogleTest)
 file(GLOB PREHENSILE_CORE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp")
-add_executable(core_tests ${PREHENSILE_CORE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/solution_checker.cpp)
+add_executable(core_tests ${PREHENSILE_CORE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/solution_checker.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/urdf_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/geometry_checker.cpp)
 target_link_libraries(core_tests PRIVATE prehensile_core GTest::gtest GTest::gtest_main
-  urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json)
+  urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json assimp::assimp)
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(core_tests PRIVATE PREHENSILE_DATA_DIR="${PREHENSILE_DATA_DIR}"
   PREHENSILE_CLI="$<TARGET_FILE:prehensile-cli>")

@@ -21,7 +21,8 @@ set(PREHENSILE_PLUGIN_OUTPUT_DIR "${PLUGIN_TEST_OOT_DIR}")
 add_subdirectory("${PROJECT_SOURCE_DIR}/plugins/template" "${CMAKE_CURRENT_BINARY_DIR}/template")
 
 add_executable(plugin_tests hand_plugin_test.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../support/solution_checker.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/../support/solution_checker.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../support/urdf_model.cpp)
 target_link_libraries(plugin_tests PRIVATE prehensile_core GTest::gtest GTest::gtest_main
   urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json)
 target_include_directories(plugin_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -1,16 +1,15 @@
 #include "support/solution_checker.hpp"
 
-#include <urdf_parser/urdf_parser.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "support/urdf_model.hpp"
 
 namespace prehensile::checker {
 namespace {
@@ -59,144 +58,6 @@ VectorXd vec(const json& j, const std::string& where, int size = -1) {
 Vector3d vec3(const json& j, const std::string& key, const std::string& where) {
   return vec(field(j, key, where), where + "/" + key, 3);
 }
-
-// ---- URDF and forward kinematics ----
-
-struct UJoint {
-  std::string name, parent, child;
-  enum class Type { kFixed, kRevolute, kContinuous, kPrismatic } type = Type::kFixed;
-  Isometry3d origin = Isometry3d::Identity();  // Joint frame in the parent link frame.
-  Vector3d axis = Vector3d::UnitZ();
-  bool limited = false;
-  double lower = 0.0, upper = 0.0;
-  std::string mimic;  // Master joint name, if any.
-  double multiplier = 1.0, offset = 0.0;
-};
-
-class Kinematics {
- public:
-  Kinematics(const fs::path& urdf, const std::vector<std::string>& dofs) : dofs_(dofs) {
-    std::ifstream in(urdf);
-    if (!in) throw FileError("cannot read the URDF " + urdf.string());
-    std::stringstream text;
-    text << in.rdbuf();
-    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
-    if (!model) throw FileError("cannot parse the URDF " + urdf.string());
-    root_ = model->getRoot()->name;
-    for (const auto& [name, j] : model->joints_) {
-      UJoint u;
-      u.name = name;
-      u.parent = j->parent_link_name;
-      u.child = j->child_link_name;
-      switch (j->type) {
-        case urdf::Joint::REVOLUTE:
-          u.type = UJoint::Type::kRevolute;
-          break;
-        case urdf::Joint::CONTINUOUS:
-          u.type = UJoint::Type::kContinuous;
-          break;
-        case urdf::Joint::PRISMATIC:
-          u.type = UJoint::Type::kPrismatic;
-          break;
-        case urdf::Joint::FIXED:
-          u.type = UJoint::Type::kFixed;
-          break;
-        default:
-          throw FileError("joint " + name + ": unsupported URDF joint type");
-      }
-      const urdf::Pose& pose = j->parent_to_joint_origin_transform;
-      u.origin.translation() = Vector3d(pose.position.x, pose.position.y, pose.position.z);
-      u.origin.linear() =
-          Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-              .normalized()
-              .toRotationMatrix();
-      u.axis = Vector3d(j->axis.x, j->axis.y, j->axis.z);
-      if (u.type != UJoint::Type::kFixed) {
-        if (u.axis.norm() == 0.0) throw FileError("joint " + name + ": zero axis");
-        u.axis.normalize();
-      }
-      if (j->limits && (u.type == UJoint::Type::kRevolute || u.type == UJoint::Type::kPrismatic)) {
-        u.limited = true;
-        u.lower = j->limits->lower;
-        u.upper = j->limits->upper;
-      }
-      if (j->mimic) {
-        u.mimic = j->mimic->joint_name;
-        u.multiplier = j->mimic->multiplier;
-        u.offset = j->mimic->offset;
-      }
-      parent_joint_[u.child] = name;
-      joints_[name] = u;
-    }
-    for (const auto& d : dofs_) {
-      if (!joints_.count(d)) throw FileError("hand.dofs names " + d + ", not a URDF joint");
-    }
-  }
-
-  const std::map<std::string, UJoint>& joints() const { return joints_; }
-  bool hasLink(const std::string& link) const {
-    return link == root_ || parent_joint_.count(link) > 0;
-  }
-
-  /// Joints from the root to `link`, root first.
-  std::vector<const UJoint*> chain(const std::string& link) const {
-    std::vector<const UJoint*> out;
-    std::string at = link;
-    while (at != root_) {
-      auto it = parent_joint_.find(at);
-      if (it == parent_joint_.end()) throw FileError("link " + link + " is not below the root");
-      const UJoint& j = joints_.at(it->second);
-      out.push_back(&j);
-      at = j.parent;
-      if (out.size() > joints_.size()) throw FileError("the URDF has a loop");
-    }
-    std::reverse(out.begin(), out.end());
-    return out;
-  }
-
-  /// Value of a joint at dof values q: a dof itself, a mimic of another joint, or 0 (fixed).
-  double value(const UJoint& j, const VectorXd& q, int depth = 0) const {
-    if (depth > 32) throw FileError("mimic chain too deep at joint " + j.name);
-    for (std::size_t i = 0; i < dofs_.size(); ++i) {
-      if (dofs_[i] == j.name) return q[static_cast<Eigen::Index>(i)];
-    }
-    if (!j.mimic.empty()) {
-      auto it = joints_.find(j.mimic);
-      if (it == joints_.end()) throw FileError("joint " + j.name + " mimics unknown " + j.mimic);
-      return j.multiplier * value(it->second, q, depth + 1) + j.offset;
-    }
-    if (j.type == UJoint::Type::kFixed) return 0.0;
-    throw FileError("joint " + j.name + " moves but is neither in hand.dofs nor a mimic");
-  }
-
-  static Isometry3d motion(const UJoint& j, double v) {
-    Isometry3d m = Isometry3d::Identity();
-    if (j.type == UJoint::Type::kRevolute || j.type == UJoint::Type::kContinuous) {
-      m.linear() = Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
-    } else if (j.type == UJoint::Type::kPrismatic) {
-      m.translation() = v * j.axis;
-    }
-    return m;
-  }
-
-  /// Pose of `link` in the root (palm) frame, and the origin of every chain joint.
-  Isometry3d pose(const std::string& link, const VectorXd& q,
-                  std::vector<Vector3d>* joint_origins = nullptr) const {
-    Isometry3d X = Isometry3d::Identity();
-    for (const UJoint* j : chain(link)) {
-      X = X * j->origin;
-      if (joint_origins) joint_origins->push_back(X.translation());
-      X = X * motion(*j, value(*j, q));
-    }
-    return X;
-  }
-
- private:
-  std::vector<std::string> dofs_;
-  std::string root_;
-  std::map<std::string, UJoint> joints_;
-  std::map<std::string, std::string> parent_joint_;  // child link -> joint
-};
 
 // ---- Objects: own formulas for s(gamma), the outward normal and an inside test ----
 
