@@ -93,7 +93,7 @@ TEST(GraspSynthesis, Example1WithLineThinPhalangesReachesTheIndependentOptimum) 
   text.replace(at, rel.size(), (dir / "planar_two_finger.hand.json").string());
   std::ofstream(dir / "example1_thin.json") << text;
   GraspProblem p = readProblemFile(dir / "example1_thin.json", ProblemSearchPaths{{kRoot}});
-  p.solver.starts = 24;
+  p.solver.starts = 48;  // the 0.766 grasp and its mirror are each found by seeded starts
   p.solver.threads = 2;
   p.solver.seed = 1;
   const SynthesisResult r = synthesizeGrasps(p);

@@ -22,6 +22,7 @@
 #include <string>
 #include <utility>
 
+#include "internal/shape_distance.hpp"
 #include "prehensile/core/object/cylinder.hpp"
 #include "prehensile/core/object/ellipsoid.hpp"
 #include "prehensile/core/object/mesh_surface.hpp"
@@ -522,34 +523,12 @@ struct SegmentClosest {
   Eigen::Vector3d q = Eigen::Vector3d::Zero();  ///< On the other thing.
 };
 
-/// Closest points of segments p1-q1 and p2-q2 (Ericson, 5.1.9).
+/// Closest points of segments p1-q1 and p2-q2.
 SegmentClosest segmentSegmentClosest(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
                                      const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
-  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  constexpr double kTiny = 1e-300;
   double s = 0.0, t = 0.0;
-  if (a <= kTiny && e <= kTiny) {
-    // both points
-  } else if (a <= kTiny) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= kTiny) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
+  internal::closestSegmentParameters(p1, q1, p2, q2, s, t);
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2;
   SegmentClosest r_;
   r_.t = s;
   r_.q = p2 + t * d2;
@@ -853,9 +832,14 @@ class ShapeMeshSearch final : public MeshDistanceField::TriangleSearch {
   fcl::detail::GJKSolver_libccd<double> solver_;
 };
 
-/// Depth estimate of a link shape in a mesh object from the mesh's signed distance: the
-/// largest (core radius - signed distance) over the shape's core points; 0 or negative when
-/// the core stays clear by more than its radius. Also gives the deepest core point.
+/// Depth of a link shape in a mesh object: the deepest of (a) the shape's surface points
+/// inside the mesh, by the mesh's signed distance, (b) the spheres that fill a sphere, capsule
+/// or cylinder, by their radius less the signed distance of their centre, and (c) the mesh's
+/// vertices inside the shape, by the shape's own signed distance. (a) and (b) find a corner,
+/// edge or rounded side of the shape pressed into the object; (c) an object corner or edge
+/// pressed into a flat face of the shape, which neither sees. Surface points are at most a
+/// sixteenth of the shape's smaller sides apart. 0 or negative when nothing is inside. Also
+/// gives the deepest point and its nearest object point.
 double meshDepthEstimate(const ShapeSupport& s, const MeshDistanceField& field,
                          Eigen::Vector3d& deepest, Eigen::Vector3d& surface) {
   double depth = -std::numeric_limits<double>::infinity();
@@ -869,29 +853,105 @@ double meshDepthEstimate(const ShapeSupport& s, const MeshDistanceField& field,
       surface = c.point;
     }
   };
-  constexpr int kAxisSamples = 16;
+  constexpr int kSamples = 16;
+  constexpr double kPi = 3.14159265358979323846;
+  const double r = s.dims.x(), h = s.dims.y();
   switch (s.kind) {
     case ShapeSupport::Kind::kSphere:
-      sample(Eigen::Vector3d::Zero(), s.dims.x());
+      sample(Eigen::Vector3d::Zero(), r);
       break;
     case ShapeSupport::Kind::kCapsule:
-    case ShapeSupport::Kind::kCylinder:
-      for (int i = 0; i <= kAxisSamples; ++i) {
-        const double z = s.dims.y() * (2.0 * i / kAxisSamples - 1.0);
-        sample(Eigen::Vector3d(0.0, 0.0, z), s.dims.x());
+      for (int i = 0; i <= 4 * kSamples; ++i)
+        sample(Eigen::Vector3d(0.0, 0.0, h * (2.0 * i / (4 * kSamples) - 1.0)), r);
+      break;
+    case ShapeSupport::Kind::kCylinder: {
+      // Spheres of the full radius where they fit, then the two end faces and the rims.
+      const double inner = std::max(0.0, h - r);
+      for (int i = 0; i <= 4 * kSamples; ++i)
+        sample(Eigen::Vector3d(0.0, 0.0, inner * (2.0 * i / (4 * kSamples) - 1.0)), std::min(r, h));
+      // The end faces, rims included, and the side next to each end: where the spheres'
+      // rounded ends leave the corners.
+      for (const double side : {-1.0, 1.0}) {
+        const double z = side * h;
+        for (int j = 0; j < 4 * kSamples; ++j) {
+          const double a = 2.0 * kPi * j / (4 * kSamples);
+          const Eigen::Vector3d u(std::cos(a), std::sin(a), 0.0);
+          for (int i = 1; i <= kSamples / 2; ++i)
+            sample(Eigen::Vector3d(r * i / (kSamples / 2) * u + Eigen::Vector3d(0, 0, z)), 0.0);
+          for (int i = 1; i <= kSamples / 2; ++i) {
+            const double back = std::min(2.0 * h, r) * i / (kSamples / 2);
+            sample(Eigen::Vector3d(r * u + Eigen::Vector3d(0, 0, z - side * back)), 0.0);
+          }
+        }
       }
       break;
-    case ShapeSupport::Kind::kBox:
-      for (int i = 0; i <= 4; ++i)
-        for (int j = 0; j <= 4; ++j)
-          for (int k = 0; k <= 4; ++k) {
-            const Eigen::Vector3d f(i / 2.0 - 1.0, j / 2.0 - 1.0, k / 2.0 - 1.0);
-            sample(s.dims.cwiseProduct(f), 0.0);
-          }
+    }
+    case ShapeSupport::Kind::kBox: {
+      // The corners and edges finely (a tilted box enters a face edge or corner first), the
+      // faces coarsely: an object bump against a face is (c)'s.
+      const int n = 4 * kSamples;
+      for (int axis = 0; axis < 3; ++axis)
+        for (const double s1 : {-1.0, 1.0})
+          for (const double s2 : {-1.0, 1.0})
+            for (int i = 0; i <= n; ++i) {
+              Eigen::Vector3d f;
+              f(axis) = 2.0 * i / n - 1.0;
+              f((axis + 1) % 3) = s1;
+              f((axis + 2) % 3) = s2;
+              sample(s.dims.cwiseProduct(f), 0.0);
+            }
+      for (int axis = 0; axis < 3; ++axis)
+        for (const double side : {-1.0, 1.0})
+          for (int i = 1; i < kSamples / 2; ++i)
+            for (int j = 1; j < kSamples / 2; ++j) {
+              Eigen::Vector3d f;
+              f(axis) = side;
+              f((axis + 1) % 3) = 4.0 * i / kSamples - 1.0;
+              f((axis + 2) % 3) = 4.0 * j / kSamples - 1.0;
+              sample(s.dims.cwiseProduct(f), 0.0);
+            }
       break;
+    }
     case ShapeSupport::Kind::kNone:
       sample(Eigen::Vector3d::Zero(), 0.0);
       break;
+  }
+  // (c) the mesh's vertices and points along its edges inside the shape.
+  if (s.kind == ShapeSupport::Kind::kBox || s.kind == ShapeSupport::Kind::kCylinder ||
+      s.kind == ShapeSupport::Kind::kCapsule) {
+    const Eigen::Isometry3d X_SW = s.X_WS.inverse();
+    const double reach = s.kind == ShapeSupport::Kind::kBox ? s.dims.norm() : h + r;
+    const double step =
+        (s.kind == ShapeSupport::Kind::kBox ? s.dims.minCoeff() : std::min(r, h)) / kSamples;
+    const Eigen::Vector3d c = s.X_WS.translation();
+    const Mesh& mesh = field.mesh();
+    std::vector<Eigen::Vector3d> points;
+    for (const Eigen::Vector3i& t : mesh.triangles)
+      for (int e = 0; e < 3; ++e) {
+        const Eigen::Vector3d& a = mesh.vertices[t(e)];
+        const Eigen::Vector3d& b = mesh.vertices[t((e + 1) % 3)];
+        // Segment a-b against the shape's bounding sphere.
+        const Eigen::Vector3d ab = b - a;
+        const double len2 = ab.squaredNorm();
+        const double f = len2 > 0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+        if ((a + f * ab - c).squaredNorm() > reach * reach) continue;
+        const int n = std::min(4096, static_cast<int>(std::ceil(std::sqrt(len2) / step)));
+        for (int i = 0; i <= n; ++i) points.push_back(a + ab * (n > 0 ? double(i) / n : 0.0));
+      }
+    Eigen::Vector3d g;
+    for (const Eigen::Vector3d& v : points) {
+      if ((v - c).squaredNorm() > reach * reach) continue;
+      const Eigen::Vector3d x = X_SW * v;
+      const double sd =
+          s.kind == ShapeSupport::Kind::kBox        ? internal::boxSignedDistance(x, s.dims, g)
+          : s.kind == ShapeSupport::Kind::kCylinder ? internal::cylinderSignedDistance(x, r, h, g)
+                                                    : internal::capsuleSignedDistance(x, r, h, g);
+      if (-sd > depth) {
+        depth = -sd;
+        surface = v;
+        deepest = s.X_WS * (x - sd * g);
+      }
+    }
   }
   return depth;
 }

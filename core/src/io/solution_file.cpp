@@ -218,7 +218,7 @@ std::string serializeDocument(const GraspProblem& problem, const SynthesisResult
       {"starts", st.starts},      {"feasible", st.feasible},
       {"distinct", st.distinct},  {"wall_time_ms", internal::numberJson(st.wall_time_ms)},
       {"threads", st.threads},    {"seed", st.seed},
-      {"cancelled", st.cancelled}};
+      {"cancelled", st.cancelled}, {"rejected_for_clearance", st.rejected_for_clearance}};
   return internal::prettyJson(root);
 }
 
@@ -664,6 +664,7 @@ class SolutionReader {
     count("feasible", st.feasible);
     count("distinct", st.distinct);
     count("threads", st.threads);
+    count("rejected_for_clearance", st.rejected_for_clearance);
     if (j.contains("wall_time_ms"))
       st.wall_time_ms = r_.number(j["wall_time_ms"], at / "wall_time_ms", true);
     if (j.contains("seed")) {

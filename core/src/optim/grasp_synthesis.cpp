@@ -676,6 +676,17 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
   return out;
 }
 
+double clearanceTolerance(const HandModel& hand) {
+  HandState st(hand);
+  forwardKinematics(hand, Eigen::VectorXd::Zero(hand.dofCount()), st);
+  double reach = 0.0;
+  for (const Finger& f : hand.fingers)
+    reach = std::max(reach, (st.X_PL[f.tip_link] * f.contact.p_T).norm());
+  for (const Link& l : hand.links)
+    for (const LinkShape& s : l.collisions) reach = std::max(reach, s.X_LS.translation().norm());
+  return 1e-3 * reach;
+}
+
 bool sameGrasp(const GraspSolution& a, const GraspSolution& b, double length_scale) {
   const double angle_tol = 1e-3;
   auto close = [&](const VectorXd& x, const VectorXd& y) {
@@ -692,20 +703,53 @@ bool sameGrasp(const GraspSolution& a, const GraspSolution& b, double length_sca
 namespace {
 
 // The solution's clearances at the touching and grasping hands, each fingertip excluded around
-// its actual contact point (the pad point for pads).
-void fillClearance(const GraspProblem& problem, const ClearanceChecker& checker, HandState& state,
+// its actual contact point (the pad point for pads). A feasible solution that the exact check
+// finds deeper than the tolerance inside the object or itself becomes infeasible; returns
+// true then.
+bool fillClearance(const GraspProblem& problem, const ClearanceChecker& checker, HandState& state,
                    GraspSolution& s) {
   ClearanceRequest request;
   for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
-  for (const SolvedContact& c : s.contacts) request.p_T_contacts[c.finger] = c.p_T;
+  // The same fingertip region as the solver's rows: a pad contact's is measured from the
+  // pad's pole, wherever on the pad the contact lies.
+  for (const SolvedContact& c : s.contacts) {
+    const FingertipPad& pad = problem.hand->fingers[c.finger].contact.pad;
+    request.p_T_contacts[c.finger] =
+        c.beta_size > 0 ? Eigen::Vector3d(pad.center_T + pad.radius * pad.axis_T) : c.p_T;
+  }
   forwardKinematics(*problem.hand, s.q_touching, state);
   const ClearanceResult touching = checker.compute(state, s.X_WP, request);
   forwardKinematics(*problem.hand, s.q_grasping, state);
+  // At grasping the contact springs push the tip links in (kinestatic-model.md, (3)): only the
+  // other links count.
+  request.tip_exclusion_radius = 1e30;
   const ClearanceResult grasping = checker.compute(state, s.X_WP, request);
   s.clearance = touching.min_distance;
   s.clearance_grasping = grasping.min_distance;
   s.clearance_finger_finger = std::min(touching.min_finger_finger, grasping.min_finger_finger);
   s.clearance_finger_palm = std::min(touching.min_finger_palm, grasping.min_finger_palm);
+  if (!s.feasible) return false;
+  const double tol = clearanceTolerance(*problem.hand);
+  auto reject = [&](const ClearanceResult* r, double value, const char* group, const char* what) {
+    if (!(value < -tol)) return;
+    ConstraintViolation v;
+    v.group = group;
+    v.value = -value;
+    std::string link;
+    if (r && r->closest_link >= 0) link = problem.hand->links[r->closest_link].name + " ";
+    v.detail = std::string("exact post-check: ") + link + what + " by " + std::to_string(-value) +
+               " " + problem.hand->length_unit + " (tolerance " + std::to_string(tol) + ")";
+    s.violations.push_back(v);
+    s.max_violation = std::max(s.max_violation, -value);
+    s.feasible = false;
+  };
+  const std::string object_group = toString(ConstraintGroup::kPenetration);
+  const std::string self_group = toString(ConstraintGroup::kSelfCollision);
+  reject(&touching, s.clearance, object_group.c_str(), "inside the object at touching");
+  reject(&grasping, s.clearance_grasping, object_group.c_str(), "inside the object at grasping");
+  reject(nullptr, s.clearance_finger_finger, self_group.c_str(), "fingers overlap");
+  reject(nullptr, s.clearance_finger_palm, self_group.c_str(), "a finger overlaps the palm");
+  return !s.feasible;
 }
 
 }  // namespace
@@ -723,7 +767,7 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   std::vector<bool> done(starts, false);
   std::atomic<int> next{0};
   std::mutex mutex;
-  int finished = 0, feasible = 0;
+  int finished = 0, feasible = 0, rejected_for_clearance = 0;
   GraspSolution best;
   bool has_best = false;
   std::exception_ptr error;
@@ -742,15 +786,17 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
         const int i = next.fetch_add(1);
         if (i >= starts) return;
         StartOutcome o = runStart(formulation, i, options.cancel);
+        bool rejected = false;
         if (options.compute_clearance && !o.cancelled && o.solution.feasible) {
           if (!checker) {
             checker.emplace(*problem.hand, *problem.object);
             state.emplace(*problem.hand);
           }
-          fillClearance(problem, *checker, *state, o.solution);
+          rejected = fillClearance(problem, *checker, *state, o.solution);
         }
         std::lock_guard<std::mutex> lock(mutex);
         if (o.cancelled) return;  // an interrupted start says nothing
+        if (rejected) ++rejected_for_clearance;
         outcomes[i] = std::move(o);
         done[i] = true;
         ++finished;
@@ -787,6 +833,7 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   SynthesisResult result;
   result.stats.starts = finished;
   result.stats.feasible = feasible;
+  result.stats.rejected_for_clearance = rejected_for_clearance;
   result.stats.threads = threads;
   result.stats.seed = problem.solver.seed;
   result.stats.cancelled = options.cancel && options.cancel->load();

@@ -6,9 +6,11 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "internal/rotation.hpp"
+#include "optim/penetration_constraints.hpp"
 #include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 #include "prehensile/core/object/mesh_distance_grid.hpp"
@@ -20,6 +22,7 @@ using Eigen::Matrix3d;
 using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
+using internal::PathJoint;
 using internal::skew;
 
 std::string toString(ConstraintGroup group) {
@@ -30,6 +33,8 @@ std::string toString(ConstraintGroup group) {
       return "normal alignment (2)";
     case ConstraintGroup::kPenetration:
       return "no interpenetration (3)";
+    case ConstraintGroup::kSelfCollision:
+      return "no self-collision";
     case ConstraintGroup::kObjectBalance:
       return "object equilibrium (9)";
     case ConstraintGroup::kFrictionCone:
@@ -49,22 +54,6 @@ std::string toString(ConstraintGroup group) {
 }
 
 namespace {
-
-/// A revolute joint on a kinematic path, with the dof that drives it.
-struct PathJoint {
-  int joint = -1;
-  int dof = -1;
-  double multiplier = 1.0;
-};
-
-/// A point fixed in a link, tested against the object's inside/outside function (3).
-struct SamplePoint {
-  int link = -1;
-  Vector3d p_L = Vector3d::Zero();
-  double margin = 0.0;  ///< required clearance of the point (the phalanx radius)
-  int contact = -1;     ///< contact whose finger carries it; -1 for the palm
-  std::string name;
-};
 
 /// The tangent-plane test of the paper's (3): joint origin on the outer side of the
 /// tangent plane at its finger's contact.
@@ -123,8 +112,9 @@ struct KinestaticProblem::Impl {
   ProblemScales S;
   std::vector<ContactData> contacts;
   std::vector<std::vector<PathJoint>> link_path;  ///< revolute joints root -> link
-  std::vector<SamplePoint> samples_touching, samples_grasping, samples_palm;
   std::vector<PlaneTest> plane_tests;
+  /// (3) for the whole hand and the hand's self-collision (penetration_constraints.hpp).
+  internal::PenetrationConstraints penetration;
   std::vector<bool> dof_active;  ///< dof moves a contact's finger
   VectorXd kq, tau_min, tau_max;
   VectorXd lb, ub;
@@ -155,6 +145,7 @@ struct KinestaticProblem::Impl {
   explicit Impl(std::shared_ptr<const GraspProblem> p);
   void buildLayout();
   void buildSamples();
+  void buildPenetration();
   void buildRows();
   void buildBounds();
   void evaluate(const VectorXd& y, bool grad);
@@ -223,6 +214,10 @@ KinestaticProblem::Impl::Impl(std::shared_ptr<const GraspProblem> p) : problem(s
     c.nu = cs.torsional_friction;
     c.align = cs.align_normal;
     c.use_pad = cs.use_pad && f.contact.pad.enabled;
+    // A rounded pad that touches a smooth surface shares its tangent plane there: without (2)
+    // the pad sphere would cut into the object beside the contact point. (A pad of no extent
+    // is the fixed point at its pole and keeps the problem's choice.)
+    if (c.use_pad && c.pad.max_angle > 0) c.align = true;
     c.pad = f.contact.pad;
     c.path = link_path[c.tip_link];
     for (const PathJoint& pj : c.path) dof_active[pj.dof] = true;
@@ -271,21 +266,9 @@ KinestaticProblem::Impl::Impl(std::shared_ptr<const GraspProblem> p) : problem(s
 
   buildLayout();
   buildSamples();
+  buildPenetration();
   buildRows();
   buildBounds();
-  if (const auto* mesh = dynamic_cast<const MeshSurface*>(object)) {
-    // Spacing: half the thinnest sampled phalanx radius (the rows are exact within about two
-    // spacings of activity); padding: past the thickest one, so that every sample beyond the
-    // grid is proven clear by the mesh's bounding box alone.
-    double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
-    for (const auto* list : {&samples_touching, &samples_grasping, &samples_palm})
-      for (const SamplePoint& sp : *list) {
-        if (sp.margin > 0.0) r_min = std::min(r_min, sp.margin);
-        r_max = std::max(r_max, sp.margin);
-      }
-    const double spacing = 0.5 * (std::isfinite(r_min) ? r_min : 0.1 * S.length);
-    grid = &mesh->field()->grid(spacing, r_max + 2.0 * spacing);
-  }
   st_t = HandState(*hand);
   st_g = HandState(*hand);
   eq.resize(eq_rows.size());
@@ -323,66 +306,149 @@ void KinestaticProblem::Impl::buildLayout() {
 }
 
 void KinestaticProblem::Impl::buildSamples() {
-  const int ns = std::max(problem->phalanx_samples, 1);
-  // Radius of a link's collision geometry: the margin its axis points must keep.
-  // The margin an axis point keeps: the link's radius, the same rule as the clearance check.
-  auto linkRadius = [&](int link) { return prehensile::linkRadius(hand->links[link]); };
+  // The paper's tangent-plane test (3) at every revolute joint origin of a contact's finger.
   for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
-    const ContactData& c = contacts[ci];
-    const Finger& f = hand->fingers[c.finger];
-    // Segments between consecutive link origins of the chain, each fixed in its parent link,
-    // starting at the first moving link; the last one runs to the contact point.
-    int first_moving = -1;
-    for (std::size_t k = 0; k < f.joints.size(); ++k)
-      if (hand->joints[f.joints[k]].type == JointType::kRevolute) {
-        first_moving = static_cast<int>(k);
-        break;
-      }
-    if (first_moving < 0) continue;
-    for (std::size_t k = first_moving; k < f.links.size(); ++k) {
-      const int link = f.links[k];
-      const bool tip = link == c.tip_link;
-      const Vector3d end = tip ? c.p_T : hand->joints[f.joints[k + 1]].X_PJ.translation();
-      const double len = end.norm();
-      const double radius = linkRadius(link);
-      const std::string base = f.name + "/" + hand->links[link].name;
-      // Joint origin: the paper's tangent-plane test, and the inside/outside test.
-      if (hand->links[link].parent_joint >= 0 &&
-          hand->joints[hand->links[link].parent_joint].type == JointType::kRevolute)
-        plane_tests.push_back({static_cast<int>(ci), link, base + " origin"});
-      if (len < 1e-9 * S.length) {
-        continue;
-      }
-      // Near the contact the fingertip touches by design: stop short of it.
-      double stop = 1.0;
-      if (tip) {
-        const double exclusion = defaultTipExclusion(len, radius);
-        stop = std::max(0.0, 1.0 - exclusion / len);
-      }
-      for (int s = 0; s <= ns; ++s) {
-        const double lambda = stop * static_cast<double>(s) / ns;
-        if (tip && s == ns && stop <= 0) break;
-        SamplePoint sp{link, lambda * end, radius, static_cast<int>(ci),
-                       base + " at " + std::to_string(lambda).substr(0, 4)};
-        samples_touching.push_back(sp);
-        if (!tip) samples_grasping.push_back(sp);
-      }
+    const Finger& f = hand->fingers[contacts[ci].finger];
+    for (const int link : f.links) {
+      const int pj = hand->links[link].parent_joint;
+      if (pj >= 0 && hand->joints[pj].type == JointType::kRevolute)
+        plane_tests.push_back(
+            {static_cast<int>(ci), link, f.name + "/" + hand->links[link].name + " origin"});
     }
   }
-  // Palm: corners and face centres of its boxes.
-  for (const LinkShape& s : hand->links[0].collisions) {
-    if (s.kind != LinkShape::Kind::kBox) continue;
-    const Vector3d h = 0.5 * s.size;
-    for (int ix = -1; ix <= 1; ++ix)
-      for (int iy = -1; iy <= 1; ++iy)
-        for (int iz = -1; iz <= 1; ++iz) {
-          const int nz = (ix != 0) + (iy != 0) + (iz != 0);
-          if (nz == 2) continue;  // keep corners (3) and face centres (1)
-          if (nz == 0) continue;
-          const Vector3d p = s.X_LS * Vector3d(ix * h.x(), iy * h.y(), iz * h.z());
-          samples_palm.push_back({0, p, 0.0, -1, "palm"});
-        }
+}
+
+void KinestaticProblem::Impl::buildPenetration() {
+  using internal::HandSphere;
+  using internal::PenetrationRow;
+  // Edge points and object samples: a thirtieth of the object's size, and no coarser than the
+  // hand's thinnest rounded part.
+  double r_min = std::numeric_limits<double>::infinity();
+  for (const Link& link : hand->links)
+    for (const LinkShape& s : link.collisions)
+      if (s.kind != LinkShape::Kind::kBox && s.kind != LinkShape::Kind::kMesh)
+        r_min = std::min(r_min, s.size.x());
+  const double spacing = std::min(S.length / 30.0, std::isfinite(r_min) ? r_min : S.length);
+  std::vector<internal::LinkCollision> links = internal::buildLinkCollisions(*hand, spacing);
+
+  // The fingertip region each contact leaves out: the part of its tip link beyond a plane
+  // normal to the phalanx, defaultTipExclusion before the contact point (clearance.hpp).
+  struct Exclusion {
+    Vector3d axis;
+    double keep_below;
+  };
+  std::vector<std::optional<Exclusion>> exclusion(hand->links.size());
+  for (const ContactData& c : contacts) {
+    const Vector3d p_ref =
+        c.use_pad ? Vector3d(c.pad.center_T + c.pad.radius * c.pad.axis_T) : c.p_T;
+    const double len = p_ref.norm();
+    if (len <= 0) continue;
+    const double ex = defaultTipExclusion(len, linkRadius(hand->links[c.tip_link]));
+    exclusion[c.tip_link] = Exclusion{p_ref / len, len - ex};
   }
+  std::vector<PenetrationRow> rows;
+  std::vector<internal::LinkCollision> cut_links;
+  cut_links.reserve(hand->links.size());  // rows point into it: no reallocation
+  for (std::size_t l = 0; l < links.size(); ++l) {
+    if (links[l].empty()) continue;
+    const bool moves = !link_path[l].empty();
+    for (const bool touching : {true, false}) {
+      if (!touching && !moves) continue;  // the palm and what is fixed to it: one pose
+      // At grasping the contact's tip link is pushed into the object by the contact spring,
+      // which stands for the pad's deformation (kinestatic-model.md, (3)): it is left out.
+      if (!touching && exclusion[l]) continue;
+      const internal::LinkCollision* lc = &links[l];
+      if (exclusion[l]) {
+        cut_links.push_back(internal::buildLinkCollision(
+            internal::cutShapesAtPlane(hand->links[l].collisions, exclusion[l]->axis,
+                                       exclusion[l]->keep_below),
+            static_cast<int>(l), spacing));
+        lc = &cut_links.back();
+      }
+      PenetrationRow row;
+      row.kind = PenetrationRow::Kind::kObject;
+      row.touching = touching;
+      row.spheres_a = lc->spheres;
+      for (const internal::ConvexPiece& p : lc->pieces) row.pieces_a.push_back(&p);
+      if (row.spheres_a.empty() && row.pieces_a.empty()) continue;
+      row.name = hand->links[l].name + (moves ? (touching ? " (touching)" : " (grasping)") : "");
+      rows.push_back(std::move(row));
+    }
+  }
+
+  // Self-collision: each pair of fingers, and each finger against the palm and what is fixed
+  // to it, the finger's first link with geometry excepted (it is mounted on the palm).
+  // Capsules meet capsules; edge points and spheres meet the other side's solids.
+  auto addSide = [&](const std::vector<int>& side_links, std::vector<HandSphere>& spheres,
+                     std::vector<const internal::ConvexPiece*>& pieces,
+                     std::vector<internal::HandCapsule>& capsules) {
+    for (const int l : side_links) {
+      for (const HandSphere& s : links[l].spheres) spheres.push_back(s);
+      for (const internal::ConvexPiece& p : links[l].pieces) pieces.push_back(&p);
+      for (const internal::HandCapsule& c : links[l].capsules) capsules.push_back(c);
+    }
+  };
+  std::vector<std::vector<int>> finger_links(hand->fingers.size());
+  std::vector<int> fixed_links;
+  for (std::size_t l = 0; l < links.size(); ++l)
+    if (!links[l].empty() && link_path[l].empty()) fixed_links.push_back(static_cast<int>(l));
+  for (std::size_t fi = 0; fi < hand->fingers.size(); ++fi)
+    for (const int l : hand->fingers[fi].links)
+      if (!links[l].empty() && !link_path[l].empty()) finger_links[fi].push_back(l);
+  for (const bool touching : {true, false}) {
+    const std::string when = touching ? " (touching)" : " (grasping)";
+    for (std::size_t fa = 0; fa < finger_links.size(); ++fa) {
+      for (std::size_t fb = fa + 1; fb < finger_links.size(); ++fb) {
+        PenetrationRow row;
+        row.kind = PenetrationRow::Kind::kSelf;
+        row.touching = touching;
+        addSide(finger_links[fa], row.spheres_a, row.pieces_a, row.capsules_a);
+        addSide(finger_links[fb], row.spheres_b, row.pieces_b, row.capsules_b);
+        if (row.spheres_a.empty() || row.spheres_b.empty()) continue;
+        row.name = "fingers " + hand->fingers[fa].name + " and " + hand->fingers[fb].name + when;
+        rows.push_back(std::move(row));
+      }
+      if (finger_links[fa].size() < 2 || fixed_links.empty()) continue;
+      PenetrationRow row;
+      row.kind = PenetrationRow::Kind::kSelf;
+      row.touching = touching;
+      addSide({finger_links[fa].begin() + 1, finger_links[fa].end()}, row.spheres_a, row.pieces_a,
+              row.capsules_a);
+      addSide(fixed_links, row.spheres_b, row.pieces_b, row.capsules_b);
+      row.name = "finger " + hand->fingers[fa].name + " and palm" + when;
+      rows.push_back(std::move(row));
+    }
+  }
+
+  bool any_piece = false;
+  for (const internal::LinkCollision& lc : links) any_piece = any_piece || !lc.pieces.empty();
+  for (const internal::LinkCollision& lc : cut_links) any_piece = any_piece || !lc.pieces.empty();
+  const MeshDistanceGrid* mesh_grid = nullptr;
+  if (const auto* mesh = dynamic_cast<const MeshSurface*>(object)) {
+    // Exact within a spacing or two of where a row can be active (mesh_distance_grid.hpp);
+    // padded past the thickest sphere so that every query beyond it is proven clear.
+    double r_max = 0.0;
+    for (const internal::LinkCollision& lc : links)
+      for (const HandSphere& s : lc.spheres) r_max = std::max(r_max, s.radius);
+    const double grid_spacing = 0.5 * (std::isfinite(r_min) ? r_min : spacing);
+    mesh_grid = &mesh->field()->grid(grid_spacing, r_max + 0.1 * S.length + 2.0 * grid_spacing);
+  }
+  internal::PenetrationConstraints::Settings settings;
+  // The soft minimum stays within t log(N) of the true minimum (a fraction of a millimetre
+  // for a hand of a few centimetres beside its object); past B a term counts for nothing.
+  settings.temperature = 2e-3 * S.length;
+  settings.band = 0.1 * S.length;
+  std::vector<std::vector<PathJoint>> paths = link_path;
+  penetration = internal::PenetrationConstraints(
+      *hand, *object, mesh_grid, std::move(paths), std::move(links), std::move(cut_links),
+      std::move(rows),
+      any_piece ? internal::ObjectSamples(*object, S.length / 15.0) : internal::ObjectSamples(),
+      settings);
+  // Pairs that overlap at the rest pose (clamped into the limits) never count.
+  HandState rest(*hand);
+  VectorXd q0 = VectorXd::Zero(m).cwiseMax(hand->dof_lower).cwiseMin(hand->dof_upper);
+  forwardKinematics(*hand, q0, rest);
+  penetration.excludeOverlapping(rest);
 }
 
 void KinestaticProblem::Impl::buildRows() {
@@ -435,15 +501,14 @@ void KinestaticProblem::Impl::buildRows() {
   for (const PlaneTest& p : plane_tests)
     in_rows.push_back({ConstraintGroup::kPenetration, S.length, len_unit,
                        p.name + " behind the tangent plane (touching)", true});
-  for (const SamplePoint& s : samples_touching)
+  for (const internal::PenetrationRow& row : penetration.rows())
     in_rows.push_back(
-        {ConstraintGroup::kPenetration, S.length, len_unit, s.name + " inside (touching)", true});
-  for (const SamplePoint& s : samples_grasping)
-    in_rows.push_back(
-        {ConstraintGroup::kPenetration, S.length, len_unit, s.name + " inside (grasping)"});
-  for (const SamplePoint& s : samples_palm)
-    in_rows.push_back(
-        {ConstraintGroup::kPenetration, S.length, len_unit, s.name + " inside", true});
+        {row.kind == internal::PenetrationRow::Kind::kObject ? ConstraintGroup::kPenetration
+                                                             : ConstraintGroup::kSelfCollision,
+         S.length, len_unit,
+         row.name + (row.kind == internal::PenetrationRow::Kind::kObject ? " inside the object"
+                                                                         : " overlap"),
+         row.touching});
 }
 
 void KinestaticProblem::Impl::buildBounds() {
@@ -938,26 +1003,25 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
     }
     ++ii;
   }
-  // (3) sampled phalanx points: inside/outside value at least the phalanx radius.
-  auto sampleRows = [&](const std::vector<SamplePoint>& samples, const HandState& st, int qoff) {
-    for (const SamplePoint& s : samples) {
-      pointEval(st, s.link, s.p_L, grad, et);
-      // Through the grid: exact unless provably a spacing or more clear of the margin.
-      const InsideOutside io =
-          grid ? grid->query(et.x, s.margin + grid->spacing()) : object->insideOutside(et.x);
-      in(ii) = (s.margin - io.value) / S.length;
-      if (grad) {
-        auto row = in_jac.row(ii);
-        row.segment(qoff, m) = -(io.gradient.transpose() * et.J) / S.length;
-        row.segment(L.palm, L.palm_size) =
-            -(io.gradient.transpose() * et.P.leftCols(L.palm_size)) / S.length;
-      }
+  // (3) the whole hand outside the object, and no finger inside another or the palm:
+  // soft-minimum clearances >= 0.
+  {
+    internal::PoseContext pose;
+    pose.R = R;
+    pose.t = t;
+    pose.dR = &dR;
+    pose.n_rot = n_rot;
+    pose.planar = planar;
+    for (int r = 0; r < static_cast<int>(penetration.rows().size()); ++r) {
+      const bool touching = penetration.rows()[r].touching;
+      pose.state = touching ? &st_t : &st_g;
+      const internal::RowColumns cols{touching ? L.q_touching : L.q_grasping, L.palm, L.palm_size};
+      const double clearance = penetration.evaluate(r, pose, cols, in_jac.row(ii), grad);
+      in(ii) = -clearance / S.length;
+      if (grad) in_jac.row(ii) /= -S.length;
       ++ii;
     }
-  };
-  sampleRows(samples_touching, st_t, L.q_touching);
-  sampleRows(samples_grasping, st_g, L.q_grasping);
-  sampleRows(samples_palm, st_t, L.q_touching);
+  }
 
   (void)ii;
   (void)ie;

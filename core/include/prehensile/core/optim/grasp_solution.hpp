@@ -67,6 +67,10 @@ struct SynthesisStats {
   int threads = 1;
   unsigned long long seed = 0;
   bool cancelled = false;
+  /// Starts whose optimum met every constraint row but whose exact post-check (FCL, clearance
+  /// below minus clearanceTolerance) found the hand inside the object or inside itself: they
+  /// are reported infeasible.
+  int rejected_for_clearance = 0;
 };
 
 /// Why a problem found no feasible grasp: which constraint groups, relaxed alone, let a

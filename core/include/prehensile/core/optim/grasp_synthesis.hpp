@@ -61,6 +61,11 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
 /// The RNG seed of start `index` for a run seeded with `seed` (splitmix64).
 std::uint64_t startSeed(std::uint64_t seed, int index);
 
+/// How deep the exact post-check lets any part of a feasible grasp's hand lie inside the
+/// object or inside itself: 1e-3 of the hand's size (its longest reach from the palm origin to
+/// a fingertip contact point at the zero configuration), in the hand's length unit.
+double clearanceTolerance(const HandModel& hand);
+
 /// Whether two feasible solutions are the same grasp (configurations and palm pose close).
 bool sameGrasp(const GraspSolution& a, const GraspSolution& b, double length_scale);
 

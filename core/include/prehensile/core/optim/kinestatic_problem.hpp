@@ -45,7 +45,8 @@ struct ProblemScales {
 enum class ConstraintGroup {
   kReachability,   // (1)
   kAlignment,      // (2)
-  kPenetration,    // (3)
+  kPenetration,    // (3), the whole hand against the object
+  kSelfCollision,  // finger against finger or palm
   kObjectBalance,  // (9)
   kFrictionCone,   // (10)
   kHandBalance,    // (13)
