@@ -241,9 +241,12 @@ int runSolve(const std::vector<std::string>& args) {
   SynthesisOptions options;
   options.cancel = &g_cancel;
   options.progress = [&](const SynthesisProgress& p) { display.update(p); };
-  if (!a.quiet)
+  if (!a.quiet) {
+    for (const std::string& w : problem.hand->warnings)
+      std::fprintf(stderr, "warning: hand %s: %s\n", problem.hand->name.c_str(), w.c_str());
     std::fprintf(stderr, "solving %s: %s, %d starts\n", problem_path.string().c_str(),
                  problem.name.c_str(), problem.solver.starts);
+  }
 
   SynthesisResult result;
   try {

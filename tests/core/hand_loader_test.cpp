@@ -299,4 +299,18 @@ TEST(HandLoader, CollisionMeshesCarryTheirConvexHull) {
   }
 }
 
+// Links the solver cannot see are named once, when the hand loads; frames between coincident
+// joints (the SAH's abduction links) are not.
+TEST(HandLoader, LinksWithoutCollisionGeometryAreNamed) {
+  EXPECT_TRUE(loadHand(kSah).warnings.empty());
+  EXPECT_TRUE(loadHand(kPlanar).warnings.empty());
+  const HandModel mini = loadHand(kFixtures / "mini.hand.json");
+  std::string all;
+  for (const std::string& w : mini.warnings) all += w + "\n";
+  for (const char* link : {"'palm'", "'f1_l1'", "'f1_l2'"})
+    EXPECT_NE(all.find(std::string("link ") + link + " has no collision geometry"),
+              std::string::npos)
+        << all;
+}
+
 }  // namespace prehensile

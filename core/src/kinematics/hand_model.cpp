@@ -471,6 +471,26 @@ HandModel loadHand(const fs::path& sidecar_path) {
   }
 
   if (hand.planar) checkPlanar(sc, hand);
+
+  // Geometry the non-penetration rows cannot see: the palm, and every finger link that spans a
+  // length (to its child joint or its contact point) without collision shapes. Frames between
+  // coincident joints carry none by design.
+  auto noGeometry = [&](int link) {
+    hand.warnings.push_back("link '" + hand.links[static_cast<std::size_t>(link)].name +
+                            "' has no collision geometry: the solver cannot keep it out of "
+                            "the object or the other fingers");
+  };
+  if (hand.links.front().collisions.empty()) noGeometry(0);
+  for (const Finger& finger : hand.fingers)
+    for (std::size_t k = 0; k < finger.links.size(); ++k) {
+      const int link = finger.links[k];
+      if (!hand.links[static_cast<std::size_t>(link)].collisions.empty()) continue;
+      const Eigen::Vector3d end =
+          k + 1 < finger.links.size()
+              ? hand.joints[static_cast<std::size_t>(finger.joints[k + 1])].X_PJ.translation()
+              : Eigen::Vector3d(finger.contact.p_T);
+      if (end.norm() > 0.0) noGeometry(link);
+    }
   return hand;
 }
 

@@ -108,6 +108,9 @@ struct HandModel {
   Eigen::VectorXd default_joint_stiffness;  ///< torque per rad, in dof order
   Eigen::VectorXd default_torque_min, default_torque_max;  ///< in dof order
   std::vector<Finger> fingers;
+  /// What loading noticed but did not refuse, one sentence each (e.g. a phalanx with no
+  /// collision geometry, which the solver then cannot keep out of the object).
+  std::vector<std::string> warnings;
 
   int dofCount() const { return static_cast<int>(dof_names.size()); }
   int fingerCount() const { return static_cast<int>(fingers.size()); }
