@@ -92,7 +92,8 @@ struct GraspProblem {
   Eigen::Matrix<double, 6, 1> external_wrench = Eigen::Matrix<double, 6, 1>::Zero();
   bool has_palm_bounds = false;
   PalmBounds palm_bounds;
-  /// Sample points per phalanx for the in-loop interpenetration test (3).
+  /// Accepted from older problem files and ignored: the whole-hand rows of (3) choose their
+  /// own sampling (docs/collision.md).
   int phalanx_samples = 4;
   SolverSettings solver;
   /// Optional hand-specific guesses (set from the hand's plugin); empty: generic guesses.
