@@ -19,7 +19,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -213,8 +215,12 @@ void ObjectSamples::forEachInBox(const Eigen::Vector3d& lo, const Eigen::Vector3
   if (points_.empty()) return;
   Eigen::Vector3i a, b;
   for (int k = 0; k < 3; ++k) {
-    a(k) = std::max(0, static_cast<int>(std::floor((lo(k) - origin_(k)) / cell_)));
-    b(k) = std::min(cells_(k) - 1, static_cast<int>(std::floor((hi(k) - origin_(k)) / cell_)));
+    // In cell units, clamped before the cast (a box far off, or not a number, meets nothing).
+    const double fa = std::floor((lo(k) - origin_(k)) / cell_);
+    const double fb = std::floor((hi(k) - origin_(k)) / cell_);
+    if (!(fa <= cells_(k) - 1) || !(fb >= 0)) return;
+    a(k) = fa > 0 ? static_cast<int>(fa) : 0;
+    b(k) = fb < cells_(k) - 1 ? static_cast<int>(fb) : cells_(k) - 1;
     if (a(k) > b(k)) return;
   }
   for (int i = a.x(); i <= b.x(); ++i)
