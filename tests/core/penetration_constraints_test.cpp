@@ -30,20 +30,39 @@ bool isCollisionRow(const ConstraintRow& row) {
   return row.group == ConstraintGroup::kPenetration || row.group == ConstraintGroup::kSelfCollision;
 }
 
-// Points near the solver's own grasps: each feasible grasp, its joints and palm jittered.
-std::vector<Eigen::VectorXd> posesNearGrasps(const GraspProblem& problem, double jitter,
-                                             int per_grasp, std::mt19937_64& rng) {
+// A pose near one of the solver's grasps: the grasp's unknowns, with the formulation's palm
+// base rotation set to the grasp's (a solution's own y belongs to its attempt's base), then
+// jittered. Leaves p's base rotation at the grasp's.
+struct Pose {
+  Eigen::Matrix3d base;
+  Eigen::VectorXd y;
+};
+
+std::vector<Pose> posesNearGrasps(KinestaticProblem& p, double jitter, int per_grasp,
+                                  std::mt19937_64& rng) {
   SynthesisOptions quiet;
   quiet.diagnose_infeasible = false;
-  const SynthesisResult r = synthesizeGrasps(problem, quiet);
-  std::vector<Eigen::VectorXd> out;
+  const SynthesisResult r = synthesizeGrasps(p.problem(), quiet);
+  std::vector<Pose> out;
   std::normal_distribution<double> n(0.0, 1.0);
-  for (const GraspSolution& s : r.solutions)
-    for (int k = 0; k < per_grasp; ++k) {
-      Eigen::VectorXd y = s.y;
-      for (int i = 0; i < y.size(); ++i) y(i) += jitter * n(rng);
-      out.push_back(y);
+  const VariableLayout& L = p.layout();
+  for (const GraspSolution& s : r.solutions) {
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(L.size);
+    y.segment(L.q_reference, L.dofs) = s.q_reference;
+    y.segment(L.q_grasping, L.dofs) = s.q_grasping;
+    y.segment(L.q_touching, L.dofs) = s.q_touching;
+    p.setPalmBaseRotation(s.X_WP.linear());
+    p.setPalmPose(s.X_WP, y);
+    for (std::size_t c = 0; c < s.contacts.size(); ++c) {
+      for (int a = 0; a < L.gamma_size[c]; ++a) y(L.gamma_offset[c] + a) = s.contacts[c].gamma(a);
+      for (int b = 0; b < L.beta_size[c]; ++b) y(L.beta_offset[c] + b) = s.contacts[c].beta(b);
     }
+    for (int k = 0; k < per_grasp; ++k) {
+      Eigen::VectorXd yk = y;
+      for (int i = 0; i < yk.size(); ++i) yk(i) += jitter * n(rng);
+      out.push_back({s.X_WP.linear(), yk});
+    }
+  }
   return out;
 }
 
@@ -51,15 +70,12 @@ void expectCollisionJacobianMatches(const std::filesystem::path& file) {
   const auto problem = load(file);
   KinestaticProblem p(problem);
   std::mt19937_64 rng(7);
-  const auto poses = posesNearGrasps(*problem, 0.02, 2, rng);
+  const auto poses = posesNearGrasps(p, 0.05, 3, rng);
   ASSERT_FALSE(poses.empty()) << file;
   int active = 0;
-  for (const Eigen::VectorXd& y0 : poses) {
-    // The base rotation of a solution's y is the attempt's; decoding re-centres it here.
-    Eigen::VectorXd y = y0;
-    const Eigen::Isometry3d X = p.palmPose(y);
-    p.setPalmBaseRotation(X.linear());
-    p.setPalmPose(X, y);
+  for (const Pose& pose : poses) {
+    p.setPalmBaseRotation(pose.base);
+    const Eigen::VectorXd& y = pose.y;
     Eigen::VectorXd c0;
     Eigen::MatrixXd J;
     p.inequalities(y, c0, &J);
@@ -68,7 +84,7 @@ void expectCollisionJacobianMatches(const std::filesystem::path& file) {
     for (int r = 0; r < c0.size(); ++r) {
       const ConstraintRow& row = p.inequalityRows()[r];
       // Rows whose terms are all beyond the band are constant: nothing to check there.
-      if (isCollisionRow(row) && c0(r) > -0.09) rows.push_back(r);
+      if (isCollisionRow(row) && c0(r) > -0.098) rows.push_back(r);
     }
     active += static_cast<int>(rows.size());
     for (int k = 0; k < y.size(); ++k) {
@@ -108,8 +124,8 @@ void expectRowsConservative(const std::filesystem::path& file) {
   HandState st(*problem->hand);
   std::mt19937_64 rng(11);
   // Small and large jitter: poses just clear, and poses that cut into the object.
-  auto poses = posesNearGrasps(*problem, 0.05, 6, rng);
-  for (const Eigen::VectorXd& y : posesNearGrasps(*problem, 0.2, 6, rng)) poses.push_back(y);
+  auto poses = posesNearGrasps(p, 0.05, 6, rng);
+  for (const Pose& pose : posesNearGrasps(p, 0.2, 6, rng)) poses.push_back(pose);
   ASSERT_FALSE(poses.empty()) << file;
   std::map<std::string, int> link_of_row;
   const std::regex name(R"(^(\S+) \(touching\) inside the object$)");
@@ -122,11 +138,9 @@ void expectRowsConservative(const std::filesystem::path& file) {
   }
   ASSERT_FALSE(link_of_row.empty());
   int compared = 0, penetrating = 0;
-  for (const Eigen::VectorXd& y0 : poses) {
-    Eigen::VectorXd y = y0;
-    const Eigen::Isometry3d X = p.palmPose(y);
-    p.setPalmBaseRotation(X.linear());
-    p.setPalmPose(X, y);
+  for (const Pose& pose : poses) {
+    p.setPalmBaseRotation(pose.base);
+    const Eigen::VectorXd& y = pose.y;
     Eigen::VectorXd c;
     p.inequalities(y, c, nullptr);
     const GraspSolution s = p.decode(y);
