@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <map>
 #include <random>
-#include <regex>
 
 #include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/io/problem_file.hpp"
@@ -128,13 +127,15 @@ void expectRowsConservative(const std::filesystem::path& file) {
   for (const Pose& pose : posesNearGrasps(p, 0.2, 6, rng)) poses.push_back(pose);
   ASSERT_FALSE(poses.empty()) << file;
   std::map<std::string, int> link_of_row;
-  const std::regex name(R"(^(\S+) \(touching\) inside the object$)");
+  // Rows named "<link> (touching) inside the object".
+  const std::string suffix = " (touching) inside the object";
   for (int r = 0; r < p.inequalityCount(); ++r) {
-    std::smatch m;
     const std::string& detail = p.inequalityRows()[r].detail;
-    if (p.inequalityRows()[r].group == ConstraintGroup::kPenetration &&
-        std::regex_match(detail, m, name))
-      link_of_row[detail] = problem->hand->findLink(m[1]);
+    if (p.inequalityRows()[r].group != ConstraintGroup::kPenetration ||
+        detail.size() <= suffix.size() ||
+        detail.compare(detail.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    link_of_row[detail] = problem->hand->findLink(detail.substr(0, detail.size() - suffix.size()));
   }
   ASSERT_FALSE(link_of_row.empty());
   int compared = 0, penetrating = 0;
