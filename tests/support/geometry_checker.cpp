@@ -29,6 +29,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "support/json_access.hpp"
 #include "support/urdf_model.hpp"
 
 namespace prehensile::checker {
@@ -47,24 +48,9 @@ using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = std::numbers::pi;
 
-// Thrown for a file that cannot be checked; turned into a "file" failure.
-struct FileError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::string num(double v) {
-  std::ostringstream out;
-  out.precision(4);
-  out << v;
-  return out.str();
-}
+std::string num(double v) { return formatNumber(v, 4); }
 
 // ---- JSON access (the checker reads the document itself) ----
-
-const json& field(const json& j, const std::string& key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) throw FileError(where + "/" + key + " is missing");
-  return j.at(key);
-}
 
 VectorXd numbers(const json& j, const std::string& where, int size = -1) {
   if (j.is_number() && size <= 1) return VectorXd::Constant(1, j.get<double>());

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "support/json_access.hpp"
 #include "support/urdf_model.hpp"
 
 namespace prehensile::checker {
@@ -22,24 +23,9 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 using nlohmann::json;
 
-// Thrown for a file that cannot be checked at all; turned into a "file" failure.
-struct FileError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::string num(double v) {
-  std::ostringstream out;
-  out.precision(6);
-  out << v;
-  return out.str();
-}
+std::string num(double v) { return formatNumber(v, 6); }
 
 // ---- JSON access (the checker reads the document itself, not through core's reader) ----
-
-const json& field(const json& j, const std::string& key, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) throw FileError(where + "/" + key + " is missing");
-  return j.at(key);
-}
 
 VectorXd vec(const json& j, const std::string& where, int size = -1) {
   if (j.is_number() && (size < 0 || size == 1)) return VectorXd::Constant(1, j.get<double>());
