@@ -86,6 +86,8 @@ TEST(FingertipPad, ZeroExtentPadEqualsTheFixedPoint) {
     GraspProblem fixed = example(file);
     fixed.solver.starts = 4;
     fixed.solver.threads = 1;
+    // No time budget: a start cut short in one run and not the other would differ.
+    fixed.solver.max_seconds_per_start = 600;
     const SynthesisResult a = synthesizeGrasps(fixed);
     const SynthesisResult b = synthesizeGrasps(withPads(fixed, 0.0));
     ASSERT_EQ(a.solutions.size(), b.solutions.size()) << file;

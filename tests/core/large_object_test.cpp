@@ -37,6 +37,8 @@ struct Outcome {
 Outcome solveAndCheck(const fs::path& problem, int starts) {
   GraspProblem p = readProblemFile(problem, ProblemSearchPaths{{kRoot}});
   p.solver.starts = starts;
+  // No time budget: a start cut short by a slow (sanitizer) build would change the result.
+  p.solver.max_seconds_per_start = 600;
   SynthesisOptions options;
   options.diagnose_infeasible = false;  // its relaxed re-solves say nothing about geometry
   const SynthesisResult result = synthesizeGrasps(p, options);

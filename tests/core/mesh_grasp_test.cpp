@@ -192,6 +192,7 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
 TEST(MeshGrasp, HandSelfClearanceOnlyWhenComputed) {
   GraspProblem p = readProblemFile(kRoot / "objects/box/box.json", {{kRoot}});
   p.solver.starts = 2;
+  p.solver.max_seconds_per_start = 600;  // whatever the build's speed
   SynthesisOptions off;
   off.compute_clearance = false;
   const SynthesisResult r = synthesizeGrasps(p, off);
@@ -212,7 +213,7 @@ class ShippedObject : public ::testing::TestWithParam<const char*> {};
 TEST_P(ShippedObject, SahFindsFeasibleGraspOnTheMesh) {
   const std::string name = GetParam();
   GraspProblem p = readProblemFile(kRoot / "objects" / name / (name + ".json"), {{kRoot}});
-  p.solver.starts = 4;  // the files ask for 32; each of these 4 was feasible
+  p.solver.starts = 4;                   // the files ask for 32; each of these 4 was feasible
   p.solver.max_seconds_per_start = 120;  // a hang guard only (see above)
   const SynthesisResult r = synthesizeGrasps(p);
   ASSERT_FALSE(r.solutions.empty()) << name << ": no feasible grasp";

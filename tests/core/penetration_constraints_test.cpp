@@ -22,6 +22,7 @@ std::shared_ptr<const GraspProblem> load(const std::filesystem::path& file) {
   GraspProblem p = readProblemFile(kRoot / file, ProblemSearchPaths{{kRoot}});
   p.solver.starts = 4;
   p.solver.threads = 2;
+  p.solver.max_seconds_per_start = 600;  // the same grasps whatever the build's speed
   return std::make_shared<const GraspProblem>(std::move(p));
 }
 
@@ -59,6 +60,9 @@ std::vector<Pose> posesNearGrasps(KinestaticProblem& p, double jitter, int per_g
     for (int k = 0; k < per_grasp; ++k) {
       Eigen::VectorXd yk = y;
       for (int i = 0; i < yk.size(); ++i) yk(i) += jitter * n(rng);
+      // The palm pulled towards the object (at the origin) by up to 20 %: links come close.
+      const int np = p.problem().hand->planar ? 2 : 3;
+      yk.segment(L.palm, np) *= 1.0 - 0.2 * k / std::max(per_grasp - 1, 1);
       out.push_back({s.X_WP.linear(), yk});
     }
   }
