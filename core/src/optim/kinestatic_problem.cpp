@@ -102,9 +102,6 @@ struct KinestaticProblem::Impl {
   std::shared_ptr<const GraspProblem> problem;
   const HandModel* hand = nullptr;
   const ParametricSurface* object = nullptr;
-  /// Mesh objects: the far-field grid for the sample rows (3), shared with every thread and
-  /// solve on the object; rows that can be active or violated stay exact.
-  const MeshDistanceGrid* grid = nullptr;
   bool planar = false;
   int D = 3;  ///< positional rows per vector constraint (2 planar)
   int m = 0;
@@ -144,7 +141,7 @@ struct KinestaticProblem::Impl {
 
   explicit Impl(std::shared_ptr<const GraspProblem> p);
   void buildLayout();
-  void buildSamples();
+  void buildPlaneTests();
   void buildPenetration();
   void buildRows();
   void buildBounds();
@@ -265,7 +262,7 @@ KinestaticProblem::Impl::Impl(std::shared_ptr<const GraspProblem> p) : problem(s
   S.energy = S.torque * S.torque / std::max(kmean, 1e-12);
 
   buildLayout();
-  buildSamples();
+  buildPlaneTests();
   buildPenetration();
   buildRows();
   buildBounds();
@@ -305,7 +302,7 @@ void KinestaticProblem::Impl::buildLayout() {
   L.size = off;
 }
 
-void KinestaticProblem::Impl::buildSamples() {
+void KinestaticProblem::Impl::buildPlaneTests() {
   // The paper's tangent-plane test (3) at every revolute joint origin of a contact's finger.
   for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
     const Finger& f = hand->fingers[contacts[ci].finger];
