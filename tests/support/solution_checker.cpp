@@ -1,9 +1,13 @@
 #include "support/solution_checker.hpp"
 
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -53,6 +57,16 @@ struct Object {
   bool planar = false;
   bool cylinder = false;  // radius axes[0], length 2 axes[2], axis z, centred
   int patch = 0;          // cylinder: 0 side (angle, z), 1 top, 2 bottom cap
+  /// Superquadric exponents (Barr's, docs: superquadric.hpp); 1, 1 is the ellipsoid.
+  bool superquadric = false;
+  double e1 = 1.0, e2 = 1.0;
+  /// A mesh: its charts s(gamma) are core's own fit, which the checker does not redo; the
+  /// file's contact point and normal are taken as they are (the property runner checks them
+  /// against the mesh) and the joint origins' inside test is left to the geometry checker.
+  bool mesh = false;
+  double mesh_scale = 1.0;
+
+  static double spow(double t, double e) { return std::copysign(std::pow(std::abs(t), e), t); }
 
   Vector3d point(const VectorXd& g) const {
     if (cylinder) {
@@ -63,6 +77,11 @@ struct Object {
                       axes[0] * v * std::sqrt(1 - 0.5 * u * u), patch == 1 ? axes[2] : -axes[2]);
     }
     if (planar) return Vector3d(axes[0] * std::cos(g[0]), axes[1] * std::sin(g[0]), 0.0);
+    if (superquadric) {
+      return Vector3d(axes[0] * spow(std::sin(g[1]), e1) * spow(std::cos(g[0]), e2),
+                      axes[1] * spow(std::sin(g[1]), e1) * spow(std::sin(g[0]), e2),
+                      axes[2] * spow(std::cos(g[1]), e1));
+    }
     return Vector3d(axes[0] * std::cos(g[0]) * std::sin(g[1]),
                     axes[1] * std::sin(g[0]) * std::sin(g[1]), axes[2] * std::cos(g[1]));
   }
@@ -71,6 +90,18 @@ struct Object {
     if (cylinder) {
       if (patch == 0) return Vector3d(p[0], p[1], 0.0).normalized();
       return Vector3d(0, 0, patch == 1 ? 1.0 : -1.0);
+    }
+    if (superquadric) {
+      // Gradient of F = (|x/a|^(2/e2) + |y/b|^(2/e2))^(e2/e1) + |z/c|^(2/e1), less 2/e1.
+      const double ax = std::abs(p[0] / axes[0]), ay = std::abs(p[1] / axes[1]);
+      const double az = std::abs(p[2] / axes[2]);
+      const double A = std::pow(ax, 2 / e2) + std::pow(ay, 2 / e2);
+      const double outer = A > 0 ? std::pow(A, e2 / e1 - 1) : 0.0;
+      Vector3d n(outer * spow(p[0] / axes[0], 2 / e2 - 1) / axes[0],
+                 outer * spow(p[1] / axes[1], 2 / e2 - 1) / axes[1],
+                 spow(p[2] / axes[2], 2 / e1 - 1) / axes[2]);
+      (void)az;
+      return n.normalized();
     }
     Vector3d n(p[0] / (axes[0] * axes[0]), p[1] / (axes[1] * axes[1]),
                planar ? 0.0 : p[2] / (axes[2] * axes[2]));
@@ -83,12 +114,21 @@ struct Object {
       // Outside when beyond the side or beyond a cap: the larger of the two margins.
       return std::max(std::hypot(p[0], p[1]) - axes[0], std::abs(p[2]) - axes[2]);
     }
+    if (mesh) return std::numeric_limits<double>::infinity();
+    if (superquadric) {
+      // F is homogeneous of degree 2 / e1: F^(e1 / 2) scales like the radius.
+      const double A =
+          std::pow(std::abs(p[0] / axes[0]), 2 / e2) + std::pow(std::abs(p[1] / axes[1]), 2 / e2);
+      const double F = std::pow(A, e2 / e1) + std::pow(std::abs(p[2] / axes[2]), 2 / e1);
+      return (std::pow(F, e1 / 2) - 1.0) * axes.minCoeff();
+    }
     double r2 = std::pow(p[0] / axes[0], 2) + std::pow(p[1] / axes[1], 2);
     if (!planar) r2 += std::pow(p[2] / axes[2], 2);
     const double min_axis = planar ? std::min(axes[0], axes[1]) : axes.minCoeff();
     return (std::sqrt(r2) - 1.0) * min_axis;
   }
   double scale() const {
+    if (mesh) return mesh_scale;
     if (cylinder) return std::max(axes[0], axes[2]);
     return planar ? std::max(axes[0], axes[1]) : axes.maxCoeff();
   }
@@ -116,11 +156,48 @@ Object readObject(const json& o) {
     const double r = vec(field(o, "radius", "/object"), "/object/radius", 1)[0];
     const double len = vec(field(o, "length", "/object"), "/object/length", 1)[0];
     obj.axes = Vector3d(r, r, 0.5 * len);
+  } else if (obj.type == "superquadric") {
+    obj.superquadric = true;
+    obj.axes = vec(field(o, "semi_axes", "/object"), "/object/semi_axes", 3);
+    const VectorXd e = vec(field(o, "exponents", "/object"), "/object/exponents", 2);
+    obj.e1 = e[0];
+    obj.e2 = e[1];
+  } else if (obj.type == "mesh") {
+    obj.mesh = true;
+    obj.axes = Vector3d::Ones();
   } else {
     throw FileError("object type " + obj.type + " is not known to the checker");
   }
   if (obj.axes.minCoeff() <= 0.0) throw FileError("/object: non-positive dimension");
   return obj;
+}
+
+/// The largest distance of a mesh file's vertices from the origin, times `scale` (the length
+/// scale of a mesh object), read through assimp with the scene's node transforms.
+double meshRadius(const fs::path& path, double scale) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path.string(), 0);
+  if (!scene || !scene->mRootNode) {
+    throw FileError("cannot read the mesh " + path.string() + ": " + importer.GetErrorString());
+  }
+  double radius = 0.0;
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene->mRootNode, aiMatrix4x4()}};
+  while (!stack.empty()) {
+    const auto [node, parent] = stack.back();
+    stack.pop_back();
+    const aiMatrix4x4 X = parent * node->mTransformation;
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      const aiMesh& mesh = *scene->mMeshes[node->mMeshes[k]];
+      for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
+        const aiVector3D v = X * mesh.mVertices[i];
+        radius =
+            std::max(radius, std::sqrt(double(v.x) * v.x + double(v.y) * v.y + double(v.z) * v.z));
+      }
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c) stack.emplace_back(node->mChildren[c], X);
+  }
+  if (!(radius > 0.0)) throw FileError("the mesh " + path.string() + " has no extent");
+  return radius * scale;
 }
 
 // ---- The checks ----
@@ -131,13 +208,24 @@ struct Scales {
 
 class Checker {
  public:
-  Checker(const json& doc, const fs::path& repo_root) : doc_(doc) {
+  Checker(const json& doc, const fs::path& repo_root, const fs::path& solution_dir) : doc_(doc) {
     const json& hand = field(doc, "hand", "");
     for (const auto& d : field(hand, "dofs", "/hand")) dofs_.push_back(d.get<std::string>());
     fs::path urdf = field(hand, "description", "/hand").get<std::string>();
     if (urdf.is_relative()) urdf = repo_root / urdf;
     kin_.emplace(urdf, dofs_);
     object_ = readObject(field(doc, "object", ""));
+    if (object_.mesh) {
+      // core writes the resolved file and the scale from the file's unit to the hand's.
+      const json& o = doc["object"];
+      fs::path file = field(o, "file", "/object").get<std::string>();
+      if (file.is_relative()) {
+        std::error_code ec;
+        file = fs::is_regular_file(repo_root / file, ec) ? repo_root / file : solution_dir / file;
+      }
+      const double scale = o.contains("scale") ? vec(o["scale"], "/object/scale", 1)[0] : 1.0;
+      object_.mesh_scale = meshRadius(file, scale);
+    }
 
     const json& p = field(doc, "problem", "");
     const int m = static_cast<int>(dofs_.size());
@@ -245,6 +333,7 @@ class Checker {
     }
     Vector3d sum_f = external_.head<3>(), sum_m = external_.tail<3>();
     VectorXd tau_contacts = VectorXd::Zero(m);
+    std::vector<bool> moves_contact(static_cast<std::size_t>(m), false);
     for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
       const json& c = contacts[ci];
       const int ic = static_cast<int>(ci);
@@ -270,13 +359,17 @@ class Checker {
       object_.patch = ci < regions.size() && regions[ci].contains("patch")
                           ? regions[ci]["patch"].get<int>()
                           : 0;
-      const Vector3d s_gamma = object_.point(gamma);
-      const Vector3d n_gamma = object_.normal(s_gamma);
       expect("reachability (1)", (x_t - point).norm(), tol_L, who + ": |FK(q_t) - point|");
       expect("reachability (1)", (x_t - p_touch).norm(), tol_L,
              who + ": |FK(q_t) - point_touching|");
-      expect("reachability (1)", (s_gamma - point).norm(), tol_L, who + ": |s(gamma) - point|");
-      expect("surface normal", (n_gamma - normal).norm(), kTolUnit, who + ": |n(gamma) - normal|");
+      if (!object_.mesh) {
+        const Vector3d s_gamma = object_.point(gamma);
+        const Vector3d n_gamma = object_.normal(s_gamma);
+        expect("reachability (1)", (s_gamma - point).norm(), tol_L, who + ": |s(gamma) - point|");
+        expect("surface normal", (n_gamma - normal).norm(), kTolUnit,
+               who + ": |n(gamma) - normal|");
+      }
+      expect("surface normal", std::abs(normal.norm() - 1.0), kTolUnit, who + ": |normal| - 1");
 
       // (2) normal alignment.
       if (align_[ci]) {
@@ -319,11 +412,15 @@ class Checker {
       expect("contact spring", (force - K * (x_g - x_t)).norm(), tol_F,
              who + ": |force - K (x_g - x_t)|");
       // Moments: none for PC/PCWF. For SF only the direction (about the normal) is checked;
-      // its magnitude depends on how the solver measures the twist angle.
-      const double m_n = moment.dot(n_in);
+      // its magnitude depends on how the solver measures the twist angle. A planar hand's
+      // fingertip turns about the plane's normal z only, so its soft finger's torsion is
+      // about z (the in-plane contact normal admits no twist).
+      const Vector3d twist_axis = object_.planar ? Vector3d::UnitZ() : Vector3d(n_in);
+      const double m_n = moment.dot(twist_axis);
       if (model == "SF") {
-        expect("contact spring", (moment - m_n * n_in).norm(), tol_F * scales_.L,
-               who + ": SF moment not about the normal");
+        expect("contact spring", (moment - m_n * twist_axis).norm(), tol_F * scales_.L,
+               who + ": SF moment not about the " +
+                   (object_.planar ? "plane's normal" : "contact normal"));
       } else {
         expect("contact spring", moment.norm(), tol_F * scales_.L, who + ": moment of a " + model);
       }
@@ -357,6 +454,9 @@ class Checker {
         const Vector3d J_col =
             (contactPoint(link, p_L, qp) - contactPoint(link, p_L, qm)) / (2 * h);
         tau_contacts[d] += J_col.dot(force);
+        // The dof moves this contact's finger when it moves the tip link at all.
+        if (!(kin_->pose(link, qp).matrix() - kin_->pose(link, qm).matrix()).isZero(0.0))
+          moves_contact[static_cast<std::size_t>(d)] = true;
         if (model == "SF") {
           const Matrix3d Rp = (X_WP_ * kin_->pose(link, qp)).linear();
           const Matrix3d Rm = (X_WP_ * kin_->pose(link, qm)).linear();
@@ -378,8 +478,12 @@ class Checker {
              jn + ": torques = " + num(torques_file[d]) + ", K_q (q_r - q_g) = " + num(tau[d]));
       expect("torque max (15)", std::abs(tau[d]) - tau_max_[d], tol_T,
              jn + ": |tau| = " + num(std::abs(tau[d])) + " > " + num(tau_max_[d]));
-      expect("torque min (16)", tau_min_[d] - std::abs(tau[d]), tol_T,
-             jn + ": |tau| = " + num(std::abs(tau[d])) + " < " + num(tau_min_[d]));
+      // A finger without a contact pushes on nothing: (16) binds the joints that move a
+      // contact's finger (docs/problem-format.md, torque_limits); (13) holds for every joint,
+      // so a free finger carries no torque.
+      if (moves_contact[static_cast<std::size_t>(d)])
+        expect("torque min (16)", tau_min_[d] - std::abs(tau[d]), tol_T,
+               jn + ": |tau| = " + num(std::abs(tau[d])) + " < " + num(tau_min_[d]));
     }
     const double energy = 0.5 * (q_r - q_g).dot(tau);
     const double energy_file = field(s, "energy", at).get<double>();
@@ -410,7 +514,7 @@ std::vector<CheckFailure> checkSolutionFile(const std::filesystem::path& solutio
     std::ifstream in(solution);
     if (!in) throw FileError("cannot read " + solution.string());
     const json doc = json::parse(in);
-    Checker checker(doc, repo_root);
+    Checker checker(doc, repo_root, solution.parent_path());
     return checker.run();
   } catch (const std::exception& e) {
     return {CheckFailure{-1, "file", 0.0, 0.0, solution.string() + ": " + e.what()}};

@@ -21,6 +21,12 @@ struct CheckFailure {
   std::string detail;      ///< Which contact/joint and which quantity.
 };
 
+/// Objects: the ellipse, circle, ellipsoid, sphere, capped cylinder and superquadric by the
+/// checker's own formulas. A mesh's charts are core's own fit, which the checker does not
+/// redo: for a mesh the file's contact points and normals are taken as they are (tests check
+/// them against the mesh: tests/property/property_checks.cpp), the joint origins' inside test
+/// is left to the geometry checker, and the length scale is the mesh's radius about the
+/// origin (from the file, through assimp).
 /// Checks every solution marked feasible in `solution`. Relative paths in the file
 /// (hand.description) are taken relative to `repo_root`. Tolerances are 1e-6 relative to the
 /// problem's scales: length L = largest object dimension, force F = largest contact stiffness
