@@ -647,47 +647,84 @@ double support(const Solid& s, const Vector3d& u) {
 /// distance from the origin to the boundary of their Minkowski difference, min over unit u
 /// of h_a(u) + h_b(-u). The function has several local minima on the sphere (a box's faces),
 /// so it is minimised from the best of 2000 spread directions and the shapes' own axes, each
-/// refined by a compass search on the sphere down to 1e-10 rad.
+/// refined by a compass search on the sphere down to 1e-10 rad (on the circle of the prism's
+/// plane for the planar object).
 double convexPenetration(const Solid& a, const Solid& b) {
   const auto F = [&](const Vector3d& u) { return support(a, u) + support(b, -u); };
+  // Against the planar object's prism, far taller than the hand, the deepest way out is
+  // always sideways (any vertical part of u costs the prism's height): search the prism's
+  // plane only. On the sphere a compass search creeps for ever along the sharp valley the
+  // height makes (|u_z| times a huge half-height).
+  const Solid* prism = a.kind == Solid::Kind::kPrism   ? &a
+                       : b.kind == Solid::Kind::kPrism ? &b
+                                                       : nullptr;
   std::vector<std::pair<double, Vector3d>> starts;
   const auto add = [&](const Vector3d& u) {
     if (u.norm() > 1e-12) starts.emplace_back(F(u.normalized()), u.normalized());
   };
   constexpr int kSpread = 2000;
   const double golden = kPi * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < kSpread; ++i) {
-    const double z = 1.0 - (2.0 * i + 1.0) / kSpread, r = std::sqrt(1.0 - z * z);
-    add(Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z));
-  }
-  for (const Solid* s : {&a, &b}) {
-    for (int k = 0; k < 3; ++k) {
-      add(s->X.linear().col(k));
-      add(-s->X.linear().col(k));
+  if (prism) {
+    const Vector3d e1 = prism->X.linear().col(0), e2 = prism->X.linear().col(1);
+    for (int i = 0; i < kSpread; ++i) {
+      const double t = 2.0 * kPi * i / kSpread;
+      add(std::cos(t) * e1 + std::sin(t) * e2);
     }
+  } else {
+    for (int i = 0; i < kSpread; ++i) {
+      const double z = 1.0 - (2.0 * i + 1.0) / kSpread, r = std::sqrt(1.0 - z * z);
+      add(Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z));
+    }
+    for (const Solid* s : {&a, &b}) {
+      for (int k = 0; k < 3; ++k) {
+        add(s->X.linear().col(k));
+        add(-s->X.linear().col(k));
+      }
+    }
+    add(b.X.translation() - a.X.translation());
+    add(a.X.translation() - b.X.translation());
   }
-  add(b.X.translation() - a.X.translation());
-  add(a.X.translation() - b.X.translation());
   const std::size_t keep = std::min<std::size_t>(8, starts.size());
   std::partial_sort(starts.begin(), starts.begin() + static_cast<std::ptrdiff_t>(keep),
                     starts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
   double best = kInf;
   for (std::size_t i = 0; i < keep; ++i) {
     auto [f, u] = starts[i];
+    // At most this many moves at one step size: a kink (a box's edge) can otherwise make the
+    // search zig-zag with ever smaller gains.
+    constexpr int kMovesPerStep = 200;
+    int moves = 0;
     for (double step = 0.05; step > 1e-10;) {
-      const Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
       bool moved = false;
-      for (int k = 0; k < 8; ++k) {
-        const double t = kPi * k / 4.0;
-        const Vector3d w = (u + step * (std::cos(t) * t1 + std::sin(t) * t2)).normalized();
-        const double fw = F(w);
-        if (fw < f) {
-          f = fw;
-          u = w;
-          moved = true;
+      if (prism) {
+        const Vector3d n = prism->X.linear().col(2), t = n.cross(u).normalized();
+        for (const double sign : {1.0, -1.0}) {
+          const Vector3d w = (std::cos(step) * u + sign * std::sin(step) * t).normalized();
+          const double fw = F(w);
+          if (fw < f) {
+            f = fw;
+            u = w;
+            moved = true;
+            break;
+          }
+        }
+      } else {
+        const Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
+        for (int k = 0; k < 8; ++k) {
+          const double t = kPi * k / 4.0;
+          const Vector3d w = (u + step * (std::cos(t) * t1 + std::sin(t) * t2)).normalized();
+          const double fw = F(w);
+          if (fw < f) {
+            f = fw;
+            u = w;
+            moved = true;
+          }
         }
       }
-      if (!moved) step *= 0.5;
+      if (!moved || ++moves >= kMovesPerStep) {
+        step *= 0.5;
+        moves = 0;
+      }
     }
     best = std::min(best, f);
   }
