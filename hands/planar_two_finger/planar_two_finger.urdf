@@ -2,7 +2,10 @@
 <!-- Planar two-finger hand of Rosales et al. 2012, Example 1 (lengths in cm).
      Finger 2 is the mirror image of finger 1: its axes point along -z, so a positive angle
      closes either finger towards the palm's centre line (x = 0). At q = 0 both fingers
-     point along palm +y. Limits: q1 in [0, 90] deg, q2 in [-90, 45] deg. -->
+     point along palm +y. Limits: q1 in [0, 90] deg, q2 in [-90, 45] deg.
+     The distal phalanges' collision geometry ends in the fingertip pad of the sidecar (a
+     0.05 cm sphere centred 0.95 along the phalanx, pole at the contact point (0, 1, 0)), so
+     that a pad contact touching tangentially leaves no corner of a flat end in the object. -->
 <robot name="planar_two_finger">
   <link name="palm">
     <visual><origin xyz="0 -0.05 0" rpy="0 0 0"/><geometry><box size="2 0.1 0.1"/></geometry></visual>
@@ -28,7 +31,8 @@
   </joint>
   <link name="f1_l2">
     <visual><origin xyz="0 0.5 0" rpy="-1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="1"/></geometry></visual>
-    <collision><origin xyz="0 0.5 0" rpy="-1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="1"/></geometry></collision>
+    <collision><origin xyz="0 0.475 0" rpy="-1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.95"/></geometry></collision>
+    <collision><origin xyz="0 0.95 0" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
   </link>
   <joint name="f2_j1" type="revolute">
     <parent link="palm"/>
@@ -50,6 +54,7 @@
   </joint>
   <link name="f2_l2">
     <visual><origin xyz="0 0.5 0" rpy="-1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="1"/></geometry></visual>
-    <collision><origin xyz="0 0.5 0" rpy="-1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="1"/></geometry></collision>
+    <collision><origin xyz="0 0.475 0" rpy="-1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.95"/></geometry></collision>
+    <collision><origin xyz="0 0.95 0" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
   </link>
 </robot>

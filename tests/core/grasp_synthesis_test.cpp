@@ -82,7 +82,9 @@ TEST(GraspSynthesis, Example1WithLineThinPhalangesReachesTheIndependentOptimum) 
     urdf.replace(at, thick.size(), thin);
     ++thinned;
   }
-  ASSERT_EQ(thinned, 8) << "each phalanx: a visual and a collision cylinder of radius 0.05";
+  ASSERT_EQ(thinned, 10)
+      << "each phalanx: a visual and a collision cylinder of radius 0.05; each distal one also "
+         "its rounded tip, a collision sphere";
   std::ofstream(dir / "planar_two_finger.urdf") << urdf;
 
   const GraspProblem shipped_problem = example("example1.json");

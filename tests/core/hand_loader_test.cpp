@@ -55,15 +55,25 @@ TEST(HandLoader, PlanarHandLoads) {
   EXPECT_TRUE(hand.default_torque_max.isApprox(Eigen::VectorXd::Constant(4, 10.0)));
   // Mirror image: finger 2 turns about palm -z.
   EXPECT_TRUE(hand.joints[hand.findJoint("f2_j1")].axis.isApprox(-Eigen::Vector3d::UnitZ()));
-  const Link& distal = hand.links[hand.findLink("f1_l2")];
-  ASSERT_EQ(distal.collisions.size(), 1u);
-  EXPECT_EQ(distal.collisions[0].kind, LinkShape::Kind::kCylinder);
-  EXPECT_DOUBLE_EQ(distal.collisions[0].size.x(), 0.05);
-  EXPECT_DOUBLE_EQ(distal.collisions[0].size.y(), 1.0);
+  const Link& proximal = hand.links[hand.findLink("f1_l1")];
+  ASSERT_EQ(proximal.collisions.size(), 1u);
+  EXPECT_EQ(proximal.collisions[0].kind, LinkShape::Kind::kCylinder);
+  EXPECT_DOUBLE_EQ(proximal.collisions[0].size.x(), 0.05);
+  EXPECT_DOUBLE_EQ(proximal.collisions[0].size.y(), 1.0);
   // The cylinder's z axis runs along the link's y axis, centred half way.
-  EXPECT_TRUE((distal.collisions[0].X_LS.linear() * Eigen::Vector3d::UnitZ())
+  EXPECT_TRUE((proximal.collisions[0].X_LS.linear() * Eigen::Vector3d::UnitZ())
                   .isApprox(Eigen::Vector3d::UnitY(), 1e-12));
-  EXPECT_TRUE(distal.collisions[0].X_LS.translation().isApprox(Eigen::Vector3d(0, 0.5, 0)));
+  EXPECT_TRUE(proximal.collisions[0].X_LS.translation().isApprox(Eigen::Vector3d(0, 0.5, 0)));
+  // The distal phalanx ends in its fingertip pad: a cylinder to the pad's centre, then the
+  // pad's sphere, whose pole is the contact point.
+  const Link& distal = hand.links[hand.findLink("f1_l2")];
+  ASSERT_EQ(distal.collisions.size(), 2u);
+  EXPECT_EQ(distal.collisions[0].kind, LinkShape::Kind::kCylinder);
+  EXPECT_DOUBLE_EQ(distal.collisions[0].size.y(), 0.95);
+  EXPECT_EQ(distal.collisions[1].kind, LinkShape::Kind::kSphere);
+  EXPECT_DOUBLE_EQ(distal.collisions[1].size.x(), 0.05);
+  EXPECT_TRUE(distal.collisions[1].X_LS.translation().isApprox(
+      hand.fingers[0].contact.pad.center_T));
   EXPECT_EQ(hand.links[0].collisions.at(0).kind, LinkShape::Kind::kBox);
 }
 
