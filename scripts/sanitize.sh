@@ -28,9 +28,14 @@ case "$kind" in
     export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
     # The geometry property test over every shipped problem repeats code paths the large-object
-    # tests already take here; it runs in the release stage.
+    # tests already take here; it runs in the release stage. So do the solver property runs
+    # (label "property"): here a few random problems and the corpus, each in its own process.
     ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 1500 \
-      -E '^gui_tests$|^Shipped/ShippedProblemsGeometry' "$@"
+      -E '^gui_tests$|^Shipped/ShippedProblemsGeometry|^property_' "$@"
+    "$build/tests/property/prehensile-property" --seed 1 --count "${PREHENSILE_ASAN_PROPERTY_COUNT:-6}" \
+      --starts 1 --determinism-every 3 --no-shrink --out "$build/property-out" --quiet
+    "$build/tests/property/prehensile-property" --corpus "$root/tests/data/property-corpus" \
+      --out "$build/property-out" --quiet
     # The workbench's suite ends with LeakSanitizer reports from libraries unloaded before exit
     # (the stacks name no module, so no suppression can match them): its memory errors and
     # undefined behaviour are checked, its leaks are not.

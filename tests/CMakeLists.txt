@@ -1,9 +1,14 @@
 include(GoogleTest)
 file(GLOB PREHENSILE_CORE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp")
-add_executable(core_tests ${PREHENSILE_CORE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/solution_checker.cpp
+# The independent checkers (support/), shared by the test suite and the property runner.
+add_library(prehensile_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/solution_checker.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/support/urdf_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/geometry_checker.cpp)
-target_link_libraries(core_tests PRIVATE prehensile_core GTest::gtest GTest::gtest_main
-  urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json assimp::assimp)
+target_include_directories(prehensile_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(prehensile_test_support PUBLIC Eigen3::Eigen urdfdom::urdfdom_model fcl
+  nlohmann_json::nlohmann_json assimp::assimp)
+add_executable(core_tests ${PREHENSILE_CORE_TESTS})
+target_link_libraries(core_tests PRIVATE prehensile_core prehensile_test_support GTest::gtest
+  GTest::gtest_main urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json assimp::assimp)
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(core_tests PRIVATE PREHENSILE_DATA_DIR="${PREHENSILE_DATA_DIR}"
   PREHENSILE_CLI="$<TARGET_FILE:prehensile-cli>")
@@ -13,3 +18,4 @@ if(PREHENSILE_BUILD_GUI AND TARGET prehensile_gui)
   add_subdirectory(gui)
 endif()
 add_subdirectory(plugins)
+add_subdirectory(property)
