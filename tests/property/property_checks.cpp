@@ -327,7 +327,36 @@ void classifyKnown(const GraspProblem& p, std::vector<PropertyFailure>& failures
     for (int d : p.hand->fingers[static_cast<std::size_t>(c.finger)].dofs)
       free_dof[static_cast<std::size_t>(d)] = false;
   const bool any_free = std::find(free_dof.begin(), free_dof.end(), true) != free_dof.end();
+  // F7 applies where nothing makes the hand squeeze: no torque_min on a contact finger's
+  // joint, and no external wrench.
+  bool squeeze = p.external_wrench.norm() > 0;
+  for (std::size_t d = 0; d < free_dof.size(); ++d)
+    squeeze = squeeze || (!free_dof[d] && p.torque_min(static_cast<Eigen::Index>(d)) > 0);
+  // F8: core never measures a finger's first link with geometry against the palm.
+  std::vector<std::string> first_links;
+  for (const Finger& finger : p.hand->fingers)
+    for (int l : finger.links)
+      if (!p.hand->links[static_cast<std::size_t>(l)].collisions.empty()) {
+        first_links.push_back(p.hand->links[static_cast<std::size_t>(l)].name);
+        break;
+      }
+  const std::string palm = p.hand->links.front().name;
   for (PropertyFailure& f : failures) {
+    if (f.property == kGeometry && f.detail.find(": self-collision ") != std::string::npos) {
+      for (const std::string& l : first_links)
+        if (f.detail.find(": " + palm + " vs " + l + " depth") != std::string::npos ||
+            f.detail.find(": " + l + " vs " + palm + " depth") != std::string::npos)
+          f.known = "F8";
+      if (!f.known.empty()) continue;
+    }
+    // F7: then the least-energy grasp is the hand merely touching, every contact force zero,
+    // which the solver reports feasible although (10) asks f_n > 0.
+    if (!squeeze && f.property == kStatics &&
+        f.detail.find("friction cone (10)") != std::string::npos &&
+        f.detail.find("<= 0 (violation") != std::string::npos) {
+      f.known = "F7";
+      continue;
+    }
     // F2: the joints of a finger without a contact are left out of (13) (and (15), (16)), so
     // their q_r - q_g is whatever the optimiser left: a torque on a finger that touches nothing.
     if (f.property == kStatics &&
