@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -364,10 +365,22 @@ class Checker {
              who + ": |FK(q_t) - point_touching|");
       if (!object_.mesh) {
         const Vector3d s_gamma = object_.point(gamma);
-        const Vector3d n_gamma = object_.normal(s_gamma);
+        double normal_error = (object_.normal(s_gamma) - normal).norm();
+        if (object_.superquadric) {
+          // Near a coordinate plane a superquadric's normal turns like |x|^(2/e - 1): for an
+          // exponent near 2 a point 1e-17 off the pole has its normal 4 degrees off. There
+          // the normal is taken at the nearest point on the plane too, if within tol_L.
+          for (int k = 0; k < 2; ++k) {
+            const double quarter = 0.5 * std::numbers::pi;
+            VectorXd g = gamma;
+            g[k] = quarter * std::round(g[k] / quarter);
+            const Vector3d s_plane = object_.point(g);
+            if ((s_plane - s_gamma).norm() <= tol_L)
+              normal_error = std::min(normal_error, (object_.normal(s_plane) - normal).norm());
+          }
+        }
         expect("reachability (1)", (s_gamma - point).norm(), tol_L, who + ": |s(gamma) - point|");
-        expect("surface normal", (n_gamma - normal).norm(), kTolUnit,
-               who + ": |n(gamma) - normal|");
+        expect("surface normal", normal_error, kTolUnit, who + ": |n(gamma) - normal|");
       }
       expect("surface normal", std::abs(normal.norm() - 1.0), kTolUnit, who + ": |normal| - 1");
 
