@@ -628,14 +628,20 @@ class Generator {
         // On the tube, away from its ends: outside, on top, below or inside the bend.
         // Regions 0 and 1 face each other across the tube (a pinch), the third anywhere.
         if (k != 1) {
-          pair_theta = rng_.uniform(-0.3, 0.3) * phi;
+          pair_theta = rng_.uniform(-1, 1);
           pair_psi = std::array<double, 4>{0, kPi / 2, -kPi / 2, kPi}[rng_.integer(0, 3)];
         }
-        const double theta = pair_theta, psi = k == 1 ? pair_psi + kPi : pair_psi;
+        const double psi = k == 1 ? pair_psi + kPi : pair_psi;
         const double rho = R + r * std::cos(psi);
+        // Inside the bend the surface is a saddle whose tighter radius is R - r (and flat
+        // charts fit less of it): smaller regions there.
+        const double inside = std::cos(psi) < -0.5 ? std::min(1.0, 0.6 * (R - r) / r) : 1.0;
+        const double radius = r * rng_.uniform(0.2, 0.35) * inside;
+        // The chart's square (corners at radius sqrt 2) and its fit (1.8 radii) stay clear of
+        // the flat ends: at most this far from the middle of the arc.
+        const double theta = pair_theta * std::max(0.0, phi / 2 - 2.0 * radius / rho);
         region("tube" + std::to_string(k),
-               {rho * std::cos(theta) - R, rho * std::sin(theta), r * std::sin(psi)},
-               r * rng_.uniform(0.2, 0.35));
+               {rho * std::cos(theta) - R, rho * std::sin(theta), r * std::sin(psi)}, radius);
       }
     } else {  // concave cup
       const double Ro = round(s * rng_.uniform(0.4, 0.9), 3);

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "prehensile/core/io/problem_file.hpp"
 #include "property/problem_generator.hpp"
 #include "property/property_checks.hpp"
 
@@ -53,6 +54,7 @@ struct Options {
   bool shrink = true;
   bool keep = false;
   bool quiet = false;
+  bool read_only = false;
   fs::path corpus;
   fs::path shrink_problem;
   fs::path out = fs::temp_directory_path() / "prehensile-property";
@@ -83,6 +85,7 @@ struct Options {
   --keep                keep every problem's folder, not only failing ones
   --repo DIR            repository root (hands, test data; default the source tree)
   --quiet               one line per failure and the summary only
+  --read-only           only generate and read each problem (the generator's own check)
 Exit status: 0 when every property held, 1 when one failed, 2 for bad arguments.
 )";
   std::exit(status);
@@ -140,6 +143,8 @@ Options parse(int argc, char** argv) {
         o.repo = value();
       else if (a == "--quiet")
         o.quiet = true;
+      else if (a == "--read-only")
+        o.read_only = true;
       else if (a == "--help" || a == "-h")
         usage(0);
       else {
@@ -595,6 +600,26 @@ int main(int argc, char** argv) {
   GeneratorOptions gen;
   gen.starts = opt.starts;
   gen.repo_root = opt.repo;
+  if (opt.read_only) {
+    // Every problem must be valid: read each one (in this process) and count refusals.
+    long long n = 0, refused = 0;
+    for (std::uint64_t i = opt.first; opt.count < 0 || n < opt.count; ++i, ++n) {
+      if (opt.seconds >= 0 && elapsed() >= opt.seconds) break;
+      const GeneratedProblem g = generateProblem(opt.seed, i, gen);
+      const fs::path folder = opt.out / "work" / g.name;
+      fs::remove_all(folder);
+      try {
+        (void)prehensile::readProblemFile(writeProblem(g, folder),
+                                          prehensile::ProblemSearchPaths{{opt.repo}});
+        fs::remove_all(folder);
+      } catch (const std::exception& e) {
+        ++refused;
+        std::cout << g.name << ": refused: " << e.what() << " | " << g.summary << "\n";
+      }
+    }
+    std::cout << n << " problems generated and read, " << refused << " refused\n";
+    return refused ? 1 : 0;
+  }
   std::map<pid_t, std::pair<Task, std::chrono::steady_clock::time_point>> running;
   std::uint64_t index = opt.first;
   long long launched = 0, done = 0;

@@ -56,6 +56,13 @@ TEST(ProblemGenerator, ProblemsAreAcceptedAndCoverTheFormat) {
       fingertips.insert(c.use_pad ? "pad" : "point");
     }
   }
+  // Bent tubes whose regions crossed the tube's flat end or sat on a tight saddle inside the
+  // bend, refused by the reader until the generator kept them clear (docs/fuzzing.md, F10).
+  for (const std::uint64_t i : {1351u, 1465u, 1580u}) {
+    const GeneratedProblem g = generateProblem(100, i, options());
+    EXPECT_NO_THROW(readProblemFile(writeProblem(g, dir / g.name), ProblemSearchPaths{{kRoot}}))
+        << g.name;
+  }
   fs::remove_all(dir);
   for (const char* h :
        {"planar_two_finger", "mini", "schunk_sah", "barrett_bh", "barrett_bh_inner"})
