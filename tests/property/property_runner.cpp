@@ -39,6 +39,10 @@ using OJson = nlohmann::ordered_json;
 
 namespace {
 
+/// Set by SIGINT or SIGTERM: launch nothing more, stop what runs, print the summary.
+volatile std::sig_atomic_t g_stop = 0;
+void onStop(int) { g_stop = 1; }
+
 struct Options {
   std::uint64_t seed = 1;
   std::uint64_t first = 0;
@@ -197,6 +201,8 @@ pid_t launch(const Task& t, double timeout) {
     std::exit(3);
   }
   if (pid > 0) return pid;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   // The child: limited in time, and what it finds goes to outcome.json.
   struct itimerval limit {};
   limit.it_value.tv_sec = static_cast<time_t>(timeout);
@@ -543,6 +549,12 @@ std::vector<fs::path> corpusProblems(const fs::path& corpus) {
 int main(int argc, char** argv) {
   const Options opt = parse(argc, argv);
   std::signal(SIGPIPE, SIG_IGN);
+  // Without SA_RESTART, so that the wait for a child returns at once.
+  struct sigaction stop {};
+  stop.sa_handler = onStop;
+  sigemptyset(&stop.sa_mask);
+  sigaction(SIGINT, &stop, nullptr);
+  sigaction(SIGTERM, &stop, nullptr);
   fs::create_directories(opt.out / "work");
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&] {
@@ -625,6 +637,7 @@ int main(int argc, char** argv) {
   long long launched = 0, done = 0;
   long long infeasible_seen = 0;
   auto more = [&] {
+    if (g_stop) return false;
     if (opt.count >= 0 && launched >= opt.count) return false;
     if (opt.seconds >= 0 && elapsed() >= opt.seconds) return false;
     return true;
@@ -652,8 +665,17 @@ int main(int argc, char** argv) {
     struct rusage usage {};
     const pid_t pid = wait4(-1, &status, 0, &usage);
     if (pid < 0) {
-      if (errno == EINTR) continue;
+      if (errno == EINTR) {
+        // Stopped: the problems still running are abandoned, not counted.
+        if (g_stop)
+          for (const auto& [child, task] : running) kill(child, SIGKILL);
+        continue;
+      }
       break;
+    }
+    if (g_stop && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) {
+      running.erase(pid);
+      continue;
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -666,10 +688,20 @@ int main(int argc, char** argv) {
     f.cpu_seconds = seconds(usage.ru_utime) + seconds(usage.ru_stime);
     infeasible_seen += f.outcome.solved && f.outcome.feasible_grasps == 0;
     account(tot, t, f, opt, ++done);
+    if (opt.quiet && done % 500 == 0) {
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "progress: %lld problems, last %s, %lld feasible grasps checked, CPU %.0f s, "
+                    "wall %.0f s, %lld failing\n",
+                    done, t.name.c_str(), tot.feasible_grasps, tot.cpu, elapsed(), tot.failing);
+      std::cout << line << std::flush;
+    }
   }
+  if (g_stop) std::cout << "stopped by a signal after " << done << " problems\n";
   summary(tot, elapsed(),
           "run, seed " + std::to_string(opt.seed) + ", problems " + std::to_string(opt.first) +
-              " to " + std::to_string(index == opt.first ? index : index - 1) + ", " +
-              std::to_string(opt.starts) + " starts each");
+              " to " + std::to_string(index == opt.first ? index : index - 1) +
+              (g_stop ? " (the last abandoned)" : "") + ", " + std::to_string(opt.starts) +
+              " starts each");
   return tot.failing ? 1 : 0;
 }
