@@ -320,7 +320,8 @@ void checkMeshContacts(const GraspProblem& p, const SynthesisResult& r,
 
 /// Open findings, recognised by their signature so that a long run keeps looking for new ones
 /// (docs/fuzzing.md, "Open findings"). Each entry goes when its fix lands.
-void classifyKnown(const GraspProblem& p, std::vector<PropertyFailure>& failures) {
+void classifyKnown(const GraspProblem& p, const SynthesisResult& r,
+                   std::vector<PropertyFailure>& failures) {
   // The dofs that move no contact's finger.
   std::vector<bool> free_dof(static_cast<std::size_t>(p.hand->dofCount()), true);
   for (const ContactSpec& c : p.contacts)
@@ -342,6 +343,32 @@ void classifyKnown(const GraspProblem& p, std::vector<PropertyFailure>& failures
       }
   const std::string palm = p.hand->links.front().name;
   for (PropertyFailure& f : failures) {
+    // F11: the diagnosis's relaxed re-solves skip the clearance post-check, so when the
+    // search's grasps were rejected for clearance every relaxation "works", and the grasp at
+    // the largest torque fraction may meet the whole torque_min.
+    if (f.property == kDiagnosis && r.stats.rejected_for_clearance > 0 &&
+        f.detail.find("the largest fraction met is said to be") != std::string::npos) {
+      f.known = "F11";
+      continue;
+    }
+    // F12: a fixed-point contact's own tip link a little deeper than the tolerance at
+    // touching (core's clearance and the checker cut the tip link at its exclusion
+    // differently); deeper than twice the tolerance stays a new failure.
+    if (f.property == kGeometry && f.detail.find("hand-object touching: ") != std::string::npos) {
+      const auto at = f.detail.find(" depth "), tol_at = f.detail.find("(tolerance ");
+      if (at != std::string::npos && tol_at != std::string::npos) {
+        const double depth = std::strtod(f.detail.c_str() + at + 7, nullptr);
+        const double tol = std::strtod(f.detail.c_str() + tol_at + 11, nullptr);
+        for (const ContactSpec& c : p.contacts) {
+          const Finger& finger = p.hand->fingers[static_cast<std::size_t>(c.finger)];
+          const std::string tip = p.hand->links[static_cast<std::size_t>(finger.tip_link)].name;
+          if (!c.use_pad && depth <= 2 * tol &&
+              f.detail.find("touching: " + tip + " vs object") != std::string::npos)
+            f.known = "F12";
+        }
+      }
+      if (!f.known.empty()) continue;
+    }
     if (f.property == kGeometry && f.detail.find(": self-collision ") != std::string::npos) {
       for (const std::string& l : first_links)
         if (f.detail.find(": " + palm + " vs " + l + " depth") != std::string::npos ||
@@ -450,7 +477,7 @@ CheckOutcome checkProblem(const fs::path& problem_file, const CheckOptions& opti
     for (PropertyFailure& f : checkSolutionText(text, solution, options.repo_root))
       o.failures.push_back(std::move(f));
     checkMeshContacts(p, r, o.failures);
-    classifyKnown(p, o.failures);
+    classifyKnown(p, r, o.failures);
   } catch (const std::exception& e) {
     add(o.failures, kException, std::string("while checking: ") + e.what());
   }
