@@ -346,9 +346,11 @@ void classifyKnown(const GraspProblem& p, const SynthesisResult& r,
     // F11: the diagnosis's relaxed re-solves skip the clearance post-check, so when the
     // search's grasps were rejected for clearance every relaxation "works", and the grasp at
     // the largest torque fraction may meet the whole torque_min.
-    if (f.property == kDiagnosis && r.stats.rejected_for_clearance > 0 &&
+    // F13: without clearance rejections the same sentence means that the relaxed search found
+    // a grasp the search missed, and the diagnosis blames the group all the same.
+    if (f.property == kDiagnosis &&
         f.detail.find("the largest fraction met is said to be") != std::string::npos) {
-      f.known = "F11";
+      f.known = r.stats.rejected_for_clearance > 0 ? "F11" : "F13";
       continue;
     }
     // F12: a fixed-point contact's own tip link a little deeper than the tolerance at
