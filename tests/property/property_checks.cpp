@@ -378,13 +378,17 @@ void classifyKnown(const GraspProblem& p, const SynthesisResult& r,
           f.known = "F8";
       if (!f.known.empty()) continue;
     }
-    // F7: then the least-energy grasp is the hand merely touching, every contact force zero,
-    // which the solver reports feasible although (10) asks f_n > 0.
-    if (!squeeze && f.property == kStatics &&
-        f.detail.find("friction cone (10)") != std::string::npos &&
+    // F7: a contact that does not push (f_n zero up to the solver's tolerance) is reported
+    // feasible although (10) asks f_n > 0; where nothing makes the hand squeeze, the
+    // least-energy grasp is the hand merely touching with every contact force zero.
+    if (f.property == kStatics && f.detail.find("friction cone (10)") != std::string::npos &&
         f.detail.find("<= 0 (violation") != std::string::npos) {
-      f.known = "F7";
-      continue;
+      const auto at = f.detail.find("<= 0 (violation ");
+      const double v = std::strtod(f.detail.c_str() + at + 16, nullptr);
+      if (!squeeze || std::abs(v) <= 1e-6) {  // N
+        f.known = "F7";
+        continue;
+      }
     }
     // F2: the joints of a finger without a contact are left out of (13) (and (15), (16)), so
     // their q_r - q_g is whatever the optimiser left: a torque on a finger that touches nothing.
