@@ -410,6 +410,17 @@ void classifyKnown(const GraspProblem& p, const SynthesisResult& r,
     }
     if (f.property != kGeometry || f.detail.find("hand-object touching: ") == std::string::npos)
       continue;
+    // F14: the tip of a finger without a contact is left out of core's touching check as if
+    // it made one.
+    for (std::size_t k = 0; k < p.hand->fingers.size(); ++k) {
+      bool has_contact = false;
+      for (const ContactSpec& c : p.contacts) has_contact |= c.finger == static_cast<int>(k);
+      const std::string tip =
+          p.hand->links[static_cast<std::size_t>(p.hand->fingers[k].tip_link)].name;
+      if (!has_contact && f.detail.find("touching: " + tip + " vs object") != std::string::npos)
+        f.known = "F14";
+    }
+    if (!f.known.empty()) continue;
     // F1: a rounded pad with align_normal false is not held tangent to the surface
     // (KinestaticProblem builds the contact's forced alignment from the pad before it copies
     // the pad in), so the pad sphere cuts into the object beside the contact point.

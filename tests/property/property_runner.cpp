@@ -344,15 +344,17 @@ std::vector<std::pair<std::string, OJson>> candidates(const OJson& p) {
   return out;
 }
 
-bool stillFails(const CheckOutcome& o, const std::string& property) {
+/// The same property failing the same way: a new failure, or the same open finding (so that
+/// shrinking does not drift from one finding to another of the same property).
+bool stillFails(const CheckOutcome& o, const std::string& property, const std::string& known) {
   for (const PropertyFailure& f : o.failures)
-    if (f.property == property) return true;
+    if (f.property == property && f.known == known) return true;
   return false;
 }
 
 /// Greedy: apply the first variant that still fails the property, until none does.
-fs::path shrink(const Task& failing, const std::string& property, const Options& opt,
-                std::string& log) {
+fs::path shrink(const Task& failing, const std::string& property, const std::string& known,
+                const Options& opt, std::string& log) {
   const auto t0 = std::chrono::steady_clock::now();
   OJson best = OJson::parse(readText(failing.folder / "problem.json"));
   const fs::path base = failing.folder.parent_path() / (failing.name + "-shrink");
@@ -377,7 +379,7 @@ fs::path shrink(const Task& failing, const std::string& property, const Options&
       copyInputs(best_folder, t.folder);
       writeText(t.folder / "problem.json", variant.dump(2) + "\n");
       const Finished f = runOne(t, opt.timeout);
-      if (stillFails(f.outcome, property)) {
+      if (stillFails(f.outcome, property, known)) {
         log += "  shrink: " + what + ": still fails\n";
         best = variant;
         fs::remove_all(best_folder);
@@ -448,13 +450,15 @@ void handleFailure(const Task& t, const Finished& f, const Options& opt) {
   Task k = t;
   k.folder = kept;
   std::string property = f.outcome.failures.front().property;
+  std::string known = f.outcome.failures.front().known;
   for (const PropertyFailure& x : f.outcome.failures)
     if (isNew(x)) {
       property = x.property;
+      known.clear();
       break;
     }
   std::string shrink_log;
-  const fs::path small = shrink(k, property, opt, shrink_log);
+  const fs::path small = shrink(k, property, known, opt, shrink_log);
   std::cout << shrink_log << "  reproducer: " << (small / "problem.json").string() << "\n";
   if (opt.shrink_to.empty()) return;
   const fs::path dest = opt.shrink_to / (t.name + "-" + slug(property));
@@ -577,7 +581,6 @@ int main(int argc, char** argv) {
       std::cout << t.name << ": every property holds, nothing to shrink\n";
       return 0;
     }
-    for (PropertyFailure& x : f.outcome.failures) x.known.clear();  // shrink it all the same
     handleFailure(t, f, opt);
     return 1;
   }
