@@ -280,13 +280,24 @@ TEST(HandLoader, CollisionMeshesCarryTheirConvexHull) {
   for (const Eigen::Vector3d& v : s.hull_vertices) box.extend(v);
   // The fixture cube is 2 wide, centred: scaled to 4 x 6 x 8.
   EXPECT_TRUE(box.sizes().isApprox(Eigen::Vector3d(4, 6, 8), 1e-9)) << box.sizes().transpose();
-  ASSERT_GE(s.hull_planes.size(), 6u);
+  // A box's faces and edges, not its triangulation's: 6 planes, 12 edges, 12 triangles.
+  ASSERT_EQ(s.hull_planes.size(), 6u);
   for (const Eigen::Vector4d& pl : s.hull_planes) {
     EXPECT_NEAR(pl.head<3>().norm(), 1.0, 1e-9);
     // Every vertex on the inner side of every face.
     for (const Eigen::Vector3d& v : s.hull_vertices) EXPECT_LE(pl.head<3>().dot(v), pl(3) + 1e-9);
   }
-  EXPECT_GE(s.hull_edges.size(), 12u);
+  EXPECT_EQ(s.hull_edges.size(), 12u);
+  for (const auto& [i, j] : s.hull_edges) {
+    // An edge of the box changes exactly one coordinate.
+    const Eigen::Vector3d d = (s.hull_vertices[i] - s.hull_vertices[j]).cwiseAbs();
+    EXPECT_EQ((d.array() > 1e-9).count(), 1) << d.transpose();
+  }
+  ASSERT_EQ(s.hull_triangles.size(), 12u);
+  double volume = 0.0;  // outward, counter-clockwise triangles: a positive volume
+  for (const Eigen::Vector3i& t : s.hull_triangles)
+    volume += s.hull_vertices[t[0]].dot(s.hull_vertices[t[1]].cross(s.hull_vertices[t[2]])) / 6.0;
+  EXPECT_NEAR(volume, 4.0 * 6.0 * 8.0, 1e-9);
 
   urdf.replace(urdf.find("cube.obj"), 8, "broken.stl");
   std::ofstream(dir / "mini.urdf") << urdf;

@@ -102,9 +102,12 @@ TEST_P(LargeObjectGeometry, FeasibleGraspsDoNotPenetrate) {
   expectNoPenetration(GetParam(), o);
 }
 
+// sah_m_meshes_*: the SAH in metres with every collision shape a mesh whose frame lies off
+// its geometry (tests/data/hands/sah_metres_meshes, scripts/generate_test_hands.py).
 INSTANTIATE_TEST_SUITE_P(Sah, LargeObjectGeometry,
                          ::testing::Values("sah_large_box.json", "sah_bottle.json",
-                                           "sah_cylinder.json", "sah_ellipsoid.json"),
+                                           "sah_cylinder.json", "sah_ellipsoid.json",
+                                           "sah_m_meshes_box.json", "sah_m_meshes_ellipsoid.json"),
                          testName);
 
 // ---- Every shipped problem (resources/problems/*.json, objects/*/*.json) ----

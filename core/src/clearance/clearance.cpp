@@ -5,6 +5,7 @@
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/ellipsoid.h>
 #include <fcl/geometry/shape/sphere.h>
@@ -23,6 +24,7 @@
 #include <utility>
 
 #include "internal/shape_distance.hpp"
+#include "kinematics/shape_cut.hpp"
 #include "prehensile/core/object/cylinder.hpp"
 #include "prehensile/core/object/ellipsoid.hpp"
 #include "prehensile/core/object/mesh_surface.hpp"
@@ -41,8 +43,13 @@ double linkRadius(const Link& link) {
       case LinkShape::Kind::kBox:
         r = std::max(r, 0.5 * s.size.minCoeff());
         break;
-      case LinkShape::Kind::kMesh:
+      case LinkShape::Kind::kMesh: {
+        // As for a box: half the hull's smallest extent.
+        Eigen::AlignedBox3d box;
+        for (const Eigen::Vector3d& v : s.hull_vertices) box.extend(v);
+        if (!box.isEmpty()) r = std::max(r, 0.5 * box.sizes().minCoeff());
         break;
+      }
     }
   }
   return r;
@@ -96,13 +103,37 @@ GeometryPtr makeMesh(const std::vector<Eigen::Vector3d>& vertices,
 }
 GeometryPtr makeMesh(const TriangleMesh& mesh) { return makeMesh(mesh.vertices, mesh.triangles); }
 
+/// A mesh collision shape's convex hull (LinkShape::hull_*), as FCL's convex polytope.
+GeometryPtr makeConvex(const LinkShape& shape) {
+  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(shape.hull_vertices);
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->reserve(4 * shape.hull_triangles.size());
+  for (const Eigen::Vector3i& t : shape.hull_triangles)
+    faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  return finish(std::make_shared<fcl::Convexd>(
+      vertices, static_cast<int>(shape.hull_triangles.size()), faces));
+}
+
+/// A mesh collision shape's hull as the support-function and depth code uses it.
+struct HullData {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector4d> planes;  ///< Outward n, offset h: inside n.x <= h.
+  std::vector<std::pair<int, int>> edges;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< Of its bounding box.
+  double radius = 0.0;                               ///< Of the ball around centre holding it.
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();  ///< Sides of its bounding box.
+  double min_extent = 0.0;                           ///< The smallest of them.
+};
+
 /// A link shape as FCL geometry plus its pose in the link frame.
 struct PlacedShape {
   GeometryPtr geometry;
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+  std::shared_ptr<const HullData> hull;  ///< Mesh shapes only.
 };
 
-/// FCL geometry of a collision shape; nullptr for meshes (unsupported for now).
+/// FCL geometry of a collision shape: a mesh counts as its convex hull (as in the solver's
+/// rows); nullptr for a mesh with no hull.
 GeometryPtr makeLinkGeometry(const LinkShape& shape) {
   switch (shape.kind) {
     case LinkShape::Kind::kBox:
@@ -114,95 +145,29 @@ GeometryPtr makeLinkGeometry(const LinkShape& shape) {
     case LinkShape::Kind::kCapsule:
       return makeCapsule(shape.size.x(), shape.size.y());
     case LinkShape::Kind::kMesh:
-      return nullptr;
+      return shape.hull_triangles.empty() ? nullptr : makeConvex(shape);
   }
   return nullptr;
 }
 
-/// Largest sphere inside the part {d . y <= c} of a sphere of radius r centred at `centre`
-/// (shape frame), d a unit vector: drops it when nothing is left.
-void keepSphereCap(const Eigen::Isometry3d& X_LS, const Eigen::Vector3d& centre,
-                   const Eigen::Vector3d& d, double c, double r, std::vector<PlacedShape>& out) {
-  const double t = c - d.dot(centre);  // plane offset from the centre along d
-  if (t <= -r) return;
-  Eigen::Isometry3d X = X_LS;
-  if (t >= r) {
-    X.translate(centre);
-    out.push_back({makeSphere(r), X});
-    return;
+/// A collision shape ready to measure; empty geometry when it has none.
+PlacedShape placeShape(const LinkShape& shape) {
+  PlacedShape p{makeLinkGeometry(shape), shape.X_LS, nullptr};
+  if (p.geometry && shape.kind == LinkShape::Kind::kMesh) {
+    auto hull = std::make_shared<HullData>();
+    hull->vertices = shape.hull_vertices;
+    hull->planes = shape.hull_planes;
+    hull->edges = shape.hull_edges;
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& v : hull->vertices) box.extend(v);
+    hull->centre = box.center();
+    hull->extent = box.sizes();
+    hull->min_extent = box.sizes().minCoeff();
+    for (const Eigen::Vector3d& v : hull->vertices)
+      hull->radius = std::max(hull->radius, (v - hull->centre).norm());
+    p.hull = std::move(hull);
   }
-  const double rho = 0.5 * (r + t);  // tangent to the sphere behind and to the plane
-  X.translate(centre + (0.5 * (t - r)) * d);
-  out.push_back({makeSphere(rho), X});
-}
-
-/// Keeps the part of `shape` on the near side {d_L . x <= c_L} of the cut plane (link frame).
-/// Exact for spheres and for cylinders, capsules and boxes with an axis along d_L; other
-/// shapes are kept whole unless they lie entirely beyond the plane.
-void cutShape(const LinkShape& shape, const Eigen::Vector3d& d_L, double c_L,
-              std::vector<PlacedShape>& out) {
-  const Eigen::Vector3d d = shape.X_LS.linear().transpose() * d_L;  // in the shape frame
-  const double c = c_L - d_L.dot(shape.X_LS.translation());
-  const Eigen::Isometry3d& X_LS = shape.X_LS;
-  // Keeps the interval [-h, min(h, c')] of an extent along axis k (sign s towards the cut).
-  auto shortened = [&](int k, double h, double c_axis, auto make) {
-    if (c_axis <= -h) return;
-    if (c_axis >= h) {
-      out.push_back({make(2.0 * h), X_LS});
-      return;
-    }
-    Eigen::Isometry3d X = X_LS;
-    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
-    shift[k] = 0.5 * (c_axis - h) * (d[k] > 0.0 ? 1.0 : -1.0);
-    X.translate(shift);
-    out.push_back({make(c_axis + h), X});
-  };
-  switch (shape.kind) {
-    case LinkShape::Kind::kSphere:
-      keepSphereCap(X_LS, Eigen::Vector3d::Zero(), d, c, shape.size.x(), out);
-      return;
-    case LinkShape::Kind::kCylinder: {
-      const double r = shape.size.x(), h = 0.5 * shape.size.y();
-      if (std::abs(d.z()) >= kAlignedCos) {
-        shortened(2, h, c, [&](double length) { return makeCylinder(r, length); });
-      } else if (c > -std::hypot(r, h)) {
-        out.push_back({makeCylinder(r, 2.0 * h), X_LS});
-      }
-      return;
-    }
-    case LinkShape::Kind::kCapsule: {
-      const double r = shape.size.x(), h = 0.5 * shape.size.y();
-      if (std::abs(d.z()) >= kAlignedCos) {
-        if (c - r >= -h) {
-          // The segment stops r before the plane, so the end cap touches it.
-          shortened(2, h, c - r, [&](double length) { return makeCapsule(r, length); });
-        } else {
-          // Only part of the near end cap is left.
-          keepSphereCap(X_LS, Eigen::Vector3d(0, 0, -std::copysign(h, d.z())), d, c, r, out);
-        }
-      } else if (c > -(h + r)) {
-        out.push_back({makeCapsule(r, 2.0 * h), X_LS});
-      }
-      return;
-    }
-    case LinkShape::Kind::kBox: {
-      const Eigen::Vector3d half = 0.5 * shape.size;
-      for (int k = 0; k < 3; ++k) {
-        if (std::abs(d[k]) >= kAlignedCos) {
-          shortened(k, half[k], c, [&](double length) {
-            Eigen::Vector3d full = shape.size;
-            full[k] = length;
-            return makeBox(full);
-          });
-          return;
-        }
-      }
-      if (c > -d.cwiseAbs().dot(half)) out.push_back({makeBox(shape.size), X_LS});
-      return;
-    }
-    case LinkShape::Kind::kMesh:
-      return;
-  }
+  return p;
 }
 
 // ---- Support functions: exact signed distance between convex shapes -------------------
@@ -217,14 +182,19 @@ void cutShape(const LinkShape& shape, const Eigen::Vector3d& d_L, double c_L,
 
 /// Support function and support point of one placed FCL primitive, in the world frame.
 struct ShapeSupport {
-  enum class Kind { kSphere, kCapsule, kCylinder, kBox, kNone } kind = Kind::kNone;
+  enum class Kind { kSphere, kCapsule, kCylinder, kBox, kConvex, kNone } kind = Kind::kNone;
   Eigen::Vector3d dims = Eigen::Vector3d::Zero();  ///< radius, half-length / half-sides
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  const HullData* hull = nullptr;  ///< kConvex
 
-  static ShapeSupport of(const fcl::CollisionGeometryd* g, const Eigen::Isometry3d& X_WS) {
+  static ShapeSupport of(const PlacedShape& p, const Eigen::Isometry3d& X_WS) {
     ShapeSupport s;
     s.X_WS = X_WS;
-    if (const auto* sp = dynamic_cast<const fcl::Sphered*>(g)) {
+    const fcl::CollisionGeometryd* g = p.geometry.get();
+    if (p.hull) {
+      s.kind = Kind::kConvex;
+      s.hull = p.hull.get();
+    } else if (const auto* sp = dynamic_cast<const fcl::Sphered*>(g)) {
       s.kind = Kind::kSphere;
       s.dims.x() = sp->radius;
     } else if (const auto* ca = dynamic_cast<const fcl::Capsuled*>(g)) {
@@ -253,10 +223,26 @@ struct ShapeSupport {
         return c + dims.y() * std::abs(v.z()) + dims.x() * std::hypot(v.x(), v.y());
       case Kind::kBox:
         return c + v.cwiseAbs().dot(dims);
+      case Kind::kConvex:
+        return c + v.dot(hull->vertices[extreme(v)]);
       case Kind::kNone:
         break;
     }
     return c;
+  }
+
+  /// Index of a hull vertex where v . x is largest (shape frame).
+  std::size_t extreme(const Eigen::Vector3d& v) const {
+    std::size_t best = 0;
+    double best_dot = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < hull->vertices.size(); ++i) {
+      const double d = v.dot(hull->vertices[i]);
+      if (d > best_dot) {
+        best_dot = d;
+        best = i;
+      }
+    }
+    return best;
   }
 
   /// A point of the shape where u . x is largest (the middle of a flat face).
@@ -280,6 +266,9 @@ struct ShapeSupport {
       }
       case Kind::kBox:
         for (int k = 0; k < 3; ++k) local[k] = sgn(v[k]) * dims[k];
+        break;
+      case Kind::kConvex:
+        local = hull->vertices[extreme(v)];
         break;
       case Kind::kNone:
         break;
@@ -605,7 +594,7 @@ class ShapeMeshSearch final : public MeshDistanceField::TriangleSearch {
                   const MeshDistanceField& field)
       : geometry_(geometry), s_(s), mesh_(field.mesh()) {
     // Core: the shape lies within radius_ of the segment a_-b_.
-    Eigen::Vector3d half = Eigen::Vector3d::Zero();
+    Eigen::Vector3d half = Eigen::Vector3d::Zero(), centre = Eigen::Vector3d::Zero();
     switch (s.kind) {
       case ShapeSupport::Kind::kSphere:
         radius_ = s.dims.x();
@@ -622,11 +611,15 @@ class ShapeMeshSearch final : public MeshDistanceField::TriangleSearch {
         radius_ = std::hypot(s.dims[(k + 1) % 3], s.dims[(k + 2) % 3]);
         break;
       }
+      case ShapeSupport::Kind::kConvex:
+        centre = s.hull->centre;
+        radius_ = s.hull->radius;
+        break;
       case ShapeSupport::Kind::kNone:
         break;
     }
-    a_ = s.X_WS * (-half);
-    b_ = s.X_WS * half;
+    a_ = s.X_WS * (centre - half);
+    b_ = s.X_WS * (centre + half);
     R_ = s.X_WS.linear();
     c_ = s.X_WS.translation();
   }
@@ -777,6 +770,10 @@ class ShapeMeshSearch final : public MeshDistanceField::TriangleSearch {
         apart = solver_.shapeTriangleDistance(*static_cast<const fcl::Boxd*>(geometry_), X, *p[0],
                                               *p[1], *p[2], &d, &on_shape, &on_mesh);
         break;
+      case ShapeSupport::Kind::kConvex:
+        apart = solver_.shapeTriangleDistance(*static_cast<const fcl::Convexd*>(geometry_), X,
+                                              *p[0], *p[1], *p[2], &d, &on_shape, &on_mesh);
+        break;
       case ShapeSupport::Kind::kNone:
         return best;
     }
@@ -832,9 +829,25 @@ class ShapeMeshSearch final : public MeshDistanceField::TriangleSearch {
   fcl::detail::GJKSolver_libccd<double> solver_;
 };
 
+/// Inside a convex polytope {n_k . x <= h_k}: the largest n_k . x - h_k, which is minus the
+/// distance to its boundary, and that face's normal. Outside, a lower bound of the distance.
+double polytopeSignedDistance(const Eigen::Vector3d& x, const std::vector<Eigen::Vector4d>& planes,
+                              Eigen::Vector3d& grad) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector4d& p : planes) {
+    const double d = p.head<3>().dot(x) - p[3];
+    if (d > best) {
+      best = d;
+      grad = p.head<3>();
+    }
+  }
+  return best;
+}
+
 /// Depth of a link shape in a mesh object: the deepest of (a) the shape's surface points
-/// inside the mesh, by the mesh's signed distance, (b) the spheres that fill a sphere, capsule
-/// or cylinder, by their radius less the signed distance of their centre, and (c) the mesh's
+/// inside the mesh, by the mesh's signed distance, (b) balls inside the shape (filling a
+/// sphere, capsule or cylinder; along the longest axis of a box or a mesh's hull), by their
+/// radius less the signed distance of their centre, and (c) the mesh's
 /// vertices inside the shape, by the shape's own signed distance. (a) and (b) find a corner,
 /// edge or rounded side of the shape pressed into the object; (c) an object corner or edge
 /// pressed into a flat face of the shape, which neither sees. Surface points are at most a
@@ -887,9 +900,18 @@ double meshDepthEstimate(const ShapeSupport& s, const MeshDistanceField& field,
       break;
     }
     case ShapeSupport::Kind::kBox: {
-      // The corners and edges finely (a tilted box enters a face edge or corner first), the
-      // faces coarsely: an object bump against a face is (c)'s.
+      // Balls inside it along its longest axis (as for a cylinder), the corners and edges
+      // finely (a tilted box enters a face edge or corner first), the faces coarsely: an
+      // object bump against a face is (c)'s.
       const int n = 4 * kSamples;
+      int k = 0;
+      s.dims.maxCoeff(&k);
+      for (int i = 0; i <= n; ++i) {
+        Eigen::Vector3d c = Eigen::Vector3d::Zero();
+        c[k] = s.dims[k] * (2.0 * i / n - 1.0);
+        const double inside = (s.dims - c.cwiseAbs()).minCoeff();
+        if (inside > 0.0) sample(c, inside);
+      }
       for (int axis = 0; axis < 3; ++axis)
         for (const double s1 : {-1.0, 1.0})
           for (const double s2 : {-1.0, 1.0})
@@ -912,18 +934,48 @@ double meshDepthEstimate(const ShapeSupport& s, const MeshDistanceField& field,
             }
       break;
     }
+    case ShapeSupport::Kind::kConvex: {
+      // Balls inside the hull along its longest extent, as for a cylinder's axis (a shape
+      // sunk deep is found by how far its bulk is from the surface), then its vertices and
+      // points along its edges.
+      const HullData& hull = *s.hull;
+      int k = 0;
+      hull.extent.maxCoeff(&k);
+      for (int i = 0; i <= 4 * kSamples; ++i) {
+        Eigen::Vector3d c = hull.centre;
+        c[k] += 0.5 * hull.extent[k] * (2.0 * i / (4 * kSamples) - 1.0);
+        double inside = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector4d& pl : hull.planes)
+          inside = std::min(inside, pl[3] - pl.head<3>().dot(c));
+        if (inside > 0.0) sample(c, inside);
+      }
+      const double step = std::max(hull.min_extent, 1e-12) / kSamples;
+      for (const Eigen::Vector3d& v : hull.vertices) sample(v, 0.0);
+      for (const auto& [i, j] : hull.edges) {
+        const Eigen::Vector3d& a = hull.vertices[static_cast<std::size_t>(i)];
+        const Eigen::Vector3d& b = hull.vertices[static_cast<std::size_t>(j)];
+        const int n = std::min(4 * kSamples, static_cast<int>(std::ceil((b - a).norm() / step)));
+        for (int k = 1; k < n; ++k) sample(a + (b - a) * (double(k) / n), 0.0);
+      }
+      break;
+    }
     case ShapeSupport::Kind::kNone:
       sample(Eigen::Vector3d::Zero(), 0.0);
       break;
   }
   // (c) the mesh's vertices and points along its edges inside the shape.
   if (s.kind == ShapeSupport::Kind::kBox || s.kind == ShapeSupport::Kind::kCylinder ||
-      s.kind == ShapeSupport::Kind::kCapsule) {
+      s.kind == ShapeSupport::Kind::kCapsule || s.kind == ShapeSupport::Kind::kConvex) {
+    const bool convex = s.kind == ShapeSupport::Kind::kConvex;
     const Eigen::Isometry3d X_SW = s.X_WS.inverse();
-    const double reach = s.kind == ShapeSupport::Kind::kBox ? s.dims.norm() : h + r;
-    const double step =
-        (s.kind == ShapeSupport::Kind::kBox ? s.dims.minCoeff() : std::min(r, h)) / kSamples;
-    const Eigen::Vector3d c = s.X_WS.translation();
+    const double reach = convex                               ? s.hull->radius
+                         : s.kind == ShapeSupport::Kind::kBox ? s.dims.norm()
+                                                              : h + r;
+    const double step = (convex                               ? s.hull->min_extent
+                         : s.kind == ShapeSupport::Kind::kBox ? s.dims.minCoeff()
+                                                              : std::min(r, h)) /
+                        kSamples;
+    const Eigen::Vector3d c = s.X_WS * (convex ? s.hull->centre : Eigen::Vector3d::Zero());
     const Mesh& mesh = field.mesh();
     std::vector<Eigen::Vector3d> points;
     for (const Eigen::Vector3i& t : mesh.triangles)
@@ -943,7 +995,8 @@ double meshDepthEstimate(const ShapeSupport& s, const MeshDistanceField& field,
       if ((v - c).squaredNorm() > reach * reach) continue;
       const Eigen::Vector3d x = X_SW * v;
       const double sd =
-          s.kind == ShapeSupport::Kind::kBox        ? internal::boxSignedDistance(x, s.dims, g)
+          convex                                    ? polytopeSignedDistance(x, s.hull->planes, g)
+          : s.kind == ShapeSupport::Kind::kBox      ? internal::boxSignedDistance(x, s.dims, g)
           : s.kind == ShapeSupport::Kind::kCylinder ? internal::cylinderSignedDistance(x, r, h, g)
                                                     : internal::capsuleSignedDistance(x, r, h, g);
       if (-sd > depth) {
@@ -983,16 +1036,18 @@ struct ClearanceChecker::Impl {
   /// Distance of one placed shape to the object; fills `lc` if smaller than lc.distance.
   void measure(const PlacedShape& shape, const Eigen::Isometry3d& X_WL, LinkClearance& lc) const {
     const Eigen::Isometry3d X_WS = X_WL * shape.X_LS;
+    // A point inside the shape (a mesh's frame need not be).
+    const Eigen::Vector3d inner =
+        X_WS * (shape.hull ? shape.hull->centre : Eigen::Vector3d::Zero());
     double distance = 0.0;
     Eigen::Vector3d p_link = Eigen::Vector3d::Zero(), p_object = Eigen::Vector3d::Zero();
     if (planar_exact) {
-      const SignedDistance sd =
-          planarSignedDistance(ShapeSupport::of(shape.geometry.get(), X_WS), *support);
+      const SignedDistance sd = planarSignedDistance(ShapeSupport::of(shape, X_WS), *support);
       distance = sd.distance;
       p_link = sd.p_link;
       p_object = sd.p_object;
     } else if (mesh_field) {
-      const ShapeSupport ss = ShapeSupport::of(shape.geometry.get(), X_WS);
+      const ShapeSupport ss = ShapeSupport::of(shape, X_WS);
       ShapeMeshSearch search(shape.geometry.get(), ss, *mesh_field);
       // Stops at the first contact: its depth comes from the signed distance below.
       distance =
@@ -1000,8 +1055,8 @@ struct ClearanceChecker::Impl {
       p_link = search.p_shape;
       p_object = search.p_mesh;
       // Colliding, or apart but possibly wholly inside: the mesh's own inside test decides.
-      if (distance <= 0.0 || mesh_field->signedDistance(X_WS.translation()).value < 0.0) {
-        Eigen::Vector3d deepest = X_WS.translation(), surface = X_WS.translation();
+      if (distance <= 0.0 || mesh_field->signedDistance(inner).value < 0.0) {
+        Eigen::Vector3d deepest = inner, surface = inner;
         const double depth = meshDepthEstimate(ss, *mesh_field, deepest, surface);
         // Touching at least, whatever the estimate says.
         distance = -std::max(depth, 0.0);
@@ -1020,8 +1075,7 @@ struct ClearanceChecker::Impl {
       p_object = result.nearest_points[1];
       if (distance <= 0.0 && support) {
         // Colliding convex primitives: exact depth from the support functions.
-        const SignedDistance sd =
-            spatialSignedDistance(ShapeSupport::of(shape.geometry.get(), X_WS), *support);
+        const SignedDistance sd = spatialSignedDistance(ShapeSupport::of(shape, X_WS), *support);
         distance = std::min(sd.distance, 0.0);
         p_link = sd.p_link;
         p_object = sd.p_object;
@@ -1036,7 +1090,7 @@ struct ClearanceChecker::Impl {
           if (contact.penetration_depth > 0.0) distance = -contact.penetration_depth;
           p_link = p_object = contact.pos;
         }
-      } else if (mesh_object && mesh_object->insideOutside(X_WS.translation()).value < 0.0) {
+      } else if (mesh_object && mesh_object->insideOutside(inner).value < 0.0) {
         // A tessellated object is a surface: a shape wholly inside it does not touch it.
         // Apart from the surface, a convex shape is wholly inside or wholly outside; its
         // centre tells which (FCL's nearest points are not reliable enough for this test).
@@ -1072,8 +1126,8 @@ struct ClearanceChecker::Impl {
         Eigen::Vector3d pa = result.nearest_points[0], pb = result.nearest_points[1];
         if (d <= 0.0) {
           // FCL reports -1 when colliding: the depth from the support functions.
-          const SignedDistance sd = shapePairSignedDistance(ShapeSupport::of(sa.geometry.get(), A),
-                                                            ShapeSupport::of(sb.geometry.get(), B));
+          const SignedDistance sd =
+              shapePairSignedDistance(ShapeSupport::of(sa, A), ShapeSupport::of(sb, B));
           d = std::min(sd.distance, 0.0);
           pa = sd.p_link;
           pb = sd.p_object;
@@ -1128,8 +1182,8 @@ ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurfac
   for (std::size_t l = 0; l < n; ++l) {
     impl_->link_radius[l] = linkRadius(hand.links[l]);
     for (const LinkShape& shape : hand.links[l].collisions) {
-      if (GeometryPtr g = makeLinkGeometry(shape)) {
-        impl_->link_shapes[l].push_back({std::move(g), shape.X_LS});
+      if (PlacedShape placed = placeShape(shape); placed.geometry) {
+        impl_->link_shapes[l].push_back(std::move(placed));
         impl_->link_collisions[l].push_back(shape);
       }
     }
@@ -1206,8 +1260,10 @@ ClearanceResult ClearanceChecker::compute(const HandState& state, const Eigen::I
         // the origin has none; then cut by the plane through it normal to the link's x.
         const Eigen::Vector3d d = length > 0.0 ? Eigen::Vector3d(p_T / length)
                                                : Eigen::Vector3d(Eigen::Vector3d::UnitX());
-        for (const LinkShape& shape : impl.link_collisions[l]) {
-          cutShape(shape, d, d.dot(p_T) - radius, cut);
+        for (const LinkShape& shape :
+             internal::cutShapesAtPlane(impl.link_collisions[l], d, d.dot(p_T) - radius)) {
+          if (PlacedShape placed = placeShape(shape); placed.geometry)
+            cut.push_back(std::move(placed));
         }
         shapes = &cut;
       }

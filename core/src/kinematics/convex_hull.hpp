@@ -1,6 +1,7 @@
 #pragma once
 // The convex hull of a point set (Qhull), as the solver's in-loop collision rows use a mesh
-// collision shape: vertices, face planes and edges.
+// collision shape (vertices, face planes and edges) and the post-check's FCL model of it
+// (triangles).
 
 #include <Eigen/Core>
 #include <utility>
@@ -12,6 +13,8 @@ struct ConvexHull {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector4d> planes;     ///< Outward unit normal n, offset h: inside n.x <= h.
   std::vector<std::pair<int, int>> edges;  ///< Into vertices.
+  /// The faces, triangulated, counter-clockwise seen from outside; into vertices.
+  std::vector<Eigen::Vector3i> triangles;
 };
 
 /// The hull of `points`; empty when they span no volume.

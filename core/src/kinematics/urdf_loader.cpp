@@ -209,6 +209,7 @@ void addHull(LinkShape& shape, const std::string& where) {
   shape.hull_vertices = std::move(hull.vertices);
   shape.hull_planes = std::move(hull.planes);
   shape.hull_edges = std::move(hull.edges);
+  shape.hull_triangles = std::move(hull.triangles);
 }
 
 LinkShape toShape(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin,

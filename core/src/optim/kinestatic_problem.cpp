@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "internal/rotation.hpp"
+#include "kinematics/shape_cut.hpp"
 #include "optim/penetration_constraints.hpp"
 #include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"

@@ -145,6 +145,7 @@ void addShape(const LinkShape& s, int link, double edge_spacing, LinkCollision& 
       Eigen::AlignedBox3d box;
       for (const Vector3d& v : s.hull_vertices) box.extend(v);
       p.center_S = box.center();
+      p.size = 0.5 * box.sizes();
       for (const Vector3d& v : s.hull_vertices) {
         p.bound_radius = std::max(p.bound_radius, (v - p.center_S).norm());
         lc.spheres.push_back({link, X * v, 0.0});
@@ -204,84 +205,6 @@ std::vector<LinkCollision> buildLinkCollisions(const HandModel& hand, double edg
   std::vector<LinkCollision> out(hand.links.size());
   for (std::size_t l = 0; l < hand.links.size(); ++l)
     out[l] = buildLinkCollision(hand.links[l].collisions, static_cast<int>(l), edge_spacing);
-  return out;
-}
-
-std::vector<LinkShape> cutShapesAtPlane(const std::vector<LinkShape>& shapes, const Vector3d& axis,
-                                        double keep_below) {
-  std::vector<LinkShape> out;
-  constexpr double kParallel = 1.0 - 1e-9;
-  for (const LinkShape& s : shapes) {
-    const Vector3d c = s.X_LS.translation();
-    const double cd = c.dot(axis);
-    switch (s.kind) {
-      case LinkShape::Kind::kSphere: {
-        const double r = s.size.x();
-        if (cd + r <= keep_below) {
-          out.push_back(s);
-        } else if (cd - r < keep_below) {
-          LinkShape t = s;
-          const double rho = 0.5 * (keep_below - (cd - r));
-          t.size.x() = rho;
-          t.X_LS.translation() = c + (cd - r + rho - cd) * axis;
-          out.push_back(t);
-        }
-        break;
-      }
-      case LinkShape::Kind::kCylinder:
-      case LinkShape::Kind::kCapsule:
-      case LinkShape::Kind::kBox: {
-        // The shape axis along `axis`, if any, and its half extent along it.
-        int k = -1;
-        for (int i = 0; i < 3; ++i)
-          if (std::abs(s.X_LS.linear().col(i).dot(axis)) > kParallel) k = i;
-        if (s.kind != LinkShape::Kind::kBox && k != 2) k = -1;
-        if (k < 0) {
-          // Not aligned: kept whole unless its bounding sphere is wholly beyond.
-          const double reach = s.kind == LinkShape::Kind::kBox
-                                   ? 0.5 * s.size.norm()
-                                   : std::hypot(s.size.x(), 0.5 * s.size.y()) + s.size.x();
-          if (cd - reach < keep_below) out.push_back(s);
-          break;
-        }
-        const double half = s.kind == LinkShape::Kind::kBox ? 0.5 * s.size(k) : 0.5 * s.size.y();
-        const double cap = s.kind == LinkShape::Kind::kCapsule ? s.size.x() : 0.0;
-        const double lo = cd - half, hi = std::min(cd + half, keep_below - cap);
-        if (hi <= lo) break;
-        LinkShape t = s;
-        const double mid = 0.5 * (lo + hi);
-        t.X_LS.translation() = c + (mid - cd) * axis;
-        if (s.kind == LinkShape::Kind::kBox)
-          t.size(k) = hi - lo;
-        else
-          t.size.y() = hi - lo;
-        out.push_back(t);
-        break;
-      }
-      case LinkShape::Kind::kMesh: {
-        // Clip the hull: its vertices on the near side, and where its edges cross the plane.
-        LinkShape t = s;
-        t.hull_vertices.clear();
-        t.hull_edges.clear();
-        const Eigen::Isometry3d& X = s.X_LS;
-        const Vector3d axis_S = X.linear().transpose() * axis;
-        const double keep_S = keep_below - X.translation().dot(axis);
-        for (const Vector3d& v : s.hull_vertices)
-          if (v.dot(axis_S) <= keep_S) t.hull_vertices.push_back(v);
-        for (const auto& [i, j] : s.hull_edges) {
-          const double a = s.hull_vertices[i].dot(axis_S) - keep_S;
-          const double b = s.hull_vertices[j].dot(axis_S) - keep_S;
-          if ((a < 0) != (b < 0))
-            t.hull_vertices.push_back(s.hull_vertices[i] +
-                                      (a / (a - b)) * (s.hull_vertices[j] - s.hull_vertices[i]));
-        }
-        if (t.hull_vertices.size() < 4) break;
-        t.hull_planes.emplace_back(axis_S.x(), axis_S.y(), axis_S.z(), keep_S);
-        out.push_back(std::move(t));
-        break;
-      }
-    }
-  }
   return out;
 }
 
@@ -405,13 +328,14 @@ void PenetrationConstraints::objectTerms(const PenetrationRow& row, const PoseCo
     const Vector3d c = R_WS * piece->center_S + t_WS;
     // The world box around the piece's own extents (boxes and cylinders), or its sphere.
     Vector3d reach = Vector3d::Constant(piece->bound_radius + B);
-    if (piece->kind == ConvexPiece::Kind::kBox)
+    if (piece->kind == ConvexPiece::Kind::kBox || piece->kind == ConvexPiece::Kind::kPolytope)
       reach = R_WS.cwiseAbs() * piece->size + Vector3d::Constant(B);
     else if (piece->kind == ConvexPiece::Kind::kCylinder)
       reach = R_WS.cwiseAbs() * Vector3d(piece->size.x(), piece->size.x(), piece->size.y()) +
               Vector3d::Constant(B);
     samples_.forEachInBox(c - reach, c + reach, [&](const Vector3d& p_W) {
       const Vector3d x_S = R_WS.transpose() * (p_W - t_WS);
+      if ((x_S - piece->center_S).norm() - piece->bound_radius > B) return;
       Vector3d g_S;
       const double d = piece->signedDistance(x_S, g_S);
       if (d > B) return;
@@ -451,8 +375,11 @@ void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseCont
         for (std::size_t i = i0; i < i1; ++i) {
           const HandSphere& s = spheres[i];
           const Vector3d p_P = st.X_PL[link] * s.p_L;
+          const Vector3d p_S = X_SP * p_P;
+          // The piece's bounding sphere first: a mesh hull has tens of planes.
+          if ((p_S - piece->center_S).norm() - piece->bound_radius - s.radius > B) continue;
           Vector3d g_S;
-          const double d = piece->signedDistance(X_SP * p_P, g_S) - s.radius;
+          const double d = piece->signedDistance(p_S, g_S) - s.radius;
           if (d > B) continue;
           // The sphere's point belongs to its link; the piece's coincident point to the other.
           terms_.push_back({d, link, piece->link, X_PS.linear() * g_S, p_P, p_P});

@@ -56,7 +56,8 @@ struct ConvexPiece {
   Kind kind = Kind::kBox;
   int link = -1;
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
-  /// Box: half extents. Cylinder and capsule: (radius, half length, 0), axis z.
+  /// Box: half extents. Cylinder and capsule: (radius, half length, 0), axis z. Polytope:
+  /// half extents of its bounding box, centred on center_S.
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   /// Polytope: outward unit normal n and offset h of each face, inside where n.x <= h.
   std::vector<Eigen::Vector4d> planes;
@@ -87,14 +88,6 @@ std::vector<LinkCollision> buildLinkCollisions(const HandModel& hand, double edg
 /// The collision geometry of one link made of `shapes`.
 LinkCollision buildLinkCollision(const std::vector<LinkShape>& shapes, int link,
                                  double edge_spacing);
-
-/// The part of `shapes` (link frame) on the near side of the plane {x : x . axis = keep_below},
-/// axis unit: what a fingertip's exclusion leaves of its tip link (clearance.hpp). Cylinders,
-/// capsules and boxes with an axis along `axis` are shortened, a sphere across the plane
-/// becomes the largest sphere inside its kept cap, a mesh hull is clipped; other shapes are
-/// kept whole unless wholly beyond.
-std::vector<LinkShape> cutShapesAtPlane(const std::vector<LinkShape>& shapes,
-                                        const Eigen::Vector3d& axis, double keep_below);
 
 /// Points on the object's surface (vertices of a tessellation and points on its triangles,
 /// at most `spacing` apart), with a uniform grid to find those near a shape.

@@ -21,12 +21,14 @@ struct LinkShape {
   std::filesystem::path mesh_path;  ///< Absolute path, for Kind::kMesh.
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
   /// Kind::kMesh: the mesh's convex hull in the shape frame (scale applied), which the
-  /// solver's in-loop non-penetration rows use: its vertices, its faces as planes
-  /// (outward unit normal n, offset h: inside where n.x <= h) and its edges (vertex pairs).
+  /// solver's non-penetration rows and the clearance post-check use: its vertices, its faces
+  /// as planes (outward unit normal n, offset h: inside where n.x <= h), its edges (vertex
+  /// pairs) and its faces triangulated (counter-clockwise from outside).
   /// Empty when the mesh could not be read or spans no volume.
   std::vector<Eigen::Vector3d> hull_vertices;
   std::vector<Eigen::Vector4d> hull_planes;
   std::vector<std::pair<int, int>> hull_edges;
+  std::vector<Eigen::Vector3i> hull_triangles;
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< Shape pose in the link frame.
 };
 
