@@ -27,10 +27,14 @@ case "$kind" in
     export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1"
     export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
-    # The geometry property test over every shipped problem repeats code paths the large-object
-    # tests already take here; it runs in the release stage.
+    # Left to the release stage: tests that repeat, at length, code paths other tests take
+    # here (the geometry check over every shipped problem, the mesh-versus-ellipsoid energies,
+    # the thin-phalanx optimum, the 100k-triangle query cost, the second batch-sharding run).
+    slow='^Shipped/ShippedProblemsGeometry|^MeshGrasp.EllipsoidMeshMatchesParametricEnergies$'
+    slow+='|^GraspSynthesis.Example1WithLineThinPhalanges|^MeshClearance.QueryCostOn100kTriangles$'
+    slow+='|^BatchCommand.TwoShardsCoverTheBatchExactlyOnce$'
     ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 1500 \
-      -E '^gui_tests$|^Shipped/ShippedProblemsGeometry' "$@"
+      -E "^gui_tests\$|$slow" "$@"
     # The workbench's suite ends with LeakSanitizer reports from libraries unloaded before exit
     # (the stacks name no module, so no suppression can match them): its memory errors and
     # undefined behaviour are checked, its leaks are not.

@@ -1059,7 +1059,7 @@ struct ClearanceChecker::Impl {
         Eigen::Vector3d deepest = inner, surface = inner;
         const double depth = meshDepthEstimate(ss, *mesh_field, deepest, surface);
         // Touching at least, whatever the estimate says.
-        distance = -std::max(depth, 0.0);
+        distance = depth > 0.0 ? -depth : 0.0;
         p_link = deepest;
         p_object = surface;
       }
