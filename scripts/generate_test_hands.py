@@ -7,7 +7,9 @@ library only.
                       icospheres, all inscribed in the primitives they stand for. Each mesh
                       carries its primitive's pose in its vertices (the <collision> origin is
                       the link frame), so its frame lies off the geometry, as in URDFs
-                      exported from CAD.
+                      exported from CAD. Its folder is a ROS package (package.xml).
+  sah_package_uris/   The same hand, its URDF in another folder, every mesh referenced as
+                      package://sah_metres_meshes/meshes/...: found as the sibling package.
 
     python3 scripts/generate_test_hands.py          # from the repository root
 """
@@ -147,6 +149,19 @@ def sah_metres_meshes():
                     element.remove(origin)
     ET.indent(tree, space="  ")
     tree.write(os.path.join(out, "sah_metres_meshes.urdf"), encoding="unicode", xml_declaration=False)
+    with open(os.path.join(out, "package.xml"), "w") as f:
+        f.write('<?xml version="1.0"?>\n<package format="3">\n  <name>sah_metres_meshes</name>\n'
+                '  <version>0.1.0</version>\n  <description>Prehensile test hand: the SAH in metres '
+                'with mesh collision geometry.</description>\n  <maintainer email="none@example.org">'
+                'Prehensile</maintainer>\n  <license>MIT</license>\n</package>\n')
+
+    # The same URDF elsewhere, through package:// URIs.
+    uris = os.path.join(ROOT, "tests", "data", "hands", "sah_package_uris")
+    os.makedirs(uris, exist_ok=True)
+    robot.set("name", "sah_package_uris")
+    for mesh in robot.iter("mesh"):
+        mesh.set("filename", "package://sah_metres_meshes/" + mesh.get("filename"))
+    tree.write(os.path.join(uris, "sah_package_uris.urdf"), encoding="unicode", xml_declaration=False)
 
     with open(os.path.join(src, "schunk_sah.hand.json")) as f:
         hand = json.load(f)
@@ -163,6 +178,13 @@ def sah_metres_meshes():
     hand["joint_stiffness"] = {k: v * SCALE for k, v in hand["joint_stiffness"].items()}
     hand["torque_limits"] = {k: v * SCALE for k, v in hand["torque_limits"].items()}
     with open(os.path.join(out, "sah_metres_meshes.hand.json"), "w") as f:
+        json.dump(hand, f, indent=2)
+        f.write("\n")
+    hand["name"] = "sah_package_uris"
+    hand["description"] = ("Test hand: sah_metres_meshes through package:// URIs "
+                           "(scripts/generate_test_hands.py).")
+    hand["urdf"] = "sah_package_uris.urdf"
+    with open(os.path.join(uris, "sah_package_uris.hand.json"), "w") as f:
         json.dump(hand, f, indent=2)
         f.write("\n")
 

@@ -44,7 +44,8 @@ const char* kBatchHelp =
     "  --objects DIR        every *.json object file of DIR, with the hand and settings of\n"
     "  --template FILE      this problem file (its \"object\" is replaced)\n"
     "  --shard I/N          run only items k with k mod N == I-1 (I from 1 to N)\n"
-    "  --starts N, --threads T, --seed S, --max-seconds X   as for solve\n"
+    "  --starts N, --threads T, --seed S, --max-seconds X, --package-path NAME=DIR\n"
+    "                       as for solve\n"
     "  --rank-by MEASURE    order of the solutions in each file (default energy): energy,\n"
     "                       epsilon, volume, min-singular-value, stiffness, robustness\n"
     "  --robustness N       also estimate robustness to pose error with N samples\n"
@@ -65,6 +66,7 @@ int usageError(const std::string& message) {
 
 struct BatchArgs {
   std::vector<std::string> problems;
+  PackagePaths packages;
   std::string list, objects, templ, out_dir;
   Shard shard;
   std::optional<int> starts, threads;
@@ -102,9 +104,13 @@ int runBatch(const std::vector<std::string>& args) {
     } else if (arg == "--out-dir" || arg == "--list" || arg == "--objects" || arg == "--template" ||
                arg == "--shard" || arg == "--starts" || arg == "--threads" || arg == "--seed" ||
                arg == "--max-seconds" || arg == "--rank-by" || arg == "--robustness" ||
-               arg == "--cone-edges") {
+               arg == "--cone-edges" || arg == "--package-path") {
       if (i + 1 >= args.size()) return usageError(arg + " needs a value");
       const std::string v = args[++i];
+      if (arg == "--package-path") {
+        std::string error;
+        if (!addPackagePath(v, a.packages, error)) return usageError(error);
+      }
       if (arg == "--out-dir") a.out_dir = v;
       if (arg == "--list") a.list = v;
       if (arg == "--objects") a.objects = v;
@@ -230,7 +236,7 @@ int runBatch(const std::vector<std::string>& args) {
         writeFileAtomically(item.problem,
                             problemFromTemplate(a.templ, objects[todo[t]], item.name));
       }
-      problem = readProblemFile(item.problem, ProblemSearchPaths{dirs});
+      problem = readProblemFile(item.problem, ProblemSearchPaths{dirs, a.packages});
       if (a.starts) problem.solver.starts = *a.starts;
       if (a.threads) problem.solver.threads = *a.threads;
       if (a.seed) problem.solver.seed = *a.seed;

@@ -35,7 +35,8 @@ extern "C" void onInterrupt(int) { g_cancel.store(true); }
 const char* kSolveHelp =
     "usage: prehensile-cli solve (PROBLEM.json | --example 1|1-paper|2) [options]\n"
     "\n"
-    "  --out SOL.json       write the solution file (prehensile-solution/1)\n"
+    "  --out SOL.json       write the solution file (prehensile-solution/1; its folder is\n"
+    "                       made if missing)\n"
     "  --starts N           number of starts (default: the problem file's)\n"
     "  --threads T          worker threads (default: all cores)\n"
     "  --seed S             random seed (default: the problem file's)\n"
@@ -47,12 +48,16 @@ const char* kSolveHelp =
     "  --rank-by MEASURE    order of the written solutions (default energy): energy,\n"
     "                       epsilon, volume, min-singular-value, stiffness, robustness\n"
     "  --plugin-path DIR    also load hand plugins from DIR (may be repeated)\n"
+    "  --package-path NAME=DIR\n"
+    "                       where the hand URDF's package://NAME/ URIs point (may be\n"
+    "                       repeated; else ROS_PACKAGE_PATH, then the folders above the URDF)\n"
     "\n"
     "exit status: 0 a feasible grasp was found, 1 none was found (the file then holds the\n"
     "best attempt and the violated constraints), 2 bad input.\n";
 
 struct SolveArgs {
   std::string problem;
+  PackagePaths packages;
   std::string example;
   std::string out;
   std::string render;
@@ -128,6 +133,11 @@ int runSolve(const std::vector<std::string>& args) {
       const auto v = value(arg.c_str());
       if (!v) return usageError(arg + " needs a value");
       plugin::addPluginDir(*v);
+    } else if (arg == "--package-path") {
+      const auto v = value(arg.c_str());
+      if (!v) return usageError(arg + " needs a value");
+      std::string error;
+      if (!addPackagePath(*v, a.packages, error)) return usageError(error);
     } else if (arg == "--out" || arg == "--example" || arg == "--render" || arg == "--method" ||
                arg == "--starts" || arg == "--threads" || arg == "--seed" ||
                arg == "--max-seconds" || arg == "--rank-by") {
@@ -206,7 +216,7 @@ int runSolve(const std::vector<std::string>& args) {
 
   GraspProblem problem;
   try {
-    problem = readProblemFile(problem_path, ProblemSearchPaths{dirs});
+    problem = readProblemFile(problem_path, ProblemSearchPaths{dirs, a.packages});
     if (a.starts) problem.solver.starts = *a.starts;
     if (a.threads) problem.solver.threads = *a.threads;
     if (a.seed) problem.solver.seed = *a.seed;
@@ -227,10 +237,15 @@ int runSolve(const std::vector<std::string>& args) {
     return 2;
   }
   if (!a.out.empty()) {
+    // A missing folder is made (as batch --out-dir does), before the solve, so that a folder
+    // that cannot be made is said at once rather than after the search.
     const auto parent = std::filesystem::absolute(a.out).parent_path();
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
     if (!std::filesystem::is_directory(parent)) {
-      std::fprintf(stderr, "prehensile-cli solve: --out %s: folder %s does not exist\n",
-                   a.out.c_str(), parent.string().c_str());
+      std::fprintf(stderr, "prehensile-cli solve: --out %s: cannot make folder %s%s%s\n",
+                   a.out.c_str(), parent.string().c_str(), ec ? ": " : "",
+                   ec ? ec.message().c_str() : "");
       return 2;
     }
   }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "support/solution_checker.hpp"
@@ -53,6 +54,8 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode2) {
       {"solve /nonexistent/problem.json", "problem.json"},
       {"solve --example 3", "--example"},
       {"solve --example 1 --starts zero", "--starts"},
+      {"solve --example 1 --package-path nodir", "NAME=DIR"},
+      {"solve --example 1 --package-path =/tmp", "NAME=DIR"},
       {"frobnicate", "unknown command"},
   };
   for (const auto& c : cases) {
@@ -60,6 +63,42 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode2) {
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << "\n" << r.output;
   }
+}
+
+// --out into a folder that does not exist yet makes it.
+TEST(Cli, SolveOutMakesItsFolder) {
+  const auto dir = std::filesystem::temp_directory_path() / "prehensile_cli_new_folder";
+  std::filesystem::remove_all(dir);
+  const auto out = dir / "a" / "b" / "sol.json";
+  const CliRun r = runCli("solve --example 1 --starts 2 --quiet --out " + out.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::is_regular_file(out)) << r.output;
+}
+
+// A hand whose URDF names its meshes by package://, solved with --package-path pointing at
+// the package (from a folder where nothing above the URDF leads to it).
+TEST(Cli, PackagePathResolvesTheHandsMeshes) {
+  const auto dir = std::filesystem::temp_directory_path() / "prehensile_cli_package_path";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto hands = kRoot / "tests/data/hands";
+  for (const char* f : {"sah_package_uris.hand.json", "sah_package_uris.urdf"})
+    std::filesystem::copy_file(hands / "sah_package_uris" / f, dir / f);
+  std::ifstream in(kRoot / "tests/data/problems/sah_m_meshes_ellipsoid.json");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string hand = "../hands/sah_metres_meshes/sah_metres_meshes.hand.json";
+  text.replace(text.find(hand), hand.size(), "sah_package_uris.hand.json");
+  std::ofstream(dir / "problem.json") << text;
+  const std::string base = "solve " + (dir / "problem.json").string() + " --starts 2 --quiet";
+  const CliRun without = runCli(base);
+  EXPECT_EQ(without.status, 2) << without.output;
+  EXPECT_NE(without.output.find("package 'sah_metres_meshes' not found"), std::string::npos)
+      << without.output;
+  const CliRun with =
+      runCli(base + " --package-path sah_metres_meshes=" + (hands / "sah_metres_meshes").string() +
+             " --out " + (dir / "sol.json").string());
+  EXPECT_LE(with.status, 1) << with.output;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "sol.json")) << with.output;
 }
 
 TEST(Cli, BrokenHandUrdfGivesAClearError) {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -11,6 +12,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "prehensile/core/kinematics/hand_model.hpp"
@@ -324,4 +326,96 @@ TEST(HandLoader, LinksWithoutCollisionGeometryAreNamed) {
         << all;
 }
 
+}  // namespace prehensile
+
+namespace prehensile {
+namespace {
+
+// ---- package:// URIs ----
+
+const fs::path kHands = fs::path(PREHENSILE_DATA_DIR) / "tests/data/hands";
+
+/// The package test hand (sah_package_uris) copied where no folder above it leads to the
+/// package: a fresh temporary folder.
+fs::path isolatedPackageHand() {
+  const fs::path dir = fs::temp_directory_path() / "prehensile_package_uri_hand";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const char* f : {"sah_package_uris.hand.json", "sah_package_uris.urdf"})
+    fs::copy_file(kHands / "sah_package_uris" / f, dir / f);
+  return dir / "sah_package_uris.hand.json";
+}
+
+std::string loadError(const fs::path& sidecar, const PackagePaths& packages) {
+  try {
+    loadHand(sidecar, packages);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+// A URDF beside its mesh package: the sibling folder named after the package is found, and
+// the hand is the one its meshes make.
+TEST(PackageUri, SiblingPackageFolderIsFound) {
+  const HandModel a = loadHand(kHands / "sah_package_uris/sah_package_uris.hand.json");
+  const HandModel b = loadHand(kHands / "sah_metres_meshes/sah_metres_meshes.hand.json");
+  ASSERT_EQ(a.links.size(), b.links.size());
+  for (std::size_t l = 0; l < a.links.size(); ++l) {
+    ASSERT_EQ(a.links[l].collisions.size(), b.links[l].collisions.size());
+    for (std::size_t s = 0; s < a.links[l].collisions.size(); ++s) {
+      EXPECT_EQ(a.links[l].collisions[s].mesh_path, b.links[l].collisions[s].mesh_path);
+      EXPECT_EQ(a.links[l].collisions[s].hull_vertices.size(),
+                b.links[l].collisions[s].hull_vertices.size());
+    }
+  }
+}
+
+// Elsewhere, the package must be named: the error says which package, where it looked and
+// how to give it; --package-path (PackagePaths) and ROS_PACKAGE_PATH each find it.
+TEST(PackageUri, UnknownPackageIsNamedAndCanBeGiven) {
+  const fs::path sidecar = isolatedPackageHand();
+  ::unsetenv("ROS_PACKAGE_PATH");
+  const std::string error = loadError(sidecar, {});
+  EXPECT_NE(error.find("package 'sah_metres_meshes' not found"), std::string::npos) << error;
+  EXPECT_NE(error.find("--package-path sah_metres_meshes=DIR"), std::string::npos) << error;
+  EXPECT_NE(error.find("ROS_PACKAGE_PATH (unset)"), std::string::npos) << error;
+  EXPECT_NE(error.find("palm"), std::string::npos) << "names the link: " << error;
+
+  PackagePaths given;
+  given.packages["sah_metres_meshes"] = kHands / "sah_metres_meshes";
+  EXPECT_EQ(loadError(sidecar, given), "");
+
+  // ROS_PACKAGE_PATH holds folders of packages: a folder NAME with a package.xml below it.
+  ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + kHands.string()).c_str(), 1);
+  EXPECT_EQ(loadError(sidecar, {}), "");
+  PackagePaths no_ros;
+  no_ros.use_ros_package_path = false;
+  EXPECT_NE(loadError(sidecar, no_ros).find("not found"), std::string::npos);
+  ::unsetenv("ROS_PACKAGE_PATH");
+}
+
+TEST(PackageUri, MalformedUrisAreRefusedClearly) {
+  const fs::path sidecar = isolatedPackageHand();
+  const fs::path urdf = sidecar.parent_path() / "sah_package_uris.urdf";
+  std::ifstream in(urdf);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  PackagePaths given;
+  given.packages["sah_metres_meshes"] = kHands / "sah_metres_meshes";
+  for (const auto& [bad, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"package://", "expected package://NAME/path"},
+           {"package://sah_metres_meshes", "expected package://NAME/path"},
+           {"package://sah_metres_meshes/", "expected package://NAME/path"},
+           {"package://sah_metres_meshes/../../etc/passwd", "must stay inside the package"},
+           {"package://sah_metres_meshes/meshes/nothing.stl", "does not exist"}}) {
+    std::string t = text;
+    const std::string first = "package://sah_metres_meshes/meshes/palm_visual_0.stl";
+    t.replace(t.find(first), first.size(), bad);
+    std::ofstream(urdf) << t;
+    const std::string error = loadError(sidecar, given);
+    EXPECT_NE(error.find(expected), std::string::npos) << bad << " -> " << error;
+  }
+}
+
+}  // namespace
 }  // namespace prehensile

@@ -324,3 +324,55 @@ TEST(ProblemFile, ValidateNamesTheField) {
 }
 
 }  // namespace
+
+namespace prehensile {
+namespace {
+
+// "package_paths" names where a hand URDF's package:// URIs point, relative to the problem
+// file, and is written back.
+TEST(ProblemFile, PackagePathsResolveTheHandsPackageUris) {
+  const fs::path dir = fs::temp_directory_path() / "prehensile_problem_package_paths";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "hand");
+  const fs::path hands = fs::path(PREHENSILE_DATA_DIR) / "tests/data/hands";
+  for (const char* f : {"sah_package_uris.hand.json", "sah_package_uris.urdf"})
+    fs::copy_file(hands / "sah_package_uris" / f, dir / "hand" / f);
+  const std::string rel = fs::relative(hands / "sah_metres_meshes", dir).string();
+  const std::string text =
+      R"({"format": "prehensile-problem/1", "hand": "hand/sah_package_uris.hand.json",
+    "package_paths": {"sah_metres_meshes": ")" +
+      rel + R"("},
+    "object": {"type": "sphere", "radius": [0.04]}})";
+  const GraspProblem p = parseProblem(text, dir / "p.json");
+  ASSERT_TRUE(p.hand);
+  EXPECT_EQ(p.hand->links[0].collisions[0].kind, LinkShape::Kind::kMesh);
+  EXPECT_EQ(p.package_paths.at("sah_metres_meshes"), rel);
+  const GraspProblem q = parseProblem(serializeProblem(p), dir / "p.json");
+  EXPECT_EQ(q.package_paths, p.package_paths);
+
+  // Without it the error names the field and the package.
+  std::string without = text;
+  without.erase(without.find("\"package_paths\""),
+                without.find("\"object\"") - without.find("\"package_paths\""));
+  try {
+    parseProblem(without, dir / "p.json");
+    FAIL() << "the package cannot be found without package_paths";
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("/hand"), std::string::npos) << m;
+    EXPECT_NE(m.find("package 'sah_metres_meshes' not found"), std::string::npos) << m;
+  }
+  // A value that is not an object of folders is refused with the field's pointer.
+  std::string bad = text;
+  bad.replace(bad.find("{\"sah_metres_meshes\""),
+              bad.find("},\n    \"object\"") + 1 - bad.find("{\"sah_metres_meshes\""), "[1]");
+  try {
+    parseProblem(bad, dir / "p.json");
+    FAIL() << "package_paths must be an object";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/package_paths"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace prehensile

@@ -479,7 +479,7 @@ QString MainWindow::askPath(bool save, const QString& title, const QString& filt
               : QFileDialog::getOpenFileName(this, title, dir, filter);
 }
 
-ProblemSearchPaths MainWindow::searchPaths() const { return {dataDirs()}; }
+ProblemSearchPaths MainWindow::searchPaths() const { return {dataDirs(), {}}; }
 
 void MainWindow::log(const QString& message) {
   log_->appendPlainText(QDateTime::currentDateTime().toString("hh:mm:ss  ") + message);

@@ -46,9 +46,9 @@ class ProblemParser {
     const Json root = internal::parseJsonText(text, r_.origin());
     const Pointer top;
     r_.requireObject(root, top,
-                     {"format", "name", "description", "hand", "object", "contact_defaults",
-                      "contacts", "joint_stiffness", "torque_limits", "external_wrench",
-                      "palm_bounds", "phalanx_samples", "solver"});
+                     {"format", "name", "description", "hand", "package_paths", "object",
+                      "contact_defaults", "contacts", "joint_stiffness", "torque_limits",
+                      "external_wrench", "palm_bounds", "phalanx_samples", "solver"});
     const Json& format = r_.member(root, top, "format", Json(kFormat).dump());
     if (!format.is_string() || format.get<std::string>() != kFormat) {
       r_.failValue(top / "format", Json(kFormat).dump(), format);
@@ -59,7 +59,23 @@ class ProblemParser {
     p.name = root.contains("name") ? r_.string(root["name"], top / "name") : defaultName();
     if (root.contains("description")) r_.string(root["description"], top / "description");
 
-    readHand(r_.member(root, top, "hand", "the path of a hand sidecar (*.hand.json)"), p);
+    PackagePaths packages = search_.packages;
+    if (root.contains("package_paths")) {
+      const Json& paths = root["package_paths"];
+      const Pointer at = top / "package_paths";
+      if (!paths.is_object())
+        r_.failValue(
+            at, "an object of package names to folders, e.g. {\"my_hand\": \"../my_hand\"}", paths);
+      for (const auto& [name, dir] : paths.items()) {
+        const std::string text = r_.string(dir, at / name);
+        if (name.empty() || text.empty())
+          r_.failValue(at / name, "a package name and a folder", dir);
+        p.package_paths[name] = text;
+        // A relative folder is relative to the problem file; the command line's come first.
+        packages.packages.try_emplace(name, (origin_.parent_path() / text).lexically_normal());
+      }
+    }
+    readHand(r_.member(root, top, "hand", "the path of a hand sidecar (*.hand.json)"), p, packages);
     readObject(r_.member(root, top, "object", "an object such as {\"type\": \"ellipsoid\", ...}"),
                p);
     const HandModel& hand = *p.hand;
@@ -134,7 +150,7 @@ class ProblemParser {
     return dot == std::string::npos ? stem : stem.substr(0, dot);
   }
 
-  void readHand(const Json& value, GraspProblem& p) {
+  void readHand(const Json& value, GraspProblem& p, const PackagePaths& packages) {
     const Pointer at = Pointer("/hand");
     const std::string text = r_.path(value, at);
     const fs::path rel = fs::path(text);
@@ -177,7 +193,7 @@ class ProblemParser {
     }
     const fs::path sidecar = fs::absolute(found).lexically_normal();
     try {
-      p.hand = std::make_shared<const HandModel>(loadHand(sidecar));
+      p.hand = std::make_shared<const HandModel>(loadHand(sidecar, packages));
     } catch (const std::exception& e) {
       r_.failMessage(at, std::string("cannot load the hand: ") + e.what());
     }
@@ -476,6 +492,7 @@ std::string serializeProblem(const GraspProblem& p) {
   root["format"] = kFormat;
   root["name"] = p.name;
   root["hand"] = handText(p);
+  if (!p.package_paths.empty()) root["package_paths"] = p.package_paths;
 
   const Json object = internal::objectJson(*p.object);
   root["object"] = object;

@@ -210,7 +210,7 @@ void checkPlanar(const Sidecar& sc, const HandModel& hand) {
 
 }  // namespace
 
-HandModel loadHand(const fs::path& sidecar_path) {
+HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
   const Sidecar sc(sidecar_path.string());
   std::string text;
   {
@@ -267,7 +267,7 @@ HandModel loadHand(const fs::path& sidecar_path) {
     hand.planar = it->get<bool>();
   }
 
-  const internal::UrdfTree tree = internal::readUrdf(hand.urdf_path, urdf_display);
+  const internal::UrdfTree tree = internal::readUrdf(hand.urdf_path, urdf_display, packages);
   std::unordered_map<std::string, int> tree_link_index, tree_joint_index;
   for (std::size_t i = 0; i < tree.links.size(); ++i) {
     tree_link_index[tree.links[i].name] = static_cast<int>(i);

@@ -5,6 +5,7 @@
 
 #include "internal/json_helpers.hpp"
 #include "kinematics/convex_hull.hpp"
+#include "kinematics/package_uri.hpp"
 #include "prehensile/core/object/mesh.hpp"
 
 #include <console_bridge/console.h>
@@ -163,13 +164,15 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& pose, const std::string& where) {
 }
 
 fs::path resolveMesh(const std::string& filename, const fs::path& urdf_dir,
-                     const std::string& where) {
+                     const PackagePaths& packages, const std::string& where) {
   std::string name = filename;
   if (name.empty()) throw std::runtime_error(where + ": mesh has an empty file name");
   if (name.rfind("package://", 0) == 0) {
-    throw std::runtime_error(where + ": mesh '" + filename +
-                             "': package:// URIs are not supported; use a path relative to the "
-                             "URDF");
+    try {
+      name = resolvePackageUri(name, urdf_dir, packages).string();
+    } catch (const std::exception& e) {
+      throw std::runtime_error(where + ": " + e.what());
+    }
   }
   if (name.rfind("file://", 0) == 0) name = name.substr(7);
   fs::path p(name);
@@ -213,7 +216,8 @@ void addHull(LinkShape& shape, const std::string& where) {
 }
 
 LinkShape toShape(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin,
-                  const fs::path& urdf_dir, const std::string& where) {
+                  const fs::path& urdf_dir, const PackagePaths& packages,
+                  const std::string& where) {
   if (!geometry) throw std::runtime_error(where + ": has no geometry");
   LinkShape shape;
   shape.X_LS = toIsometry(origin, where);
@@ -239,7 +243,7 @@ LinkShape toShape(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& ori
     case urdf::Geometry::MESH: {
       const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
       shape.kind = LinkShape::Kind::kMesh;
-      shape.mesh_path = resolveMesh(mesh.filename, urdf_dir, where);
+      shape.mesh_path = resolveMesh(mesh.filename, urdf_dir, packages, where);
       if (!finite(mesh.scale)) throw std::runtime_error(where + ": mesh scale is not finite");
       if (mesh.scale.x == 0.0 || mesh.scale.y == 0.0 || mesh.scale.z == 0.0 ||
           !within(mesh.scale, kMaxUrdfLength)) {
@@ -279,6 +283,7 @@ std::string jointTypeName(int type) {
 
 struct TreeBuilder {
   const fs::path& urdf_dir;
+  const PackagePaths& packages;
   const std::string& display;
   UrdfTree tree;
   std::set<std::string> visited;
@@ -300,14 +305,14 @@ struct TreeBuilder {
     for (std::size_t i = 0; i < ulink.collision_array.size(); ++i) {
       const auto& c = ulink.collision_array[i];
       const std::string at = where + " collision[" + std::to_string(i) + "]";
-      link.collisions.push_back(toShape(c->geometry, c->origin, urdf_dir, at));
+      link.collisions.push_back(toShape(c->geometry, c->origin, urdf_dir, packages, at));
       if (link.collisions.back().kind == LinkShape::Kind::kMesh)
         addHull(link.collisions.back(), at);
     }
     for (std::size_t i = 0; i < ulink.visual_array.size(); ++i) {
       const auto& v = ulink.visual_array[i];
-      link.visuals.push_back(
-          toShape(v->geometry, v->origin, urdf_dir, where + " visual[" + std::to_string(i) + "]"));
+      link.visuals.push_back(toShape(v->geometry, v->origin, urdf_dir, packages,
+                                     where + " visual[" + std::to_string(i) + "]"));
     }
     const int link_index = static_cast<int>(tree.links.size());
     tree.links.push_back(std::move(link));
@@ -384,7 +389,7 @@ struct TreeBuilder {
 }  // namespace
 
 UrdfTree parseUrdf(const std::string& xml, const fs::path& urdf_dir,
-                   const std::string& display_path) {
+                   const std::string& display_path, const PackagePaths& packages) {
   if (xml.size() > kMaxInputFileBytes) {
     throw std::runtime_error(display_path + ": is " + std::to_string(xml.size()) +
                              " bytes; files over " + std::to_string(kMaxInputFileBytes >> 20) +
@@ -443,12 +448,13 @@ UrdfTree parseUrdf(const std::string& xml, const fs::path& urdf_dir,
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw std::runtime_error(display_path + ": URDF has no root link");
 
-  TreeBuilder builder{urdf_dir, display_path, {}, {}};
+  TreeBuilder builder{urdf_dir, packages, display_path, {}, {}};
   builder.addLink(*root, -1);
   return std::move(builder.tree);
 }
 
-UrdfTree readUrdf(const fs::path& urdf_path, const std::string& display_path) {
+UrdfTree readUrdf(const fs::path& urdf_path, const std::string& display_path,
+                  const PackagePaths& packages) {
   std::string xml;
   try {
     xml = readTextFile(urdf_path);
@@ -459,7 +465,7 @@ UrdfTree readUrdf(const fs::path& urdf_path, const std::string& display_path) {
     throw std::runtime_error(display_path + ": " +
                              (msg.rfind(prefix, 0) == 0 ? msg.substr(prefix.size()) : msg));
   }
-  return parseUrdf(xml, urdf_path.parent_path(), display_path);
+  return parseUrdf(xml, urdf_path.parent_path(), display_path, packages);
 }
 
 }  // namespace prehensile::internal

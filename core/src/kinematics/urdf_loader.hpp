@@ -37,17 +37,19 @@ inline constexpr std::size_t kMaxUrdfLinks = 1000;
 /// refused, in the URDF's own unit (1e6 mm is a kilometre).
 inline constexpr double kMaxUrdfLength = 1e6;
 
-/// Parses URDF text; mesh file names are resolved against `urdf_dir`. `display_path` names
+/// Parses URDF text; mesh file names are resolved against `urdf_dir`, package:// URIs
+/// through `packages` (package_uri.hpp). `display_path` names
 /// the file in error messages.
 /// @throws std::runtime_error "<display_path>: <what>": malformed URDF (with urdfdom's
 /// reason), more than kMaxUrdfLinks links, a link with two parents or a joint loop,
 /// prismatic/floating/planar joints, zero or non-finite axes, non-finite or absurd origins
 /// and sizes, lower > upper, missing or non-regular mesh files.
 UrdfTree parseUrdf(const std::string& xml, const std::filesystem::path& urdf_dir,
-                   const std::string& display_path);
+                   const std::string& display_path, const PackagePaths& packages = {});
 
 /// Reads the URDF at `urdf_path` (at most 256 MiB, a regular file) and parses it.
 /// @throws std::runtime_error "<display_path>: <what>", as parseUrdf or for an unreadable file.
-UrdfTree readUrdf(const std::filesystem::path& urdf_path, const std::string& display_path);
+UrdfTree readUrdf(const std::filesystem::path& urdf_path, const std::string& display_path,
+                  const PackagePaths& packages = {});
 
 }  // namespace prehensile::internal

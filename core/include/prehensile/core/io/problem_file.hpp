@@ -14,6 +14,9 @@ namespace prehensile {
 /// problem file, then in each of these folders in order (the data folder of the install).
 struct ProblemSearchPaths {
   std::vector<std::filesystem::path> data_dirs;
+  /// Where the hand URDF's package:// URIs point (hand_model.hpp). Its `packages` come
+  /// before the problem file's own "package_paths".
+  PackagePaths packages{};
 };
 
 /// Reads a problem file. Refused up front: files over 256 MiB or that are not regular files,

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -105,8 +106,8 @@ struct HandModel {
   bool planar = false;  ///< Planar hands move in the palm's x-y plane, joint axes along z.
   std::vector<Link> links;
   std::vector<Joint> joints;
-  std::vector<std::string> dof_names;  ///< Names of the independent joints, in dof order.
-  Eigen::VectorXd dof_lower, dof_upper;  ///< rad
+  std::vector<std::string> dof_names;       ///< Names of the independent joints, in dof order.
+  Eigen::VectorXd dof_lower, dof_upper;     ///< rad
   Eigen::VectorXd default_joint_stiffness;  ///< torque per rad, in dof order
   Eigen::VectorXd default_torque_min, default_torque_max;  ///< in dof order
   std::vector<Finger> fingers;
@@ -122,9 +123,19 @@ struct HandModel {
   int findFinger(const std::string& finger_name) const;
 };
 
+/// Where a URDF's `package://NAME/path` URIs point (ROS packages). Searched in this order:
+/// `packages`; the folders listed in the environment variable ROS_PACKAGE_PATH (each folder
+/// itself if it is NAME, else a folder NAME holding a package.xml found at most three levels
+/// below it); then the folders above the URDF, nearest first (one named NAME or holding a
+/// package.xml whose <name> is NAME, or one holding a folder NAME).
+struct PackagePaths {
+  std::map<std::string, std::filesystem::path> packages;  ///< NAME -> the package's folder
+  bool use_ros_package_path = true;
+};
+
 /// Loads a hand from its sidecar file (JSON, format "prehensile-hand/1"), which names the
 /// URDF beside it. See docs/hand-format.md.
 /// @throws std::runtime_error naming the file and the field that is wrong or missing.
-HandModel loadHand(const std::filesystem::path& sidecar_path);
+HandModel loadHand(const std::filesystem::path& sidecar_path, const PackagePaths& packages = {});
 
 }  // namespace prehensile

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <random>
 #include <memory>
 #include <string>
@@ -84,6 +85,9 @@ struct GraspProblem {
   std::string name;
   std::filesystem::path source_path;  ///< The problem file, if read from one.
   std::shared_ptr<const HandModel> hand;
+  /// The problem file's "package_paths" as written (package NAME -> folder, relative to the
+  /// file), which resolved the hand URDF's package:// URIs; kept to write the file back.
+  std::map<std::string, std::string> package_paths;
   std::shared_ptr<const ParametricSurface> object;
   std::vector<ContactSpec> contacts;       ///< One per finger taking part.
   Eigen::VectorXd joint_stiffness;         ///< K_q diagonal, dof order
