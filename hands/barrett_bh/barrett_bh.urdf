@@ -5,7 +5,8 @@
      normal together (f2_j1 mimics f1_j1, its axis reversed, so the spread is symmetric, as on
      the BarrettHand); f3, the thumb, stands opposite at x = -30 and does not spread. Each
      finger has a proximal (j2) and a distal (j3) flexion joint; positive flexion closes towards
-     the palm centre. Proximal phalanx 60 mm, distal 40 mm ending in a 7 mm sphere; the
+     the palm centre. The proximal pivots sit 8 mm (a phalanx radius) above the palm's face, on
+     knuckles, so that a flexed proximal phalanx clears the palm instead of turning into it. Proximal phalanx 60 mm, distal 40 mm ending in a 7 mm sphere; the
      fingertip contact (0, 0, 40) in *_l3 is its pole. -->
 <robot name="barrett_bh">
   <link name="palm">
@@ -25,7 +26,7 @@
   <joint name="f1_j2" type="revolute">
     <parent link="f1_l1"/>
     <child link="f1_l2"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <origin xyz="0 0 8" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.2" upper="1.6" effort="1000" velocity="1"/>
   </joint>
@@ -60,7 +61,7 @@
   <joint name="f2_j2" type="revolute">
     <parent link="f2_l1"/>
     <child link="f2_l2"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <origin xyz="0 0 8" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.2" upper="1.6" effort="1000" velocity="1"/>
   </joint>
@@ -92,7 +93,7 @@
   <joint name="f3_j2" type="revolute">
     <parent link="f3_l1"/>
     <child link="f3_l2"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <origin xyz="0 0 8" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.2" upper="1.6" effort="1000" velocity="1"/>
   </joint>

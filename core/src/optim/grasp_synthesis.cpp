@@ -934,7 +934,23 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
         }
       }
       d.torque_min_fraction = lo;
-      d.smallest_torque = at_lo.torques.cwiseAbs().minCoeff();
+      // The joint furthest below its minimum, among those the minimum binds (16): the
+      // fingers in contact (a finger without one carries no torque).
+      std::vector<bool> in_contact(static_cast<std::size_t>(problem.hand->dofCount()), false);
+      for (const ContactSpec& c : problem.contacts)
+        for (const int j : problem.hand->fingers[static_cast<std::size_t>(c.finger)].joints)
+          if (const int k = problem.hand->joints[static_cast<std::size_t>(j)].dof; k >= 0)
+            in_contact[static_cast<std::size_t>(k)] = true;
+      double worst = std::numeric_limits<double>::infinity();
+      for (Eigen::Index k = 0; k < at_lo.torques.size(); ++k) {
+        const double tmin = problem.torque_min(k);
+        if (!in_contact[static_cast<std::size_t>(k)] || !(tmin > 0)) continue;
+        if (std::abs(at_lo.torques(k)) / tmin < worst) {
+          worst = std::abs(at_lo.torques(k)) / tmin;
+          d.smallest_torque = std::abs(at_lo.torques(k));
+          d.smallest_torque_min = tmin;
+        }
+      }
     }
   }
   // Friction (10), torque max (15), alignment (2): relaxed one at a time.
@@ -967,9 +983,9 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
       d.summary += (i ? ", " : "") + d.blocking[i];
     if (d.torque_min_tested && !d.blocking.empty() && d.blocking.front() == "torque min (16)") {
       std::snprintf(buffer, sizeof buffer,
-                    "; the largest minimum torque met is %.3g of torque_min (smallest joint "
-                    "torque %.4g)",
-                    d.torque_min_fraction, d.smallest_torque);
+                    "; the largest minimum torque met is %.3g of torque_min (its weakest joint "
+                    "then carries %.4g against a minimum of %.4g)",
+                    d.torque_min_fraction, d.smallest_torque, d.smallest_torque_min);
       d.summary += buffer;
     }
   }

@@ -56,6 +56,9 @@ std::string toString(ConstraintGroup group) {
 
 namespace {
 
+/// Smallest normal force of a contact, in force-scale units: (10) asks f_n > 0.
+constexpr double kMinNormalForce = 1e-3;
+
 /// The tangent-plane test of the paper's (3): joint origin on the outer side of the
 /// tangent plane at its finger's contact.
 struct PlaneTest {
@@ -215,8 +218,8 @@ KinestaticProblem::Impl::Impl(std::shared_ptr<const GraspProblem> p) : problem(s
     // A rounded pad that touches a smooth surface shares its tangent plane there: without (2)
     // the pad sphere would cut into the object beside the contact point. (A pad of no extent
     // is the fixed point at its pole and keeps the problem's choice.)
-    if (c.use_pad && c.pad.max_angle > 0) c.align = true;
     c.pad = f.contact.pad;
+    if (c.use_pad && c.pad.max_angle > 0) c.align = true;
     c.path = link_path[c.tip_link];
     for (const PathJoint& pj : c.path) dof_active[pj.dof] = true;
     contacts.push_back(c);
@@ -375,7 +378,8 @@ void KinestaticProblem::Impl::buildPenetration() {
   }
 
   // Self-collision: each pair of fingers, and each finger against the palm and what is fixed
-  // to it, the finger's first link with geometry excepted (it is mounted on the palm).
+  // to it, links mounted on the palm excepted (adjacent in the tree: one revolute joint from
+  // it; pairs overlapping at rest are left out later, excludeOverlapping).
   // Capsules meet capsules; edge points and spheres meet the other side's solids.
   auto addSide = [&](const std::vector<int>& side_links, std::vector<HandSphere>& spheres,
                      std::vector<const internal::ConvexPiece*>& pieces,
@@ -406,12 +410,16 @@ void KinestaticProblem::Impl::buildPenetration() {
         row.name = "fingers " + hand->fingers[fa].name + " and " + hand->fingers[fb].name + when;
         rows.push_back(std::move(row));
       }
-      if (finger_links[fa].size() < 2 || fixed_links.empty()) continue;
+      std::vector<int> away_from_palm;
+      for (const int l : finger_links[fa]) {
+        const int j = hand->links[l].parent_joint;
+        if (j >= 0 && !link_path[hand->joints[j].parent_link].empty()) away_from_palm.push_back(l);
+      }
+      if (away_from_palm.empty() || fixed_links.empty()) continue;
       PenetrationRow row;
       row.kind = PenetrationRow::Kind::kSelf;
       row.touching = touching;
-      addSide({finger_links[fa].begin() + 1, finger_links[fa].end()}, row.spheres_a, row.pieces_a,
-              row.capsules_a);
+      addSide(away_from_palm, row.spheres_a, row.pieces_a, row.capsules_a);
       addSide(fixed_links, row.spheres_b, row.pieces_b, row.capsules_b);
       row.name = "finger " + hand->fingers[fa].name + " and palm" + when;
       rows.push_back(std::move(row));
@@ -470,10 +478,16 @@ void KinestaticProblem::Impl::buildRows() {
   for (int d = planar ? 2 : 0; d < 3; ++d)
     eq_rows.push_back({ConstraintGroup::kObjectBalance, S.force * S.length,
                        force_unit + " " + len_unit, std::string("moment ") + axes[d]});
+  // (13) at every joint: a finger without a contact has J^T f = 0, so it carries no torque
+  // (q_r = q_g); nor does it move between touching and grasping (q_t = q_g). It is passive,
+  // in any posture its limits and the collision rows allow.
   for (int k = 0; k < m; ++k)
-    if (dof_active[k])
-      eq_rows.push_back(
-          {ConstraintGroup::kHandBalance, S.torque, torque_unit, "joint " + hand->dof_names[k]});
+    eq_rows.push_back({ConstraintGroup::kHandBalance, S.torque, torque_unit,
+                       "joint " + hand->dof_names[k] + (dof_active[k] ? "" : " (no contact)")});
+  for (int k = 0; k < m; ++k)
+    if (!dof_active[k])
+      eq_rows.push_back({ConstraintGroup::kHandBalance, 1.0, "rad",
+                         "joint " + hand->dof_names[k] + " (no contact): touching = grasping"});
 
   for (const ContactData& c : contacts) {
     const std::string fname = hand->fingers[c.finger].name;
@@ -872,7 +886,9 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
     // (10) friction cone rows.
     {
       const double fn = f.dot(n_in);
-      ConeRow push{-fn / S.force, Eigen::RowVectorXd()};
+      // f_n > 0 (10), strictly: at least kMinNormalForce of the force scale, so that a grasp
+      // with nothing pressing (every force zero) is not called one.
+      ConeRow push{kMinNormalForce - fn / S.force, Eigen::RowVectorXd()};
       Eigen::RowVectorXd dfn;
       if (grad) {
         dfn = n_in.transpose() * df;
@@ -923,14 +939,23 @@ void KinestaticProblem::Impl::evaluate(const VectorXd& y, bool grad) {
     if (grad) eq_jac.row(ie) = dsum_m.row(d) / (S.force * S.length);
     ++ie;
   }
-  // (13) rows: K_q (q_r - q_g) - J^T f = 0.
+  // (13) rows: K_q (q_r - q_g) - J^T f = 0, at every joint (see buildRows).
   for (int k = 0; k < m; ++k) {
-    if (!dof_active[k]) continue;
     eq(ie) = (kq(k) * (qr(k) - qg(k)) - jtf(k)) / S.torque;
     if (grad) {
       eq_jac.row(ie) = -djtf.row(k) / S.torque;
       eq_jac(ie, L.q_reference + k) += kq(k) / S.torque;
       eq_jac(ie, L.q_grasping + k) -= kq(k) / S.torque;
+    }
+    ++ie;
+  }
+  for (int k = 0; k < m; ++k) {
+    if (dof_active[k]) continue;
+    eq(ie) = qt(k) - qg(k);
+    if (grad) {
+      eq_jac.row(ie).setZero();
+      eq_jac(ie, L.q_touching + k) = 1.0;
+      eq_jac(ie, L.q_grasping + k) = -1.0;
     }
     ++ie;
   }

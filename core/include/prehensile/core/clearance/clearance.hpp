@@ -121,8 +121,8 @@ struct ClearanceResult {
 /// depth that is exact for a sphere or capsule against a locally flat surface.
 ///
 /// Hand pairs. Links of different fingers are measured against each other, and finger links
-/// against the palm except each finger's first link with geometry (it is mounted on the
-/// palm). Pairs already overlapping at the hand's zero configuration (clamped to its
+/// against the palm except those mounted on it (one revolute joint from the palm or a
+/// link fixed to it: adjacent in the tree). Pairs already overlapping at the hand's zero configuration (clamped to its
 /// limits) are skipped: they overlap by construction, not by the grasp.
 ///
 /// Penetration with a tessellated object. FCL is run without signed distance (Debian's

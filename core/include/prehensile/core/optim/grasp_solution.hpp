@@ -82,8 +82,11 @@ struct InfeasibilityDiagnosis {
   bool torque_min_tested = false;
   /// Largest fraction of torque_min found feasible (0 when even none is infeasible).
   double torque_min_fraction = 0.0;
-  /// Smallest |tau| over the joints of the grasp found at that fraction (torque unit).
+  /// At the grasp found at that fraction: over the joints of the fingers in contact that
+  /// have a minimum, the smallest |tau| relative to its own minimum (torque unit), and
+  /// that joint's minimum.
   double smallest_torque = 0.0;
+  double smallest_torque_min = 0.0;
   std::string summary;  ///< One sentence for the user.
 };
 
