@@ -16,27 +16,14 @@ library only.
 import json
 import math
 import os
-import struct
+import sys
 import xml.etree.ElementTree as ET
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from generate_objects import write_stl_binary as write_stl  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCALE = 0.001  # mm -> m
-
-
-def write_stl(path, vertices, triangles):
-    with open(path, "wb") as f:
-        f.write(b"prehensile generated test hand mesh".ljust(80, b" "))
-        f.write(struct.pack("<I", len(triangles)))
-        for a, b, c in triangles:
-            pa, pb, pc = vertices[a], vertices[b], vertices[c]
-            u = [pb[i] - pa[i] for i in range(3)]
-            v = [pc[i] - pa[i] for i in range(3)]
-            n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
-            ln = math.sqrt(sum(x * x for x in n)) or 1.0
-            f.write(struct.pack("<3f", *[x / ln for x in n]))
-            for p in (pa, pb, pc):
-                f.write(struct.pack("<3f", *p))
-            f.write(b"\0\0")
 
 
 def box(sx, sy, sz):
