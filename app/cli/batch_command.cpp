@@ -51,6 +51,7 @@ const char* kBatchHelp =
     "  --robustness N       also estimate robustness to pose error with N samples\n"
     "  --cone-edges K       friction cone edges for the wrench space (default 8)\n"
     "  --force              solve again even when a complete solution file exists\n"
+    "  --no-diagnosis       skip the diagnosis of problems with no feasible grasp\n"
     "  --quiet              no progress lines\n"
     "\n"
     "exit status: 0 every problem has a feasible grasp, 1 some found none (their files hold\n"
@@ -76,6 +77,7 @@ struct BatchArgs {
   QualityOptions quality;
   bool force = false;
   bool quiet = false;
+  bool diagnose = true;
 };
 
 std::string formatSeconds(double s) {
@@ -101,6 +103,8 @@ int runBatch(const std::vector<std::string>& args) {
       a.quiet = true;
     } else if (arg == "--force") {
       a.force = true;
+    } else if (arg == "--no-diagnosis") {
+      a.diagnose = false;
     } else if (arg == "--out-dir" || arg == "--list" || arg == "--objects" || arg == "--template" ||
                arg == "--shard" || arg == "--starts" || arg == "--threads" || arg == "--seed" ||
                arg == "--max-seconds" || arg == "--rank-by" || arg == "--robustness" ||
@@ -243,6 +247,7 @@ int runBatch(const std::vector<std::string>& args) {
       if (a.max_seconds) problem.solver.max_seconds_per_start = *a.max_seconds;
       validate(problem);
       SynthesisOptions options;
+      options.diagnose_infeasible = a.diagnose;
       options.cancel = &g_batch_cancel;
       result = synthesizeGrasps(problem, options);
       // A cancelled solve is incomplete: writing it would make the resume skip it.

@@ -45,6 +45,8 @@ const char* kSolveHelp =
     "  --max-seconds X      time budget per start\n"
     "  --render PNG         also draw the best grasp (needs the renderer)\n"
     "  --quiet              no progress display\n"
+    "  --no-diagnosis       when nothing is feasible, skip the diagnosis (its relaxed re-solves)\n"
+    "  --diagnosis-seconds X  time bound of the diagnosis (default: as long as the search took)\n"
     "  --rank-by MEASURE    order of the written solutions (default energy): energy,\n"
     "                       epsilon, volume, min-singular-value, stiffness, robustness\n"
     "  --plugin-path DIR    also load hand plugins from DIR (may be repeated)\n"
@@ -56,6 +58,8 @@ const char* kSolveHelp =
     "best attempt and the violated constraints), 2 bad input.\n";
 
 struct SolveArgs {
+  bool diagnose = true;
+  std::optional<double> diagnosis_seconds;
   std::string problem;
   PackagePaths packages;
   std::string example;
@@ -129,6 +133,14 @@ int runSolve(const std::vector<std::string>& args) {
       a.quiet = true;
     } else if (arg == "--no-staged") {
       a.staged = false;
+    } else if (arg == "--no-diagnosis") {
+      a.diagnose = false;
+    } else if (arg == "--diagnosis-seconds") {
+      const auto v = value(arg.c_str());
+      double x = 0;
+      if (!v || !parseNumber(*v, x) || !(x > 0))
+        return usageError("--diagnosis-seconds expects a positive number of seconds");
+      a.diagnosis_seconds = x;
     } else if (arg == "--plugin-path") {
       const auto v = value(arg.c_str());
       if (!v) return usageError(arg + " needs a value");
@@ -254,6 +266,8 @@ int runSolve(const std::vector<std::string>& args) {
   std::signal(SIGTERM, onInterrupt);
   ProgressDisplay display(a.quiet);
   SynthesisOptions options;
+  options.diagnose_infeasible = a.diagnose;
+  if (a.diagnosis_seconds) options.diagnosis_max_seconds = *a.diagnosis_seconds;
   options.cancel = &g_cancel;
   options.progress = [&](const SynthesisProgress& p) { display.update(p); };
   if (!a.quiet) {

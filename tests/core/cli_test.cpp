@@ -55,6 +55,7 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode2) {
       {"solve --example 3", "--example"},
       {"solve --example 1 --starts zero", "--starts"},
       {"solve --example 1 --package-path nodir", "NAME=DIR"},
+      {"solve --example 1 --diagnosis-seconds -1", "--diagnosis-seconds"},
       {"solve --example 1 --package-path =/tmp", "NAME=DIR"},
       {"frobnicate", "unknown command"},
   };
@@ -63,6 +64,18 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode2) {
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << "\n" << r.output;
   }
+}
+
+// The diagnosis of an infeasible problem can be skipped, and is cut at its time bound with a
+// sentence that says so.
+TEST(Cli, DiagnosisCanBeSkippedOrBounded) {
+  const CliRun skipped = runCli("solve --example 1-paper --starts 4 --quiet --no-diagnosis");
+  EXPECT_EQ(skipped.status, 1) << skipped.output;
+  EXPECT_EQ(skipped.output.find("diagnosis:"), std::string::npos) << skipped.output;
+  const CliRun bounded =
+      runCli("solve --example 1-paper --starts 4 --quiet --diagnosis-seconds 0.001");
+  EXPECT_EQ(bounded.status, 1) << bounded.output;
+  EXPECT_NE(bounded.output.find("time bound (0.001 s)"), std::string::npos) << bounded.output;
 }
 
 // --out into a folder that does not exist yet makes it.

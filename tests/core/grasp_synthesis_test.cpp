@@ -153,7 +153,9 @@ TEST(GraspSynthesis, PaperExample1IsDiagnosedAsBlockedByTheMinimumTorque) {
   GraspProblem p = example("example1_paper.json");
   p.solver.starts = 8;
   p.solver.threads = 2;
-  const SynthesisResult r = synthesizeGrasps(p);
+  SynthesisOptions o;
+  o.diagnosis_max_seconds = 600;  // the whole diagnosis (by default it gets the search's time)
+  const SynthesisResult r = synthesizeGrasps(p, o);
   EXPECT_TRUE(r.solutions.empty());
   ASSERT_TRUE(r.has_best_infeasible);
   EXPECT_FALSE(r.best_infeasible.feasible);

@@ -876,8 +876,13 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   }
 
   if (result.solutions.empty() && !result.stats.cancelled && options.diagnose_infeasible &&
-      starts > 0)
-    result.diagnosis = diagnoseInfeasibility(problem, options);
+      starts > 0) {
+    SynthesisOptions bounded = options;
+    if (bounded.diagnosis_max_seconds < 0)
+      bounded.diagnosis_max_seconds = std::max(
+          1.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    result.diagnosis = diagnoseInfeasibility(problem, bounded);
+  }
 
   // Feasible starts got theirs in the workers; the best attempt of an infeasible search is
   // reported with its clearance too.
@@ -906,12 +911,29 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
   GraspProblem base = problem;
   base.solver.starts = std::min(std::max(problem.solver.starts, 1), 8);
   base.solver.max_solutions = 1;
+  // The time bound: no re-solve starts after it, and none runs a start past it.
+  const auto t0 = std::chrono::steady_clock::now();
+  const double budget = options.diagnosis_max_seconds < 0
+                            ? std::numeric_limits<double>::infinity()
+                            : options.diagnosis_max_seconds;
+  auto remaining = [&] {
+    return budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  bool out_of_time = false;
   auto feasible = [&](const GraspProblem& p, GraspSolution* best) {
-    const SynthesisResult r = synthesizeGrasps(p, quiet);
+    GraspProblem bounded = p;
+    if (std::isfinite(budget))
+      bounded.solver.max_seconds_per_start =
+          std::min(bounded.solver.max_seconds_per_start, std::max(remaining(), 1e-3));
+    const SynthesisResult r = synthesizeGrasps(bounded, quiet);
     if (best && !r.solutions.empty()) *best = r.solutions.front();
     return !r.solutions.empty();
   };
-  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+  auto cancelled = [&] {
+    if (options.cancel && options.cancel->load()) return true;
+    if (remaining() <= 0) out_of_time = true;
+    return out_of_time;
+  };
 
   // Minimum torque (16): bisect the largest fraction of tau_min that can be met.
   if (problem.torque_min.size() && problem.torque_min.maxCoeff() > 0 && !cancelled()) {
@@ -973,7 +995,14 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
   }
 
   char buffer[256];
-  if (d.blocking.empty()) {
+  if (out_of_time && d.blocking.empty()) {
+    std::snprintf(buffer, sizeof buffer,
+                  "the diagnosis reached its time bound (%.3g s) before any relaxation made the "
+                  "problem feasible; run it longer (diagnosis_max_seconds) or check "
+                  "reachability of the regions and the joint limits",
+                  budget);
+    d.summary = buffer;
+  } else if (d.blocking.empty()) {
     d.summary =
         "no single relaxation (torque min, 4x friction, 10x torque max, no alignment) made the "
         "problem feasible: check reachability of the regions and the joint limits";
@@ -986,6 +1015,13 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
                     "; the largest minimum torque met is %.3g of torque_min (its weakest joint "
                     "then carries %.4g against a minimum of %.4g)",
                     d.torque_min_fraction, d.smallest_torque, d.smallest_torque_min);
+      d.summary += buffer;
+    }
+    if (out_of_time) {
+      std::snprintf(buffer, sizeof buffer,
+                    "; the diagnosis reached its time bound (%.3g s) before trying every "
+                    "relaxation",
+                    budget);
       d.summary += buffer;
     }
   }

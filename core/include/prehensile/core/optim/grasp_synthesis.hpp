@@ -31,6 +31,9 @@ struct SynthesisOptions {
   bool compute_clearance = true;  ///< FCL post-check of every kept grasp.
   /// When nothing is feasible, find which constraints block (re-solves relaxed problems).
   bool diagnose_infeasible = true;
+  /// Time bound of that diagnosis, in seconds; negative: as long as the search itself took
+  /// (at least a second). What it had no time to try is left out and the summary says so.
+  double diagnosis_max_seconds = -1.0;
 };
 
 /// The outcome of one start (for tests and benchmarks).
