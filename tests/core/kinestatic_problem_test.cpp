@@ -6,6 +6,7 @@
 #include <random>
 
 #include "prehensile/core/io/problem_file.hpp"
+#include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/optim/kinestatic_problem.hpp"
 
 namespace prehensile {
@@ -130,6 +131,44 @@ TEST(KinestaticProblem, LayoutMatchesThePaperDimensions) {
   // Equalities: reachability D n, alignment (D - 1) n when aligned, object balance D, hand m.
   EXPECT_EQ(p1.equalityCount(), 2 * 2 + 3 + 4);
   EXPECT_EQ(p2.equalityCount(), 3 * 3 + 2 * 3 + 6 + 10);
+}
+
+}  // namespace
+}  // namespace prehensile
+
+namespace prehensile {
+namespace {
+
+// A solution's y, with the palm base rotation it is relative to, decodes on a fresh
+// formulation to the same poses, violation and energy, for a spatial example and a mesh
+// problem.
+TEST(KinestaticProblem, SolutionsReEvaluateFromTheirVariables) {
+  for (const char* file : {"resources/problems/example2.json", "objects/box/box.json"}) {
+    SCOPED_TRACE(file);
+    GraspProblem problem = readProblemFile(kRoot / file, ProblemSearchPaths{{kRoot}, {}});
+    problem.solver.starts = 4;
+    problem.solver.max_seconds_per_start = 600;
+    SynthesisOptions options;
+    options.diagnose_infeasible = false;
+    const SynthesisResult r = synthesizeGrasps(problem, options);
+    ASSERT_FALSE(r.solutions.empty());
+    KinestaticProblem fresh(std::make_shared<const GraspProblem>(problem));
+    for (const GraspSolution& s : r.solutions) {
+      fresh.setPalmBaseRotation(s.y_palm_base);
+      const GraspSolution d = fresh.decode(s.y);
+      EXPECT_TRUE(d.X_WP.isApprox(s.X_WP, 1e-12)) << "start " << s.start_index;
+      EXPECT_TRUE(d.q_touching.isApprox(s.q_touching, 1e-12));
+      EXPECT_TRUE(d.q_grasping.isApprox(s.q_grasping, 1e-12));
+      EXPECT_TRUE(d.q_reference.isApprox(s.q_reference, 1e-12));
+      EXPECT_NEAR(d.energy, s.energy, 1e-9 * std::max(1.0, s.energy));
+      EXPECT_NEAR(d.max_violation, s.max_violation, 1e-9);
+      // Without its base rotation the same y is another palm pose (unless the base was I).
+      if (!s.y_palm_base.isApprox(Eigen::Matrix3d::Identity(), 1e-9)) {
+        fresh.setPalmBaseRotation(Eigen::Matrix3d::Identity());
+        EXPECT_FALSE(fresh.decode(s.y).X_WP.isApprox(s.X_WP, 1e-6));
+      }
+    }
+  }
 }
 
 }  // namespace

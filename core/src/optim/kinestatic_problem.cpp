@@ -1200,6 +1200,7 @@ GraspSolution KinestaticProblem::decode(const VectorXd& y) {
   I.evaluate(y, false);
   GraspSolution s;
   s.y = y;
+  s.y_palm_base = I.R_base;
   s.X_WP = palmPose(y);
   s.q_reference = y.segment(I.L.q_reference, I.m);
   s.q_grasping = y.segment(I.L.q_grasping, I.m);

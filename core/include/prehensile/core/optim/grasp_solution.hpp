@@ -56,7 +56,10 @@ struct GraspSolution {
   int iterations = 0;
   double solve_time_ms = 0.0;
   int start_index = -1;
-  Eigen::VectorXd y;  ///< The optimiser's variables (for re-evaluation).
+  /// The optimiser's variables, for re-evaluation: its palm rotation is relative to
+  /// y_palm_base (KinestaticProblem::setPalmBaseRotation), which each attempt chooses.
+  Eigen::VectorXd y;
+  Eigen::Matrix3d y_palm_base = Eigen::Matrix3d::Identity();
 };
 
 struct SynthesisStats {
