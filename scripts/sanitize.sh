@@ -29,10 +29,13 @@ case "$kind" in
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
     # Left to the release stage: tests that repeat, at length, code paths other tests take
     # here (the geometry check over every shipped problem, the mesh-versus-ellipsoid energies,
-    # the thin-phalanx optimum, the 100k-triangle query cost, the second batch-sharding run).
+    # the thin-phalanx optimum, the 100k-triangle query cost, the second batch-sharding run,
+    # the full diagnosis of the printed Example 1, two of the three shipped-mesh solves).
     slow='^Shipped/ShippedProblemsGeometry|^MeshGrasp.EllipsoidMeshMatchesParametricEnergies$'
     slow+='|^GraspSynthesis.Example1WithLineThinPhalanges|^MeshClearance.QueryCostOn100kTriangles$'
     slow+='|^BatchCommand.TwoShardsCoverTheBatchExactlyOnce$'
+    slow+='|^GraspSynthesis.PaperExample1IsDiagnosedAsBlockedByTheMinimumTorque$'
+    slow+='|^Objects/ShippedObject.SahFindsFeasibleGraspOnTheMesh/"(tool_handle|mug)"$'
     ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 1500 \
       -E "^gui_tests\$|$slow" "$@"
     # The workbench's suite ends with LeakSanitizer reports from libraries unloaded before exit
