@@ -18,6 +18,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -861,7 +862,32 @@ fs::path resolveMeshUri(const std::string& uri, const fs::path& urdf) {
   std::string path = uri;
   if (path.rfind("file://", 0) == 0) path = path.substr(7);
   if (path.rfind("package://", 0) == 0) {
-    throw FileError("mesh " + uri + ": package:// URIs are not supported by the checker");
+    // The checker's own, plainer lookup of package NAME: a ROS_PACKAGE_PATH folder named
+    // NAME or holding one, else a folder above the URDF named NAME or holding one.
+    const std::string rest = path.substr(10);
+    const auto slash = rest.find('/');
+    if (slash == std::string::npos || slash == 0)
+      throw FileError("mesh " + uri + ": not package://NAME/path");
+    const std::string name = rest.substr(0, slash), inside = rest.substr(slash + 1);
+    std::vector<fs::path> roots;
+    if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+      std::string list = env;
+      for (std::size_t a = 0, b; a <= list.size(); a = b + 1) {
+        b = list.find(':', a);
+        if (b == std::string::npos) b = list.size();
+        if (b > a) roots.emplace_back(list.substr(a, b - a));
+      }
+    }
+    for (fs::path d = fs::absolute(urdf).parent_path(); !d.empty(); d = d.parent_path()) {
+      roots.push_back(d);
+      if (d == d.root_path()) break;
+    }
+    for (const fs::path& r : roots) {
+      std::error_code ec;
+      if (r.filename() == name) return r / inside;
+      if (fs::is_directory(r / name, ec)) return r / name / inside;
+    }
+    throw FileError("mesh " + uri + ": package '" + name + "' not found by the checker");
   }
   fs::path p(path);
   if (p.is_relative()) p = urdf.parent_path() / p;

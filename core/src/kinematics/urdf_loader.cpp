@@ -338,6 +338,9 @@ struct TreeBuilder {
     joint.X_PJ = toIsometry(ujoint.parent_to_joint_origin_transform, where);
     std::optional<UrdfMimic> mimic;
     bool continuous = false;
+    double effort = 0.0;
+    if (ujoint.limits && std::isfinite(ujoint.limits->effort) && ujoint.limits->effort > 0)
+      effort = ujoint.limits->effort;
     switch (ujoint.type) {
       case urdf::Joint::FIXED:
         joint.type = JointType::kFixed;
@@ -382,6 +385,7 @@ struct TreeBuilder {
     tree.joints.push_back(std::move(joint));
     tree.mimic.push_back(std::move(mimic));
     tree.continuous.push_back(continuous);
+    tree.effort.push_back(effort);
     return static_cast<int>(tree.joints.size()) - 1;
   }
 };

@@ -29,6 +29,7 @@ struct UrdfTree {
   std::vector<Joint> joints;
   std::vector<std::optional<UrdfMimic>> mimic;  ///< Per joint; only revolute joints keep one.
   std::vector<bool> continuous;                 ///< Per joint.
+  std::vector<double> effort;                   ///< Per joint: <limit effort>, 0 if none.
 };
 
 /// More links or joints than this are refused (hands have a few dozen).
