@@ -78,6 +78,24 @@ TEST(Cli, DiagnosisCanBeSkippedOrBounded) {
   EXPECT_NE(bounded.output.find("time bound (0.001 s)"), std::string::npos) << bounded.output;
 }
 
+// hand import writes a sidecar that loads and a problem beside it, and says what it guessed.
+TEST(Cli, HandImportWritesASidecarAndAProblem) {
+  const auto dir = std::filesystem::temp_directory_path() / "prehensile_cli_hand_import";
+  std::filesystem::remove_all(dir);
+  const std::string urdf = (kRoot / "hands/schunk_sah/schunk_sah.urdf").string();
+  const CliRun r = runCli("hand import " + urdf + " --out " + dir.string() + " --name sah");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("guessed"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "sah.hand.json")) << r.output;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "sah_sphere.json")) << r.output;
+  const CliRun bad = runCli("hand import " + urdf + " --out " + dir.string() + " --unit inch");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--unit"), std::string::npos) << bad.output;
+  const CliRun missing = runCli("hand import /nonexistent.urdf --out " + dir.string());
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  EXPECT_NE(missing.output.find("nonexistent.urdf"), std::string::npos) << missing.output;
+}
+
 // --out into a folder that does not exist yet makes it.
 TEST(Cli, SolveOutMakesItsFolder) {
   const auto dir = std::filesystem::temp_directory_path() / "prehensile_cli_new_folder";
