@@ -906,7 +906,9 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
   d.ran = true;
   SynthesisOptions quiet;
   quiet.cancel = options.cancel;
-  quiet.compute_clearance = false;
+  // The relaxed re-solves keep the clearance gate: a relaxation "works" only with a grasp that
+  // is really one (a candidate the gate rejects is not feasible).
+  quiet.compute_clearance = true;
   quiet.diagnose_infeasible = false;
   GraspProblem base = problem;
   base.solver.starts = std::min(std::max(problem.solver.starts, 1), 8);
