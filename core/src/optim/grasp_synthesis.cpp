@@ -682,8 +682,9 @@ double clearanceTolerance(const HandModel& hand) {
   double reach = 0.0;
   for (const Finger& f : hand.fingers)
     reach = std::max(reach, (st.X_PL[f.tip_link] * f.contact.p_T).norm());
-  for (const Link& l : hand.links)
-    for (const LinkShape& s : l.collisions) reach = std::max(reach, s.X_LS.translation().norm());
+  for (std::size_t l = 0; l < hand.links.size(); ++l)
+    for (const LinkShape& s : hand.links[l].collisions)
+      reach = std::max(reach, (st.X_PL[l] * s.X_LS.translation()).norm());  // palm frame
   return 1e-3 * reach;
 }
 
