@@ -1,12 +1,14 @@
 #include "prehensile/render/scene_builder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
+#include "prehensile/core/object/mesh.hpp"
 #include "prehensile/render/primitives.hpp"
 
 namespace prehensile::render {
@@ -27,7 +29,38 @@ struct HandGeometry {
   int skipped_meshes = 0;
 };
 
-bool drawable(const LinkShape& shape) { return shape.kind != LinkShape::Kind::kMesh; }
+/// A link's mesh file, scale applied, shaded flat (three vertices a triangle); empty when
+/// the file cannot be read (the loader already refused unreadable collision meshes).
+Mesh fileMesh(const LinkShape& shape) {
+  Mesh out;
+  prehensile::Mesh m;
+  try {
+    m = loadMesh(shape.mesh_path);
+  } catch (const std::exception&) {
+    return out;
+  }
+  out.positions.reserve(3 * m.triangles.size());
+  out.normals.reserve(3 * m.triangles.size());
+  out.indices.reserve(3 * m.triangles.size());
+  for (const Eigen::Vector3i& t : m.triangles) {
+    std::array<Eigen::Vector3f, 3> p;
+    for (int k = 0; k < 3; ++k)
+      p[static_cast<std::size_t>(k)] =
+          m.vertices[static_cast<std::size_t>(t[k])].cwiseProduct(shape.mesh_scale).cast<float>();
+    Eigen::Vector3f n = (p[1] - p[0]).cross(p[2] - p[0]);
+    if (n.norm() > 0) n.normalize();
+    for (const Eigen::Vector3f& q : p) {
+      out.indices.push_back(static_cast<std::uint32_t>(out.positions.size()));
+      out.positions.push_back(q);
+      out.normals.push_back(n);
+    }
+  }
+  return out;
+}
+
+bool drawable(const LinkShape& shape) {
+  return shape.kind != LinkShape::Kind::kMesh || !shape.mesh_path.empty();
+}
 
 Mesh shapeMesh(const LinkShape& shape, int segments) {
   switch (shape.kind) {
@@ -40,7 +73,7 @@ Mesh shapeMesh(const LinkShape& shape, int segments) {
     case LinkShape::Kind::kCapsule:
       return makeCapsule(shape.size[0], shape.size[1], segments);
     case LinkShape::Kind::kMesh:
-      break;
+      return fileMesh(shape);
   }
   return {};
 }
@@ -53,11 +86,12 @@ HandGeometry makeHandGeometry(Scene& scene, const HandModel& hand, int segments)
     const bool use_visuals = std::any_of(link.visuals.begin(), link.visuals.end(), drawable);
     const auto& shapes = use_visuals ? link.visuals : link.collisions;
     for (const LinkShape& shape : shapes) {
-      if (!drawable(shape)) {
+      Mesh mesh = drawable(shape) ? shapeMesh(shape, segments) : Mesh{};
+      if (mesh.positions.empty()) {
         ++geometry.skipped_meshes;
         continue;
       }
-      geometry.parts.push_back({l, scene.addMesh(shapeMesh(shape, segments)), shape.X_LS});
+      geometry.parts.push_back({l, scene.addMesh(std::move(mesh)), shape.X_LS});
     }
   }
   return geometry;

@@ -234,3 +234,31 @@ TEST(GraspScene, SahEllipsoidSceneRendersDeterministically) {
 
 }  // namespace
 }  // namespace prehensile::render
+
+namespace prehensile::render {
+namespace {
+
+// A hand made of meshes is drawn from its files: every shape of the metres-and-meshes test
+// hand becomes an instance, none is skipped, and the instances span the hand.
+TEST(GraspScene, MeshLinksAreDrawnFromTheirFiles) {
+  const HandModel hand = loadHand(std::filesystem::path(PREHENSILE_DATA_DIR) /
+                                  "tests/data/hands/sah_metres_meshes/sah_metres_meshes.hand.json");
+  Scene scene;
+  const Eigen::VectorXd q =
+      Eigen::VectorXd::Zero(hand.dofCount()).cwiseMax(hand.dof_lower).cwiseMin(hand.dof_upper);
+  EXPECT_EQ(addHand(scene, hand, Eigen::Isometry3d::Identity(), q, {0, 0, 0, 1}, "hand"), 0);
+  std::size_t shapes = 0;
+  for (const Link& l : hand.links)
+    shapes += l.visuals.empty() ? l.collisions.size() : l.visuals.size();
+  EXPECT_EQ(scene.instances.size(), shapes);
+  Eigen::AlignedBox3d box;
+  for (const MeshInstance& i : scene.instances)
+    for (const Eigen::Vector3f& p : scene.meshes[static_cast<std::size_t>(i.mesh)].positions)
+      box.extend(i.X_WM * p.cast<double>());
+  // The SAH is about 0.3 m across: drawn in metres, not skipped nor in millimetres.
+  EXPECT_GT(box.diagonal().norm(), 0.15);
+  EXPECT_LT(box.diagonal().norm(), 0.6);
+}
+
+}  // namespace
+}  // namespace prehensile::render

@@ -65,7 +65,8 @@ struct GraspSceneOptions {
 
 /// Adds the links of `hand` at dof values q, with the palm at X_WP, as instances of `color`
 /// tagged `group`. Link geometry is the visual shapes, or the collision shapes when a link has
-/// no drawable visual; mesh shapes are skipped (counted in the return value).
+/// no drawable visual; mesh shapes are read from their files (flat shaded), and one that
+/// cannot be read is skipped (counted in the return value).
 /// @pre q.size() == hand.dofCount().
 /// @return the number of mesh shapes skipped.
 int addHand(Scene& scene, const HandModel& hand, const Eigen::Isometry3d& X_WP,
