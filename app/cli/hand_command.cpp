@@ -8,6 +8,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "hand_show.hpp"
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/kinematics/hand_import.hpp"
 
@@ -16,6 +17,11 @@ namespace {
 
 const char* kHandHelp =
     "usage: prehensile-cli hand import ROBOT.urdf --out DIR [options]\n"
+    "       prehensile-cli hand show ID|SIDECAR --out PNG [--posture zero|open|mid|closed|\n"
+    "                                  J=RAD,...] [--view iso|front|side|top] [--size WxH]\n"
+    "\n"
+    "show draws the hand alone at a posture, with its link frames (x red, y green, z blue;\n"
+    "the fingertips' longer), each fingertip's contact point and normal, and its pad.\n"
     "\n"
     "Writes DIR/NAME.hand.json, a sidecar guessed from the URDF (fingers: the leaf links\n"
     "moved by a revolute joint; each tip's contact point, normal and pad from its geometry;\n"
@@ -42,7 +48,17 @@ int runHand(const std::vector<std::string>& args) {
     std::fputs(kHandHelp, args.empty() ? stderr : stdout);
     return args.empty() ? 2 : 0;
   }
-  if (args[0] != "import") return usageError("unknown sub-command '" + args[0] + "' (import)");
+  if (args[0] == "show") {
+#ifdef PREHENSILE_HAS_RENDER
+    return runHandShow({args.begin() + 1, args.end()});
+#else
+    std::fputs("prehensile-cli hand show: this build has no renderer (OSMesa was not found)\n",
+               stderr);
+    return 2;
+#endif
+  }
+  if (args[0] != "import")
+    return usageError("unknown sub-command '" + args[0] + "' (import, show)");
   std::string urdf, out;
   HandImportOptions options;
   for (std::size_t i = 1; i < args.size(); ++i) {
@@ -98,8 +114,8 @@ int runHand(const std::vector<std::string>& args) {
   }
 }
 
-const CommandRegistration kHand{"hand", "import a URDF hand: write a sidecar to start from", 35,
-                                &runHand};
+const CommandRegistration kHand{"hand", "import a URDF hand (a sidecar to start from), or draw one",
+                                35, &runHand};
 
 }  // namespace
 }  // namespace prehensile::cli

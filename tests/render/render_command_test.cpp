@@ -22,12 +22,12 @@ struct CliRun {
   std::string err;
 };
 
-CliRun runCli(const std::string& arguments) {
+CliRun runCommand(const std::string& command_and_arguments) {
   const fs::path out_dir = fs::path(PREHENSILE_RENDER_TEST_OUTPUT) / "cli";
   fs::create_directories(out_dir);
   const fs::path err_file = out_dir / "stderr.txt";
-  const std::string command = std::string("\"") + PREHENSILE_CLI + "\" render " + arguments +
-                              " 2>\"" + err_file.string() + "\"";
+  const std::string command = std::string("\"") + PREHENSILE_CLI + "\" " + command_and_arguments +
+                              " 2>\"" + err_file.string() + "\" >/dev/null";
   const int status = std::system(command.c_str());
   CliRun run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -37,6 +37,8 @@ CliRun runCli(const std::string& arguments) {
   run.err = text.str();
   return run;
 }
+
+CliRun runCli(const std::string& arguments) { return runCommand("render " + arguments); }
 
 std::string fixture() {
   return (fs::path(PREHENSILE_RENDER_TEST_DATA) / "example1_solution.json").string();
@@ -54,6 +56,33 @@ TEST(RenderCommand, WritesThePictureAtTheRequestedSize) {
   const Image image = readPng(png);
   EXPECT_EQ(image.width, 321);
   EXPECT_EQ(image.height, 200);
+}
+
+// hand show draws a hand alone: the picture has something besides the background where the
+// hand is, for a plugin hand by id and for a mesh hand in metres by sidecar; a bad posture is
+// refused.
+TEST(RenderCommand, HandShowDrawsTheHandAlone) {
+  const std::string sidecar = (fs::path(PREHENSILE_DATA_DIR) /
+                               "tests/data/hands/sah_metres_meshes/sah_metres_meshes.hand.json")
+                                  .string();
+  for (const std::string& hand : {std::string("schunk_sah"), sidecar}) {
+    const std::string png = output("hand_show.png");
+    fs::remove(png);
+    const CliRun run =
+        runCommand("hand show " + hand + " --out " + png + " --posture mid --size 320x240");
+    ASSERT_EQ(run.exit_code, 0) << hand << ": " << run.err;
+    const Image image = readPng(png);
+    EXPECT_EQ(image.width, 320);
+    int drawn = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x)
+        drawn += image.pixel(x, y)[0] < 200 || image.pixel(x, y)[2] < 200 ? 1 : 0;
+    EXPECT_GT(drawn, image.width * image.height / 50) << hand << ": the hand is missing";
+  }
+  const CliRun bad =
+      runCommand("hand show schunk_sah --out " + output("x.png") + " --posture nojoint=1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("no joint 'nojoint'"), std::string::npos) << bad.err;
 }
 
 TEST(RenderCommand, ViewAllMakesAContactSheet) {
