@@ -30,7 +30,9 @@ const char* kRenderHelp =
     "                       four); default grasp (top for a planar hand)\n"
     "  --show LIST          configurations to draw, comma-separated from touching,grasping,\n"
     "                       reference (default all three: black, green, blue)\n"
-    "  --solution K         which solution of the file, 0 = best (default 0)\n"
+    "  --solution K         which solution of the file, 0 = best (default 0), or best-attempt:\n"
+    "                       the closest attempt of a search with no feasible grasp (the\n"
+    "                       default for such a file)\n"
     "  --no-cones           no friction cones\n"
     "  --no-forces          no contact force arrows\n"
     "  --time               print the render time\n"
@@ -72,7 +74,7 @@ std::vector<std::string> splitCommas(const std::string& text) {
 int runRender(const std::vector<std::string>& args) {
   std::string solution_path, out;
   std::string size_text = "1280x960", view_text, show_text;
-  std::string solution_text = "0";
+  std::string solution_text;  // empty: 0, or the best attempt of a file with no feasible grasp
   bool cones = true, forces = true, timing = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
@@ -146,12 +148,16 @@ int runRender(const std::vector<std::string>& args) {
     }
   }
   int index = 0;
-  try {
-    std::size_t used = 0;
-    index = std::stoi(solution_text, &used);
-    if (used != solution_text.size() || index < 0) throw std::invalid_argument(solution_text);
-  } catch (const std::exception&) {
-    return usageError("--solution expects a whole number >= 0, got '" + solution_text + "'");
+  const bool best_attempt = solution_text == "best-attempt";
+  if (!solution_text.empty() && !best_attempt) {
+    try {
+      std::size_t used = 0;
+      index = std::stoi(solution_text, &used);
+      if (used != solution_text.size() || index < 0) throw std::invalid_argument(solution_text);
+    } catch (const std::exception&) {
+      return usageError("--solution expects a whole number >= 0 or best-attempt, got '" +
+                        solution_text + "'");
+    }
   }
 
   SolutionDocument document;
@@ -161,7 +167,19 @@ int runRender(const std::vector<std::string>& args) {
     std::fprintf(stderr, "prehensile-cli render: %s\n", e.what());
     return 2;
   }
-  const auto& solutions = document.result.solutions;
+  // The best attempt of an infeasible search, when asked for, or when the file has nothing
+  // else and no solution was named.
+  std::vector<GraspSolution> solutions = document.result.solutions;
+  if (best_attempt ||
+      (solution_text.empty() && solutions.empty() && document.result.has_best_infeasible)) {
+    if (!document.result.has_best_infeasible)
+      return usageError(solution_path +
+                        " holds no best attempt (its search found feasible grasps)");
+    std::fprintf(stderr, "prehensile-cli render: drawing the best attempt of %s (not feasible)\n",
+                 solution_path.c_str());
+    solutions = {document.result.best_infeasible};
+    index = 0;
+  }
   if (index >= static_cast<int>(solutions.size())) {
     return usageError("--solution " + std::to_string(index) + " is out of range: " + solution_path +
                       " holds " + std::to_string(solutions.size()) + " solution" +

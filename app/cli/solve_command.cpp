@@ -43,7 +43,8 @@ const char* kSolveHelp =
     "  --method M           slsqp (default) or auglag\n"
     "  --no-staged          plain random starts, no staged initialisation\n"
     "  --max-seconds X      time budget per start\n"
-    "  --render PNG         also draw the best grasp (needs the renderer)\n"
+    "  --render PNG         also draw the best grasp, or the closest attempt when none is\n"
+    "                       feasible (needs the renderer)\n"
     "  --quiet              no progress display\n"
     "  --no-diagnosis       when nothing is feasible, skip the diagnosis (its relaxed re-solves)\n"
     "  --diagnosis-seconds X  time bound of the diagnosis (default: as long as the search took)\n"
@@ -329,6 +330,10 @@ int runSolve(const std::vector<std::string>& args) {
       std::printf("\n");
     }
     if (result.diagnosis.ran) std::printf("diagnosis: %s\n", result.diagnosis.summary.c_str());
+    if (!a.render.empty() && !a.out.empty() && result.has_best_infeasible) {
+      std::printf("drawing the closest attempt (not feasible) to %s\n", a.render.c_str());
+      runCommand("render", {a.out, "--out", a.render, "--solution", "best-attempt"});
+    }
     return 1;
   }
   if (!a.render.empty()) {

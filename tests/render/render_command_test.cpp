@@ -85,6 +85,28 @@ TEST(RenderCommand, HandShowDrawsTheHandAlone) {
   EXPECT_NE(bad.err.find("no joint 'nojoint'"), std::string::npos) << bad.err;
 }
 
+// A search with no feasible grasp: its file's closest attempt is drawn (by default, and with
+// --solution best-attempt), and solve --render draws it too; a feasible file has none.
+TEST(RenderCommand, DrawsTheBestAttemptOfAnInfeasibleSearch) {
+  const std::string sol = output("infeasible.json"), png = output("infeasible.png");
+  fs::remove(png);
+  const CliRun solved =
+      runCommand("solve --example 1-paper --starts 2 --quiet --no-diagnosis --out " + sol +
+                 " --render " + png);
+  EXPECT_EQ(solved.exit_code, 1) << solved.err;
+  EXPECT_TRUE(fs::exists(png)) << solved.err;
+  for (const std::string& extra : {std::string(), std::string(" --solution best-attempt")}) {
+    fs::remove(png);
+    const CliRun run = runCli(sol + " --out " + png + extra + " --size 200x150");
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.err.find("best attempt"), std::string::npos) << run.err;
+    EXPECT_TRUE(fs::exists(png));
+  }
+  const CliRun none = runCli(fixture() + " --out " + png + " --solution best-attempt");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("no best attempt"), std::string::npos) << none.err;
+}
+
 TEST(RenderCommand, ViewAllMakesAContactSheet) {
   const std::string png = output("example1_all.png");
   const CliRun run = runCli(fixture() + " --out " + png + " --view all --size 301x241");
