@@ -976,6 +976,13 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
           d.smallest_torque_min = tmin;
         }
       }
+      // The relaxed search's grasp may meet the whole minimum after all (the search's own
+      // starts missed it): then the minimum does not block.
+      if (worst >= 1.0 - 1e-9) {
+        d.blocking.erase(d.blocking.begin());
+        d.torque_min_fraction = 1.0;
+        d.missed_feasible = true;
+      }
     }
   }
   // Friction (10), torque max (15), alignment (2): relaxed one at a time.
@@ -998,7 +1005,11 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
   }
 
   char buffer[256];
-  if (out_of_time && d.blocking.empty()) {
+  if (d.missed_feasible && d.blocking.empty()) {
+    d.summary =
+        "a relaxed re-solve found a grasp that meets every constraint, torque minimum included: "
+        "the search's starts missed feasible grasps; run more starts";
+  } else if (out_of_time && d.blocking.empty()) {
     std::snprintf(buffer, sizeof buffer,
                   "the diagnosis reached its time bound (%.3g s) before any relaxation made the "
                   "problem feasible; run it longer (diagnosis_max_seconds) or check "

@@ -90,6 +90,9 @@ struct InfeasibilityDiagnosis {
   /// that joint's minimum.
   double smallest_torque = 0.0;
   double smallest_torque_min = 0.0;
+  /// The torque-minimum search found a grasp meeting the whole minimum: the problem is
+  /// feasible and the search's starts missed it.
+  bool missed_feasible = false;
   std::string summary;  ///< One sentence for the user.
 };
 
