@@ -1260,6 +1260,11 @@ ClearanceResult ClearanceChecker::compute(const HandState& state, const Eigen::I
                                 std::to_string(state.X_PL.size()) + " link poses, hand has " +
                                 std::to_string(impl.link_shapes.size()) + " links");
   }
+  if (!request.in_contact.empty() && request.in_contact.size() != impl.default_p_T.size()) {
+    throw std::invalid_argument("ClearanceRequest: in_contact has " +
+                                std::to_string(request.in_contact.size()) + " entries, hand has " +
+                                std::to_string(impl.default_p_T.size()) + " fingers");
+  }
   if (!request.p_T_contacts.empty() && request.p_T_contacts.size() != impl.default_p_T.size()) {
     throw std::invalid_argument(
         "ClearanceRequest: p_T_contacts has " + std::to_string(request.p_T_contacts.size()) +
@@ -1271,7 +1276,8 @@ ClearanceResult ClearanceChecker::compute(const HandState& state, const Eigen::I
   for (std::size_t l = 0; l < impl.link_shapes.size(); ++l) {
     if (l == 0 && !request.include_palm) continue;
     const std::vector<PlacedShape>* shapes = &impl.link_shapes[l];
-    if (const int f = impl.tip_finger[l]; f >= 0) {
+    if (const int f = impl.tip_finger[l];
+        f >= 0 && (request.in_contact.empty() || request.in_contact[static_cast<std::size_t>(f)])) {
       const Eigen::Vector3d& p_T = request.p_T_contacts.empty()
                                        ? impl.default_p_T[static_cast<std::size_t>(f)]
                                        : request.p_T_contacts[static_cast<std::size_t>(f)];

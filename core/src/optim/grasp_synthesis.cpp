@@ -711,12 +711,15 @@ bool fillClearance(const GraspProblem& problem, const ClearanceChecker& checker,
                    GraspSolution& s) {
   ClearanceRequest request;
   for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
+  // Only the fingers in contact have a tip region left out; a free finger counts whole.
+  request.in_contact.assign(problem.hand->fingers.size(), false);
   // The same fingertip region as the solver's rows: a pad contact's is measured from the
   // pad's pole, wherever on the pad the contact lies.
   for (const SolvedContact& c : s.contacts) {
     const FingertipPad& pad = problem.hand->fingers[c.finger].contact.pad;
     request.p_T_contacts[c.finger] =
         c.beta_size > 0 ? Eigen::Vector3d(pad.center_T + pad.radius * pad.axis_T) : c.p_T;
+    request.in_contact[static_cast<std::size_t>(c.finger)] = true;
   }
   forwardKinematics(*problem.hand, s.q_touching, state);
   const ClearanceResult touching = checker.compute(state, s.X_WP, request);

@@ -37,6 +37,9 @@ struct ClearanceRequest {
   /// tip link closer than `tip_exclusion_radius` to that point is not counted: the fingertip
   /// is meant to touch. Empty: each finger's FingertipContact::p_T.
   std::vector<Eigen::Vector3d> p_T_contacts;
+  /// Per finger (hand.fingers order): whether it touches the object. A finger without a
+  /// contact keeps its whole tip link. Empty: every finger has one.
+  std::vector<bool> in_contact;
   /// Length (hand unit). Negative: defaultTipExclusion(|p_T|, linkRadius(tip link)), the
   /// same region the solver's in-loop test leaves out.
   double tip_exclusion_radius = -1.0;
