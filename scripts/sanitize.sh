@@ -27,11 +27,20 @@ case "$kind" in
     export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1"
     export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
-    # The geometry property test over every shipped problem repeats code paths the large-object
-    # tests already take here; it runs in the release stage. So do the solver property runs
-    # (label "property"): here a few random problems and the corpus, each in its own process.
+    # Left to the release stage: tests that repeat, at length, code paths other tests take
+    # here (the geometry check over every shipped problem, the mesh-versus-ellipsoid energies,
+    # the thin-phalanx optimum, the 100k-triangle query cost, the second batch-sharding run,
+    # the full diagnosis of the printed Example 1, two of the three shipped-mesh solves), and
+    # the solver property runs (label "property"): here a few random problems and the corpus,
+    # each in its own process.
+    slow='^Shipped/ShippedProblemsGeometry|^MeshGrasp.EllipsoidMeshMatchesParametricEnergies$'
+    slow+='|^GraspSynthesis.Example1WithLineThinPhalanges|^MeshClearance.QueryCostOn100kTriangles$'
+    slow+='|^BatchCommand.TwoShardsCoverTheBatchExactlyOnce$'
+    slow+='|^GraspSynthesis.PaperExample1IsDiagnosedAsBlockedByTheMinimumTorque$'
+    slow+='|^Objects/ShippedObject.SahFindsFeasibleGraspOnTheMesh/"(tool_handle|mug)"$'
+    slow+='|^property_'
     ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 1500 \
-      -E '^gui_tests$|^Shipped/ShippedProblemsGeometry|^property_' "$@"
+      -E "^gui_tests\$|$slow" "$@"
     "$build/tests/property/prehensile-property" --seed 1 --count "${PREHENSILE_ASAN_PROPERTY_COUNT:-6}" \
       --starts 1 --determinism-every 3 --no-shrink --out "$build/property-out" --quiet
     "$build/tests/property/prehensile-property" --corpus "$root/tests/data/property-corpus" \

@@ -44,12 +44,14 @@ const char* kBatchHelp =
     "  --objects DIR        every *.json object file of DIR, with the hand and settings of\n"
     "  --template FILE      this problem file (its \"object\" is replaced)\n"
     "  --shard I/N          run only items k with k mod N == I-1 (I from 1 to N)\n"
-    "  --starts N, --threads T, --seed S, --max-seconds X   as for solve\n"
+    "  --starts N, --threads T, --seed S, --max-seconds X, --package-path NAME=DIR\n"
+    "                       as for solve\n"
     "  --rank-by MEASURE    order of the solutions in each file (default energy): energy,\n"
     "                       epsilon, volume, min-singular-value, stiffness, robustness\n"
     "  --robustness N       also estimate robustness to pose error with N samples\n"
     "  --cone-edges K       friction cone edges for the wrench space (default 8)\n"
     "  --force              solve again even when a complete solution file exists\n"
+    "  --no-diagnosis       skip the diagnosis of problems with no feasible grasp\n"
     "  --quiet              no progress lines\n"
     "\n"
     "exit status: 0 every problem has a feasible grasp, 1 some found none (their files hold\n"
@@ -65,6 +67,7 @@ int usageError(const std::string& message) {
 
 struct BatchArgs {
   std::vector<std::string> problems;
+  PackagePaths packages;
   std::string list, objects, templ, out_dir;
   Shard shard;
   std::optional<int> starts, threads;
@@ -74,6 +77,7 @@ struct BatchArgs {
   QualityOptions quality;
   bool force = false;
   bool quiet = false;
+  bool diagnose = true;
 };
 
 std::string formatSeconds(double s) {
@@ -99,12 +103,18 @@ int runBatch(const std::vector<std::string>& args) {
       a.quiet = true;
     } else if (arg == "--force") {
       a.force = true;
+    } else if (arg == "--no-diagnosis") {
+      a.diagnose = false;
     } else if (arg == "--out-dir" || arg == "--list" || arg == "--objects" || arg == "--template" ||
                arg == "--shard" || arg == "--starts" || arg == "--threads" || arg == "--seed" ||
                arg == "--max-seconds" || arg == "--rank-by" || arg == "--robustness" ||
-               arg == "--cone-edges") {
+               arg == "--cone-edges" || arg == "--package-path") {
       if (i + 1 >= args.size()) return usageError(arg + " needs a value");
       const std::string v = args[++i];
+      if (arg == "--package-path") {
+        std::string error;
+        if (!addPackagePath(v, a.packages, error)) return usageError(error);
+      }
       if (arg == "--out-dir") a.out_dir = v;
       if (arg == "--list") a.list = v;
       if (arg == "--objects") a.objects = v;
@@ -230,13 +240,14 @@ int runBatch(const std::vector<std::string>& args) {
         writeFileAtomically(item.problem,
                             problemFromTemplate(a.templ, objects[todo[t]], item.name));
       }
-      problem = readProblemFile(item.problem, ProblemSearchPaths{dirs});
+      problem = readProblemFile(item.problem, ProblemSearchPaths{dirs, a.packages});
       if (a.starts) problem.solver.starts = *a.starts;
       if (a.threads) problem.solver.threads = *a.threads;
       if (a.seed) problem.solver.seed = *a.seed;
       if (a.max_seconds) problem.solver.max_seconds_per_start = *a.max_seconds;
       validate(problem);
       SynthesisOptions options;
+      options.diagnose_infeasible = a.diagnose;
       options.cancel = &g_batch_cancel;
       result = synthesizeGrasps(problem, options);
       // A cancelled solve is incomplete: writing it would make the resume skip it.

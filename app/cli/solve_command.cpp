@@ -35,24 +35,34 @@ extern "C" void onInterrupt(int) { g_cancel.store(true); }
 const char* kSolveHelp =
     "usage: prehensile-cli solve (PROBLEM.json | --example 1|1-paper|2) [options]\n"
     "\n"
-    "  --out SOL.json       write the solution file (prehensile-solution/1)\n"
+    "  --out SOL.json       write the solution file (prehensile-solution/1; its folder is\n"
+    "                       made if missing)\n"
     "  --starts N           number of starts (default: the problem file's)\n"
     "  --threads T          worker threads (default: all cores)\n"
     "  --seed S             random seed (default: the problem file's)\n"
     "  --method M           slsqp (default) or auglag\n"
     "  --no-staged          plain random starts, no staged initialisation\n"
     "  --max-seconds X      time budget per start\n"
-    "  --render PNG         also draw the best grasp (needs the renderer)\n"
+    "  --render PNG         also draw the best grasp, or the closest attempt when none is\n"
+    "                       feasible (needs the renderer)\n"
     "  --quiet              no progress display\n"
+    "  --no-diagnosis       when nothing is feasible, skip the diagnosis (its relaxed re-solves)\n"
+    "  --diagnosis-seconds X  time bound of the diagnosis (default: as long as the search took)\n"
     "  --rank-by MEASURE    order of the written solutions (default energy): energy,\n"
     "                       epsilon, volume, min-singular-value, stiffness, robustness\n"
     "  --plugin-path DIR    also load hand plugins from DIR (may be repeated)\n"
+    "  --package-path NAME=DIR\n"
+    "                       where the hand URDF's package://NAME/ URIs point (may be\n"
+    "                       repeated; else ROS_PACKAGE_PATH, then the folders above the URDF)\n"
     "\n"
     "exit status: 0 a feasible grasp was found, 1 none was found (the file then holds the\n"
     "best attempt and the violated constraints), 2 bad input.\n";
 
 struct SolveArgs {
+  bool diagnose = true;
+  std::optional<double> diagnosis_seconds;
   std::string problem;
+  PackagePaths packages;
   std::string example;
   std::string out;
   std::string render;
@@ -124,10 +134,23 @@ int runSolve(const std::vector<std::string>& args) {
       a.quiet = true;
     } else if (arg == "--no-staged") {
       a.staged = false;
+    } else if (arg == "--no-diagnosis") {
+      a.diagnose = false;
+    } else if (arg == "--diagnosis-seconds") {
+      const auto v = value(arg.c_str());
+      double x = 0;
+      if (!v || !parseNumber(*v, x) || !(x > 0))
+        return usageError("--diagnosis-seconds expects a positive number of seconds");
+      a.diagnosis_seconds = x;
     } else if (arg == "--plugin-path") {
       const auto v = value(arg.c_str());
       if (!v) return usageError(arg + " needs a value");
       plugin::addPluginDir(*v);
+    } else if (arg == "--package-path") {
+      const auto v = value(arg.c_str());
+      if (!v) return usageError(arg + " needs a value");
+      std::string error;
+      if (!addPackagePath(*v, a.packages, error)) return usageError(error);
     } else if (arg == "--out" || arg == "--example" || arg == "--render" || arg == "--method" ||
                arg == "--starts" || arg == "--threads" || arg == "--seed" ||
                arg == "--max-seconds" || arg == "--rank-by") {
@@ -206,7 +229,7 @@ int runSolve(const std::vector<std::string>& args) {
 
   GraspProblem problem;
   try {
-    problem = readProblemFile(problem_path, ProblemSearchPaths{dirs});
+    problem = readProblemFile(problem_path, ProblemSearchPaths{dirs, a.packages});
     if (a.starts) problem.solver.starts = *a.starts;
     if (a.threads) problem.solver.threads = *a.threads;
     if (a.seed) problem.solver.seed = *a.seed;
@@ -227,10 +250,15 @@ int runSolve(const std::vector<std::string>& args) {
     return 2;
   }
   if (!a.out.empty()) {
+    // A missing folder is made (as batch --out-dir does), before the solve, so that a folder
+    // that cannot be made is said at once rather than after the search.
     const auto parent = std::filesystem::absolute(a.out).parent_path();
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
     if (!std::filesystem::is_directory(parent)) {
-      std::fprintf(stderr, "prehensile-cli solve: --out %s: folder %s does not exist\n",
-                   a.out.c_str(), parent.string().c_str());
+      std::fprintf(stderr, "prehensile-cli solve: --out %s: cannot make folder %s%s%s\n",
+                   a.out.c_str(), parent.string().c_str(), ec ? ": " : "",
+                   ec ? ec.message().c_str() : "");
       return 2;
     }
   }
@@ -239,6 +267,8 @@ int runSolve(const std::vector<std::string>& args) {
   std::signal(SIGTERM, onInterrupt);
   ProgressDisplay display(a.quiet);
   SynthesisOptions options;
+  options.diagnose_infeasible = a.diagnose;
+  if (a.diagnosis_seconds) options.diagnosis_max_seconds = *a.diagnosis_seconds;
   options.cancel = &g_cancel;
   options.progress = [&](const SynthesisProgress& p) { display.update(p); };
   if (!a.quiet) {
@@ -300,6 +330,10 @@ int runSolve(const std::vector<std::string>& args) {
       std::printf("\n");
     }
     if (result.diagnosis.ran) std::printf("diagnosis: %s\n", result.diagnosis.summary.c_str());
+    if (!a.render.empty() && !a.out.empty() && result.has_best_infeasible) {
+      std::printf("drawing the closest attempt (not feasible) to %s\n", a.render.c_str());
+      runCommand("render", {a.out, "--out", a.render, "--solution", "best-attempt"});
+    }
     return 1;
   }
   if (!a.render.empty()) {

@@ -180,31 +180,59 @@ std::vector<PropertyFailure> checkDiagnosis(const Json& doc) {
             "the largest fraction met is said to be " + num(fraction) +
                 " of torque_min, but its grasp's smallest joint torque " + num(smallest) +
                 " is above torque_min (" + num(vmax(tau_min)) + ") at every joint");
-    } else if (fraction != 0 || smallest != 0) {
+    } else if ((fraction != 0 || smallest != 0) &&
+               !(fraction == 1 && d.at("summary").get<std::string>().rfind("a relaxed re-solve found",
+                                                                            0) == 0)) {
       add(out, kDiagnosis,
           "torque min (16) does not block, yet torque_min_fraction " + num(fraction) +
               " and smallest_torque " + num(smallest) + " are set");
     }
   }
-  // The sentence: exactly what the numbers and the groups say.
+  // The sentence: exactly what the numbers and the groups say. With no time bound (the
+  // runner sets none) it never mentions one.
+  const std::string summary = d.at("summary").get<std::string>();
   std::string expected;
   if (blocking.empty()) {
-    expected =
+    const std::string none =
         "no single relaxation (torque min, 4x friction, 10x torque max, no alignment) made the "
         "problem feasible: check reachability of the regions and the joint limits";
-  } else {
-    expected = "feasible once relaxed: ";
-    for (std::size_t i = 0; i < blocking.size(); ++i) expected += (i ? ", " : "") + blocking[i];
-    if (has_numbers && blocking.front() == "torque min (16)") {
-      char buffer[256];
-      std::snprintf(buffer, sizeof buffer,
-                    "; the largest minimum torque met is %.3g of torque_min (smallest joint "
-                    "torque %.4g)",
-                    fraction, smallest);
-      expected += buffer;
-    }
+    const std::string missed =
+        "a relaxed re-solve found a grasp that meets every constraint, torque minimum included: "
+        "the search's starts missed feasible grasps; run more starts";
+    if (summary != none && summary != missed)
+      add(out, kDiagnosis, "summary \"" + summary + "\" is neither \"" + none + "\" nor \"" +
+                               missed + "\", with nothing blocking");
+    return out;
   }
-  const std::string summary = d.at("summary").get<std::string>();
+  expected = "feasible once relaxed: ";
+  for (std::size_t i = 0; i < blocking.size(); ++i) expected += (i ? ", " : "") + blocking[i];
+  if (has_numbers && blocking.front() == "torque min (16)") {
+    char buffer[256];
+    std::snprintf(buffer, sizeof buffer,
+                  "; the largest minimum torque met is %.3g of torque_min (its weakest joint "
+                  "then carries %.4g against a minimum of ",
+                  fraction, smallest);
+    expected += buffer;
+    // The weakest joint's own minimum: one of the problem's, and the grasp met the fraction of
+    // it that the sentence says.
+    const bool prefix = summary.compare(0, expected.size(), expected) == 0;
+    if (!prefix) {
+      add(out, kDiagnosis,
+          "summary \"" + summary + "\" does not say what its fields say: \"" + expected + "...\"");
+      return out;
+    }
+    const double minimum = std::strtod(summary.c_str() + expected.size(), nullptr);
+    bool listed = false;
+    for (const Json& t : tau_min)
+      listed = listed || std::abs(t.get<double>() - minimum) <= 1e-3 * std::max(1.0, minimum);
+    if (!listed)
+      add(out, kDiagnosis, "the weakest joint's minimum " + num(minimum) +
+                               " is none of the problem's torque_min values");
+    if (smallest < fraction * minimum * (1 - 1e-3) - 1e-9)
+      add(out, kDiagnosis, "the weakest joint carries " + num(smallest) + ", below the fraction " +
+                               num(fraction) + " of its minimum " + num(minimum));
+    return out;
+  }
   if (summary != expected)
     add(out, kDiagnosis,
         "summary \"" + summary + "\" does not say what its fields say: \"" + expected + "\"");
@@ -320,117 +348,24 @@ void checkMeshContacts(const GraspProblem& p, const SynthesisResult& r,
 
 /// Open findings, recognised by their signature so that a long run keeps looking for new ones
 /// (docs/fuzzing.md, "Open findings"). Each entry goes when its fix lands.
-void classifyKnown(const GraspProblem& p, const SynthesisResult& r,
+void classifyKnown(const GraspProblem& p, const SynthesisResult&,
                    std::vector<PropertyFailure>& failures) {
-  // The dofs that move no contact's finger.
-  std::vector<bool> free_dof(static_cast<std::size_t>(p.hand->dofCount()), true);
-  for (const ContactSpec& c : p.contacts)
-    for (int d : p.hand->fingers[static_cast<std::size_t>(c.finger)].dofs)
-      free_dof[static_cast<std::size_t>(d)] = false;
-  const bool any_free = std::find(free_dof.begin(), free_dof.end(), true) != free_dof.end();
-  // F7 applies where nothing makes the hand squeeze: no torque_min on a contact finger's
-  // joint, and no external wrench.
-  bool squeeze = p.external_wrench.norm() > 0;
-  for (std::size_t d = 0; d < free_dof.size(); ++d)
-    squeeze = squeeze || (!free_dof[d] && p.torque_min(static_cast<Eigen::Index>(d)) > 0);
-  // F8: core never measures a finger's first link with geometry against the palm.
-  std::vector<std::string> first_links;
-  for (const Finger& finger : p.hand->fingers)
-    for (int l : finger.links)
-      if (!p.hand->links[static_cast<std::size_t>(l)].collisions.empty()) {
-        first_links.push_back(p.hand->links[static_cast<std::size_t>(l)].name);
-        break;
-      }
-  const std::string palm = p.hand->links.front().name;
   for (PropertyFailure& f : failures) {
-    // F11: the diagnosis's relaxed re-solves skip the clearance post-check, so when the
-    // search's grasps were rejected for clearance every relaxation "works", and the grasp at
-    // the largest torque fraction may meet the whole torque_min.
-    // F13: without clearance rejections the same sentence means that the relaxed search found
-    // a grasp the search missed, and the diagnosis blames the group all the same.
-    if (f.property == kDiagnosis &&
-        f.detail.find("the largest fraction met is said to be") != std::string::npos) {
-      f.known = r.stats.rejected_for_clearance > 0 ? "F11" : "F13";
-      continue;
-    }
     // F12: a fixed-point contact's own tip link a little deeper than the tolerance at
-    // touching (core's clearance and the checker cut the tip link at its exclusion
-    // differently); deeper than twice the tolerance stays a new failure.
-    if (f.property == kGeometry && f.detail.find("hand-object touching: ") != std::string::npos) {
-      const auto at = f.detail.find(" depth "), tol_at = f.detail.find("(tolerance ");
-      if (at != std::string::npos && tol_at != std::string::npos) {
-        const double depth = std::strtod(f.detail.c_str() + at + 7, nullptr);
-        const double tol = std::strtod(f.detail.c_str() + tol_at + 11, nullptr);
-        for (const ContactSpec& c : p.contacts) {
-          const Finger& finger = p.hand->fingers[static_cast<std::size_t>(c.finger)];
-          const std::string tip = p.hand->links[static_cast<std::size_t>(finger.tip_link)].name;
-          if (!c.use_pad && depth <= 2 * tol &&
-              f.detail.find("touching: " + tip + " vs object") != std::string::npos)
-            f.known = "F12";
-        }
-      }
-      if (!f.known.empty()) continue;
-    }
-    if (f.property == kGeometry && f.detail.find(": self-collision ") != std::string::npos) {
-      for (const std::string& l : first_links)
-        if (f.detail.find(": " + palm + " vs " + l + " depth") != std::string::npos ||
-            f.detail.find(": " + l + " vs " + palm + " depth") != std::string::npos)
-          f.known = "F8";
-      if (!f.known.empty()) continue;
-    }
-    // F7: a contact that does not push (f_n zero up to the solver's tolerance) is reported
-    // feasible although (10) asks f_n > 0; where nothing makes the hand squeeze, the
-    // least-energy grasp is the hand merely touching with every contact force zero.
-    if (f.property == kStatics && f.detail.find("friction cone (10)") != std::string::npos &&
-        f.detail.find("<= 0 (violation") != std::string::npos) {
-      const auto at = f.detail.find("<= 0 (violation ");
-      const double v = std::strtod(f.detail.c_str() + at + 16, nullptr);
-      if (!squeeze || std::abs(v) <= 1e-6) {  // N
-        f.known = "F7";
-        continue;
-      }
-    }
-    // F2: the joints of a finger without a contact are left out of (13) (and (15), (16)), so
-    // their q_r - q_g is whatever the optimiser left: a torque on a finger that touches nothing.
-    if (f.property == kStatics &&
-        f.detail.find("hand equilibrium (13): joint ") != std::string::npos) {
-      for (std::size_t d = 0; d < free_dof.size(); ++d)
-        if (free_dof[d] &&
-            f.detail.find("joint " + p.hand->dof_names[d] + ":") != std::string::npos)
-          f.known = "F2";
-      continue;
-    }
-    // F4: the diagnosis's smallest joint torque is taken over every joint, those of fingers
-    // without a contact (which carry none) included.
-    if (f.property == kDiagnosis && any_free &&
-        f.detail.find("smallest joint torque") != std::string::npos &&
-        f.detail.find("is below the fraction") != std::string::npos) {
-      f.known = "F4";
-      continue;
-    }
+    // touching (core's clearance and the checker measure the cut tip link differently);
+    // deeper than twice the tolerance stays a new failure.
     if (f.property != kGeometry || f.detail.find("hand-object touching: ") == std::string::npos)
       continue;
-    // F14: the tip of a finger without a contact is left out of core's touching check as if
-    // it made one.
-    for (std::size_t k = 0; k < p.hand->fingers.size(); ++k) {
-      bool has_contact = false;
-      for (const ContactSpec& c : p.contacts) has_contact |= c.finger == static_cast<int>(k);
-      const std::string tip =
-          p.hand->links[static_cast<std::size_t>(p.hand->fingers[k].tip_link)].name;
-      if (!has_contact && f.detail.find("touching: " + tip + " vs object") != std::string::npos)
-        f.known = "F14";
-    }
-    if (!f.known.empty()) continue;
-    // F1: a rounded pad with align_normal false is not held tangent to the surface
-    // (KinestaticProblem builds the contact's forced alignment from the pad before it copies
-    // the pad in), so the pad sphere cuts into the object beside the contact point.
+    const auto at = f.detail.find(" depth "), tol_at = f.detail.find("(tolerance ");
+    if (at == std::string::npos || tol_at == std::string::npos) continue;
+    const double depth = std::strtod(f.detail.c_str() + at + 7, nullptr);
+    const double tol = std::strtod(f.detail.c_str() + tol_at + 11, nullptr);
     for (const ContactSpec& c : p.contacts) {
       const Finger& finger = p.hand->fingers[static_cast<std::size_t>(c.finger)];
       const std::string tip = p.hand->links[static_cast<std::size_t>(finger.tip_link)].name;
-      if (c.use_pad && !c.align_normal && finger.contact.pad.enabled &&
-          finger.contact.pad.max_angle > 0 &&
+      if (!c.use_pad && depth <= 2 * tol &&
           f.detail.find("touching: " + tip + " vs object") != std::string::npos)
-        f.known = "F1";
+        f.known = "F12";
     }
   }
 }
@@ -471,6 +406,8 @@ CheckOutcome checkProblem(const fs::path& problem_file, const CheckOptions& opti
   o.accepted = true;
   SynthesisOptions so;
   so.diagnose_infeasible = options.diagnose;
+  // No time bound on the diagnosis: its sentences are checked, and two runs are compared.
+  so.diagnosis_max_seconds = 1e9;
   SynthesisResult r;
   std::string text;
   const fs::path solution = problem_file.parent_path() / "solution.json";

@@ -682,8 +682,9 @@ double clearanceTolerance(const HandModel& hand) {
   double reach = 0.0;
   for (const Finger& f : hand.fingers)
     reach = std::max(reach, (st.X_PL[f.tip_link] * f.contact.p_T).norm());
-  for (const Link& l : hand.links)
-    for (const LinkShape& s : l.collisions) reach = std::max(reach, s.X_LS.translation().norm());
+  for (std::size_t l = 0; l < hand.links.size(); ++l)
+    for (const LinkShape& s : hand.links[l].collisions)
+      reach = std::max(reach, (st.X_PL[l] * s.X_LS.translation()).norm());  // palm frame
   return 1e-3 * reach;
 }
 
@@ -710,12 +711,15 @@ bool fillClearance(const GraspProblem& problem, const ClearanceChecker& checker,
                    GraspSolution& s) {
   ClearanceRequest request;
   for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
+  // Only the fingers in contact have a tip region left out; a free finger counts whole.
+  request.in_contact.assign(problem.hand->fingers.size(), false);
   // The same fingertip region as the solver's rows: a pad contact's is measured from the
   // pad's pole, wherever on the pad the contact lies.
   for (const SolvedContact& c : s.contacts) {
     const FingertipPad& pad = problem.hand->fingers[c.finger].contact.pad;
     request.p_T_contacts[c.finger] =
         c.beta_size > 0 ? Eigen::Vector3d(pad.center_T + pad.radius * pad.axis_T) : c.p_T;
+    request.in_contact[static_cast<std::size_t>(c.finger)] = true;
   }
   forwardKinematics(*problem.hand, s.q_touching, state);
   const ClearanceResult touching = checker.compute(state, s.X_WP, request);
@@ -876,8 +880,13 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   }
 
   if (result.solutions.empty() && !result.stats.cancelled && options.diagnose_infeasible &&
-      starts > 0)
-    result.diagnosis = diagnoseInfeasibility(problem, options);
+      starts > 0) {
+    SynthesisOptions bounded = options;
+    if (bounded.diagnosis_max_seconds < 0)
+      bounded.diagnosis_max_seconds = std::max(
+          1.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    result.diagnosis = diagnoseInfeasibility(problem, bounded);
+  }
 
   // Feasible starts got theirs in the workers; the best attempt of an infeasible search is
   // reported with its clearance too.
@@ -901,17 +910,36 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
   d.ran = true;
   SynthesisOptions quiet;
   quiet.cancel = options.cancel;
-  quiet.compute_clearance = false;
+  // The relaxed re-solves keep the clearance gate: a relaxation "works" only with a grasp that
+  // is really one (a candidate the gate rejects is not feasible).
+  quiet.compute_clearance = true;
   quiet.diagnose_infeasible = false;
   GraspProblem base = problem;
   base.solver.starts = std::min(std::max(problem.solver.starts, 1), 8);
   base.solver.max_solutions = 1;
+  // The time bound: no re-solve starts after it, and none runs a start past it.
+  const auto t0 = std::chrono::steady_clock::now();
+  const double budget = options.diagnosis_max_seconds < 0
+                            ? std::numeric_limits<double>::infinity()
+                            : options.diagnosis_max_seconds;
+  auto remaining = [&] {
+    return budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  bool out_of_time = false;
   auto feasible = [&](const GraspProblem& p, GraspSolution* best) {
-    const SynthesisResult r = synthesizeGrasps(p, quiet);
+    GraspProblem bounded = p;
+    if (std::isfinite(budget))
+      bounded.solver.max_seconds_per_start =
+          std::min(bounded.solver.max_seconds_per_start, std::max(remaining(), 1e-3));
+    const SynthesisResult r = synthesizeGrasps(bounded, quiet);
     if (best && !r.solutions.empty()) *best = r.solutions.front();
     return !r.solutions.empty();
   };
-  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+  auto cancelled = [&] {
+    if (options.cancel && options.cancel->load()) return true;
+    if (remaining() <= 0) out_of_time = true;
+    return out_of_time;
+  };
 
   // Minimum torque (16): bisect the largest fraction of tau_min that can be met.
   if (problem.torque_min.size() && problem.torque_min.maxCoeff() > 0 && !cancelled()) {
@@ -934,7 +962,30 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
         }
       }
       d.torque_min_fraction = lo;
-      d.smallest_torque = at_lo.torques.cwiseAbs().minCoeff();
+      // The joint furthest below its minimum, among those the minimum binds (16): the
+      // fingers in contact (a finger without one carries no torque).
+      std::vector<bool> in_contact(static_cast<std::size_t>(problem.hand->dofCount()), false);
+      for (const ContactSpec& c : problem.contacts)
+        for (const int j : problem.hand->fingers[static_cast<std::size_t>(c.finger)].joints)
+          if (const int k = problem.hand->joints[static_cast<std::size_t>(j)].dof; k >= 0)
+            in_contact[static_cast<std::size_t>(k)] = true;
+      double worst = std::numeric_limits<double>::infinity();
+      for (Eigen::Index k = 0; k < at_lo.torques.size(); ++k) {
+        const double tmin = problem.torque_min(k);
+        if (!in_contact[static_cast<std::size_t>(k)] || !(tmin > 0)) continue;
+        if (std::abs(at_lo.torques(k)) / tmin < worst) {
+          worst = std::abs(at_lo.torques(k)) / tmin;
+          d.smallest_torque = std::abs(at_lo.torques(k));
+          d.smallest_torque_min = tmin;
+        }
+      }
+      // The relaxed search's grasp may meet the whole minimum after all (the search's own
+      // starts missed it): then the minimum does not block.
+      if (worst >= 1.0 - 1e-9) {
+        d.blocking.erase(d.blocking.begin());
+        d.torque_min_fraction = 1.0;
+        d.missed_feasible = true;
+      }
     }
   }
   // Friction (10), torque max (15), alignment (2): relaxed one at a time.
@@ -957,7 +1008,18 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
   }
 
   char buffer[256];
-  if (d.blocking.empty()) {
+  if (d.missed_feasible && d.blocking.empty()) {
+    d.summary =
+        "a relaxed re-solve found a grasp that meets every constraint, torque minimum included: "
+        "the search's starts missed feasible grasps; run more starts";
+  } else if (out_of_time && d.blocking.empty()) {
+    std::snprintf(buffer, sizeof buffer,
+                  "the diagnosis reached its time bound (%.3g s) before any relaxation made the "
+                  "problem feasible; run it longer (diagnosis_max_seconds) or check "
+                  "reachability of the regions and the joint limits",
+                  budget);
+    d.summary = buffer;
+  } else if (d.blocking.empty()) {
     d.summary =
         "no single relaxation (torque min, 4x friction, 10x torque max, no alignment) made the "
         "problem feasible: check reachability of the regions and the joint limits";
@@ -967,9 +1029,16 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
       d.summary += (i ? ", " : "") + d.blocking[i];
     if (d.torque_min_tested && !d.blocking.empty() && d.blocking.front() == "torque min (16)") {
       std::snprintf(buffer, sizeof buffer,
-                    "; the largest minimum torque met is %.3g of torque_min (smallest joint "
-                    "torque %.4g)",
-                    d.torque_min_fraction, d.smallest_torque);
+                    "; the largest minimum torque met is %.3g of torque_min (its weakest joint "
+                    "then carries %.4g against a minimum of %.4g)",
+                    d.torque_min_fraction, d.smallest_torque, d.smallest_torque_min);
+      d.summary += buffer;
+    }
+    if (out_of_time) {
+      std::snprintf(buffer, sizeof buffer,
+                    "; the diagnosis reached its time bound (%.3g s) before trying every "
+                    "relaxation",
+                    budget);
       d.summary += buffer;
     }
   }

@@ -37,6 +37,9 @@ struct ClearanceRequest {
   /// tip link closer than `tip_exclusion_radius` to that point is not counted: the fingertip
   /// is meant to touch. Empty: each finger's FingertipContact::p_T.
   std::vector<Eigen::Vector3d> p_T_contacts;
+  /// Per finger (hand.fingers order): whether it touches the object. A finger without a
+  /// contact keeps its whole tip link. Empty: every finger has one.
+  std::vector<bool> in_contact;
   /// Length (hand unit). Negative: defaultTipExclusion(|p_T|, linkRadius(tip link)), the
   /// same region the solver's in-loop test leaves out.
   double tip_exclusion_radius = -1.0;
@@ -121,8 +124,8 @@ struct ClearanceResult {
 /// depth that is exact for a sphere or capsule against a locally flat surface.
 ///
 /// Hand pairs. Links of different fingers are measured against each other, and finger links
-/// against the palm except each finger's first link with geometry (it is mounted on the
-/// palm). Pairs already overlapping at the hand's zero configuration (clamped to its
+/// against the palm except those mounted on it (one revolute joint from the palm or a
+/// link fixed to it: adjacent in the tree). Pairs already overlapping at the hand's zero configuration (clamped to its
 /// limits) are skipped: they overlap by construction, not by the grasp.
 ///
 /// Penetration with a tessellated object. FCL is run without signed distance (Debian's

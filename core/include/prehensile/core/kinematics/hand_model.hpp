@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,12 +22,14 @@ struct LinkShape {
   std::filesystem::path mesh_path;  ///< Absolute path, for Kind::kMesh.
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
   /// Kind::kMesh: the mesh's convex hull in the shape frame (scale applied), which the
-  /// solver's in-loop non-penetration rows use: its vertices, its faces as planes
-  /// (outward unit normal n, offset h: inside where n.x <= h) and its edges (vertex pairs).
+  /// solver's non-penetration rows and the clearance post-check use: its vertices, its faces
+  /// as planes (outward unit normal n, offset h: inside where n.x <= h), its edges (vertex
+  /// pairs) and its faces triangulated (counter-clockwise from outside).
   /// Empty when the mesh could not be read or spans no volume.
   std::vector<Eigen::Vector3d> hull_vertices;
   std::vector<Eigen::Vector4d> hull_planes;
   std::vector<std::pair<int, int>> hull_edges;
+  std::vector<Eigen::Vector3i> hull_triangles;
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< Shape pose in the link frame.
 };
 
@@ -103,8 +106,8 @@ struct HandModel {
   bool planar = false;  ///< Planar hands move in the palm's x-y plane, joint axes along z.
   std::vector<Link> links;
   std::vector<Joint> joints;
-  std::vector<std::string> dof_names;  ///< Names of the independent joints, in dof order.
-  Eigen::VectorXd dof_lower, dof_upper;  ///< rad
+  std::vector<std::string> dof_names;       ///< Names of the independent joints, in dof order.
+  Eigen::VectorXd dof_lower, dof_upper;     ///< rad
   Eigen::VectorXd default_joint_stiffness;  ///< torque per rad, in dof order
   Eigen::VectorXd default_torque_min, default_torque_max;  ///< in dof order
   std::vector<Finger> fingers;
@@ -120,9 +123,19 @@ struct HandModel {
   int findFinger(const std::string& finger_name) const;
 };
 
+/// Where a URDF's `package://NAME/path` URIs point (ROS packages). Searched in this order:
+/// `packages`; the folders listed in the environment variable ROS_PACKAGE_PATH (each folder
+/// itself if it is NAME, else a folder NAME holding a package.xml found at most three levels
+/// below it); then the folders above the URDF, nearest first (one named NAME or holding a
+/// package.xml whose <name> is NAME, or one holding a folder NAME).
+struct PackagePaths {
+  std::map<std::string, std::filesystem::path> packages;  ///< NAME -> the package's folder
+  bool use_ros_package_path = true;
+};
+
 /// Loads a hand from its sidecar file (JSON, format "prehensile-hand/1"), which names the
 /// URDF beside it. See docs/hand-format.md.
 /// @throws std::runtime_error naming the file and the field that is wrong or missing.
-HandModel loadHand(const std::filesystem::path& sidecar_path);
+HandModel loadHand(const std::filesystem::path& sidecar_path, const PackagePaths& packages = {});
 
 }  // namespace prehensile

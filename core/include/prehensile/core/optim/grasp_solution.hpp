@@ -56,7 +56,10 @@ struct GraspSolution {
   int iterations = 0;
   double solve_time_ms = 0.0;
   int start_index = -1;
-  Eigen::VectorXd y;  ///< The optimiser's variables (for re-evaluation).
+  /// The optimiser's variables, for re-evaluation: its palm rotation is relative to
+  /// y_palm_base (KinestaticProblem::setPalmBaseRotation), which each attempt chooses.
+  Eigen::VectorXd y;
+  Eigen::Matrix3d y_palm_base = Eigen::Matrix3d::Identity();
 };
 
 struct SynthesisStats {
@@ -82,8 +85,14 @@ struct InfeasibilityDiagnosis {
   bool torque_min_tested = false;
   /// Largest fraction of torque_min found feasible (0 when even none is infeasible).
   double torque_min_fraction = 0.0;
-  /// Smallest |tau| over the joints of the grasp found at that fraction (torque unit).
+  /// At the grasp found at that fraction: over the joints of the fingers in contact that
+  /// have a minimum, the smallest |tau| relative to its own minimum (torque unit), and
+  /// that joint's minimum.
   double smallest_torque = 0.0;
+  double smallest_torque_min = 0.0;
+  /// The torque-minimum search found a grasp meeting the whole minimum: the problem is
+  /// feasible and the search's starts missed it.
+  bool missed_feasible = false;
   std::string summary;  ///< One sentence for the user.
 };
 
