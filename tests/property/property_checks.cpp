@@ -181,8 +181,8 @@ std::vector<PropertyFailure> checkDiagnosis(const Json& doc) {
                 " of torque_min, but its grasp's smallest joint torque " + num(smallest) +
                 " is above torque_min (" + num(vmax(tau_min)) + ") at every joint");
     } else if ((fraction != 0 || smallest != 0) &&
-               !(fraction == 1 && d.at("summary").get<std::string>().rfind("a relaxed re-solve found",
-                                                                            0) == 0)) {
+               !(fraction == 1 &&
+                 d.at("summary").get<std::string>().rfind("a relaxed re-solve found", 0) == 0)) {
       add(out, kDiagnosis,
           "torque min (16) does not block, yet torque_min_fraction " + num(fraction) +
               " and smallest_torque " + num(smallest) + " are set");
@@ -200,8 +200,9 @@ std::vector<PropertyFailure> checkDiagnosis(const Json& doc) {
         "a relaxed re-solve found a grasp that meets every constraint, torque minimum included: "
         "the search's starts missed feasible grasps; run more starts";
     if (summary != none && summary != missed)
-      add(out, kDiagnosis, "summary \"" + summary + "\" is neither \"" + none + "\" nor \"" +
-                               missed + "\", with nothing blocking");
+      add(out, kDiagnosis,
+          "summary \"" + summary + "\" is neither \"" + none + "\" nor \"" + missed +
+              "\", with nothing blocking");
     return out;
   }
   expected = "feasible once relaxed: ";
@@ -226,11 +227,13 @@ std::vector<PropertyFailure> checkDiagnosis(const Json& doc) {
     for (const Json& t : tau_min)
       listed = listed || std::abs(t.get<double>() - minimum) <= 1e-3 * std::max(1.0, minimum);
     if (!listed)
-      add(out, kDiagnosis, "the weakest joint's minimum " + num(minimum) +
-                               " is none of the problem's torque_min values");
+      add(out, kDiagnosis,
+          "the weakest joint's minimum " + num(minimum) +
+              " is none of the problem's torque_min values");
     if (smallest < fraction * minimum * (1 - 1e-3) - 1e-9)
-      add(out, kDiagnosis, "the weakest joint carries " + num(smallest) + ", below the fraction " +
-                               num(fraction) + " of its minimum " + num(minimum));
+      add(out, kDiagnosis,
+          "the weakest joint carries " + num(smallest) + ", below the fraction " + num(fraction) +
+              " of its minimum " + num(minimum));
     return out;
   }
   if (summary != expected)

@@ -83,7 +83,7 @@ Json infeasibleDocument() {
 }],
     "diagnosis": {
   "blocking": ["torque min (16)", "friction cone (10)"],
-                  "summary": "feasible once relaxed: torque min (16), friction cone (10); the largest minimum torque met is 0.75 of torque_min (smallest joint torque 0.8)",
+                  "summary": "feasible once relaxed: torque min (16), friction cone (10); the largest minimum torque met is 0.75 of torque_min (its weakest joint then carries 0.8 against a minimum of 1)",
                   "torque_min_fraction": 0.75, "smallest_torque": 0.8
 }
 })json");
