@@ -31,8 +31,8 @@ case "$kind" in
     # here (the geometry check over every shipped problem, the mesh-versus-ellipsoid energies,
     # the thin-phalanx optimum, the 100k-triangle query cost, the second batch-sharding run,
     # the full diagnosis of the printed Example 1, two of the three shipped-mesh solves), and
-    # the solver property runs (label "property"): here a few random problems and the corpus,
-    # each in its own process.
+    # the solver property runs (label "property", the corpus replay included): here a few
+    # random problems, each in its own process.
     slow='^Shipped/ShippedProblemsGeometry|^MeshGrasp.EllipsoidMeshMatchesParametricEnergies$'
     slow+='|^GraspSynthesis.Example1WithLineThinPhalanges|^MeshClearance.QueryCostOn100kTriangles$'
     slow+='|^BatchCommand.TwoShardsCoverTheBatchExactlyOnce$'
@@ -43,8 +43,6 @@ case "$kind" in
       -E "^gui_tests\$|$slow" "$@"
     "$build/tests/property/prehensile-property" --seed 1 --count "${PREHENSILE_ASAN_PROPERTY_COUNT:-6}" \
       --starts 1 --determinism-every 3 --no-shrink --out "$build/property-out" --quiet
-    "$build/tests/property/prehensile-property" --corpus "$root/tests/data/property-corpus" \
-      --out "$build/property-out" --quiet
     # The workbench's suite ends with LeakSanitizer reports from libraries unloaded before exit
     # (the stacks name no module, so no suppression can match them): its memory errors and
     # undefined behaviour are checked, its leaks are not.
