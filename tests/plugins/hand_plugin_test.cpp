@@ -44,6 +44,8 @@ void expectContains(const std::string& text, const std::string& part) {
 void expectSolves(GraspProblem problem, int starts, const std::string& name) {
   problem.solver.starts = starts;
   problem.solver.seed = 7;
+  // No time budget: a start cut short by a slow (sanitizer) build would change the result.
+  problem.solver.max_seconds_per_start = 600;
   SynthesisOptions options;
   options.diagnose_infeasible = false;
   const SynthesisResult result = synthesizeGrasps(problem, options);
