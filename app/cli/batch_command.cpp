@@ -248,6 +248,9 @@ int runBatch(const std::vector<std::string>& args) {
       validate(problem);
       SynthesisOptions options;
       options.diagnose_infeasible = a.diagnose;
+      // No time bound on the diagnosis: a batch's files must not depend on the machine's
+      // load (a resumed batch gives the same files as one run).
+      options.diagnosis_max_seconds = 1e9;
       options.cancel = &g_batch_cancel;
       result = synthesizeGrasps(problem, options);
       // A cancelled solve is incomplete: writing it would make the resume skip it.
