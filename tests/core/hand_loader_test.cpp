@@ -74,8 +74,8 @@ TEST(HandLoader, PlanarHandLoads) {
   EXPECT_DOUBLE_EQ(distal.collisions[0].size.y(), 0.95);
   EXPECT_EQ(distal.collisions[1].kind, LinkShape::Kind::kSphere);
   EXPECT_DOUBLE_EQ(distal.collisions[1].size.x(), 0.05);
-  EXPECT_TRUE(distal.collisions[1].X_LS.translation().isApprox(
-      hand.fingers[0].contact.pad.center_T));
+  EXPECT_TRUE(
+      distal.collisions[1].X_LS.translation().isApprox(hand.fingers[0].contact.pad.center_T));
   EXPECT_EQ(hand.links[0].collisions.at(0).kind, LinkShape::Kind::kBox);
 }
 

@@ -919,9 +919,8 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
   base.solver.max_solutions = 1;
   // The time bound: no re-solve starts after it, and none runs a start past it.
   const auto t0 = std::chrono::steady_clock::now();
-  const double budget = options.diagnosis_max_seconds < 0
-                            ? std::numeric_limits<double>::infinity()
-                            : options.diagnosis_max_seconds;
+  const double budget = options.diagnosis_max_seconds < 0 ? std::numeric_limits<double>::infinity()
+                                                          : options.diagnosis_max_seconds;
   auto remaining = [&] {
     return budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };

@@ -125,8 +125,9 @@ struct ClearanceResult {
 ///
 /// Hand pairs. Links of different fingers are measured against each other, and finger links
 /// against the palm except those mounted on it (one revolute joint from the palm or a
-/// link fixed to it: adjacent in the tree). Pairs already overlapping at the hand's zero configuration (clamped to its
-/// limits) are skipped: they overlap by construction, not by the grasp.
+/// link fixed to it: adjacent in the tree). Pairs already overlapping at the hand's zero
+/// configuration (clamped to its limits) are skipped: they overlap by construction, not by the
+/// grasp.
 ///
 /// Penetration with a tessellated object. FCL is run without signed distance (Debian's
 /// libfcl asserts with it on mesh pairs); a colliding pair is then measured with

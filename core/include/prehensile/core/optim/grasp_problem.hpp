@@ -4,13 +4,13 @@
 // and KinestaticProblem turns it into the optimisation of the paper.
 
 #include <Eigen/Core>
-#include <cstdint>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
-#include <random>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
