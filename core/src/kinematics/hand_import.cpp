@@ -88,7 +88,8 @@ double support(const LinkShape& s, const Vector3d& d_L) {
   return c;
 }
 
-/// The shapes linkPoints samples.
+/// The shapes that stand for a link's geometry: its collision shapes, or (none) its visual
+/// primitives (a visual mesh has no hull to sample).
 std::vector<LinkShape> linkShapes(const Link& link) {
   if (!link.collisions.empty()) return link.collisions;
   std::vector<LinkShape> out;
@@ -99,10 +100,7 @@ std::vector<LinkShape> linkShapes(const Link& link) {
 
 std::vector<Vector3d> linkPoints(const Link& link) {
   std::vector<Vector3d> out;
-  for (const LinkShape& s : link.collisions) shapePoints(s, out);
-  if (out.empty())
-    for (const LinkShape& s : link.visuals)
-      if (s.kind != LinkShape::Kind::kMesh) shapePoints(s, out);
+  for (const LinkShape& s : linkShapes(link)) shapePoints(s, out);
   return out;
 }
 
