@@ -25,7 +25,10 @@ struct CliRun {
 CliRun runCommand(const std::string& command_and_arguments) {
   const fs::path out_dir = fs::path(PREHENSILE_RENDER_TEST_OUTPUT) / "cli";
   fs::create_directories(out_dir);
-  const fs::path err_file = out_dir / "stderr.txt";
+  // ctest runs the tests of this file as parallel processes: each keeps its own stderr file.
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path err_file =
+      out_dir / (std::string(test != nullptr ? test->name() : "stderr") + ".stderr.txt");
   const std::string command = std::string("\"") + PREHENSILE_CLI + "\" " + command_and_arguments +
                               " 2>\"" + err_file.string() + "\" >/dev/null";
   const int status = std::system(command.c_str());
