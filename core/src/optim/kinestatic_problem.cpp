@@ -307,12 +307,13 @@ void KinestaticProblem::Impl::buildLayout() {
 }
 
 void KinestaticProblem::Impl::buildPlaneTests() {
-  // The paper's tangent-plane test (3) at every revolute joint origin of a contact's finger.
+  // The paper's tangent-plane test (3) at every joint origin of a contact's finger, fixed
+  // joints included: a knuckle mounted on the palm is as much a part of the finger.
   for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
     const Finger& f = hand->fingers[contacts[ci].finger];
     for (const int link : f.links) {
       const int pj = hand->links[link].parent_joint;
-      if (pj >= 0 && hand->joints[pj].type == JointType::kRevolute)
+      if (pj >= 0)
         plane_tests.push_back(
             {static_cast<int>(ci), link, f.name + "/" + hand->links[link].name + " origin"});
     }

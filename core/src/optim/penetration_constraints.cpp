@@ -67,7 +67,10 @@ void addShape(const LinkShape& s, int link, double edge_spacing, LinkCollision& 
       const double rs = std::min(r, h);
       const bool sparse =
           sphereChain(X * Vector3d(0, 0, -inner), X * Vector3d(0, 0, inner), rs, link, lc.spheres);
-      lc.capsules.push_back({link, X * Vector3d(0, 0, -inner), X * Vector3d(0, 0, inner), rs});
+      // For the hand's own pairs the whole cylinder is inside this capsule (its caps reach
+      // past the flat ends, a conservative margin where two fingers' ends meet); the inner
+      // spheres alone would leave the corners of both ends unseen.
+      lc.capsules.push_back({link, X * Vector3d(0, 0, -h), X * Vector3d(0, 0, h), r});
       const double circumference = 2.0 * std::numbers::pi * r;
       const int n = std::clamp(
           static_cast<int>(std::ceil(circumference / std::max(edge_spacing, 0.5 * r))), 8, 48);
@@ -357,7 +360,6 @@ void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseCont
   auto spheresVsPieces = [&](const std::vector<HandSphere>& spheres,
                              const std::vector<const ConvexPiece*>& pieces) {
     for (const ConvexPiece* piece : pieces) {
-      if (piece->end_zone) continue;  // its capsule meets the other side's capsules
       const Eigen::Isometry3d X_PS = st.X_PL[piece->link] * piece->X_LS;
       const Eigen::Isometry3d X_SP = X_PS.inverse();
       const Vector3d c = X_PS * piece->center_S;

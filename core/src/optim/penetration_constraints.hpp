@@ -63,7 +63,8 @@ struct ConvexPiece {
   std::vector<Eigen::Vector4d> planes;
   Eigen::Vector3d center_S = Eigen::Vector3d::Zero();  ///< Bounding sphere, shape frame.
   double bound_radius = 0.0;
-  /// The end zone of a long cylinder (object points there); hand pairs meet its capsule.
+  /// The end zone of a long cylinder, where its inner spheres leave the corners: object
+  /// points and the other side of a hand pair are tested against it.
   bool end_zone = false;
 
   /// Signed distance of x (shape frame) and its gradient. Exact inside (the depth below the
