@@ -424,7 +424,7 @@ class ProblemParser {
     }
     if (value.contains("max_iterations")) {
       s.max_iterations =
-          static_cast<int>(r_.integer(value["max_iterations"], at / "max_iterations", 1, kIntMax));
+          static_cast<int>(r_.integer(value["max_iterations"], at / "max_iterations", 0, kIntMax));
     }
     if (value.contains("max_seconds_per_start")) {
       s.max_seconds_per_start =

@@ -1,5 +1,6 @@
 #include "prehensile/core/optim/grasp_problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -112,6 +113,11 @@ void validateContact(const GraspProblem& p, int c, std::vector<int>& finger_use)
 
 }  // namespace
 
+int iterationBudget(const SolverSettings& settings, int unknowns) {
+  if (settings.max_iterations > 0) return settings.max_iterations;
+  return std::max(400, 8 * unknowns);
+}
+
 void validate(const GraspProblem& p) {
   if (!p.hand) fail("/hand", "no hand loaded");
   if (!p.object) fail("/object", "no object");
@@ -175,8 +181,10 @@ void validate(const GraspProblem& p) {
   if (s.staged_attempts < 1) {
     fail("/solver/staged_attempts", "must be >= 1, got " + std::to_string(s.staged_attempts));
   }
-  if (s.max_iterations < 1) {
-    fail("/solver/max_iterations", "must be >= 1, got " + std::to_string(s.max_iterations));
+  if (s.max_iterations < 0) {
+    fail("/solver/max_iterations",
+         "must be >= 1, or 0 for a budget from the number of unknowns, got " +
+             std::to_string(s.max_iterations));
   }
   if (!std::isfinite(s.max_seconds_per_start) || s.max_seconds_per_start <= 0.0) {
     fail("/solver/max_seconds_per_start", "must be > 0, got " + str(s.max_seconds_per_start));

@@ -221,6 +221,66 @@ double leastSquaresProjection(SmoothProgram& stage, VectorXd& z, int max_iterati
   return std::sqrt(cost);
 }
 
+/// Gauss-Newton projection onto the constraints: minimum-norm steps
+///   dz = -J^T (J J^T + mu I)^-1 r
+/// on the equalities and on the inequalities that are violated or close to it (held where
+/// they are), with a backtracking line search on the largest violation. Quadratic near a regular
+/// point of the constraint manifold, where SLSQP, busy with the objective, can stall a hair's
+/// breadth off it. Returns the final largest violation.
+double projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_iterations,
+                              double target, int& evaluations) {
+  VectorXd ce, ci, ce_new, ci_new;
+  MatrixXd Je, Ji;
+  const VectorXd& lb = program.lowerBounds();
+  const VectorXd& ub = program.upperBounds();
+  auto violation = [&](const VectorXd& e, const VectorXd& i) {
+    return std::max(e.size() ? e.cwiseAbs().maxCoeff() : 0.0, i.size() ? i.maxCoeff() : 0.0);
+  };
+  program.equalities(z, ce, &Je);
+  program.inequalities(z, ci, &Ji);
+  ++evaluations;
+  double v = violation(ce, ci);
+  for (int it = 0; it < max_iterations && v > target; ++it) {
+    const double margin = 10.0 * v;
+    std::vector<int> working;
+    for (int i = 0; i < ci.size(); ++i)
+      if (ci(i) > -margin) working.push_back(i);
+    const int ne = static_cast<int>(ce.size()), nw = static_cast<int>(working.size());
+    MatrixXd J(ne + nw, z.size());
+    VectorXd r(ne + nw);
+    J.topRows(ne) = Je;
+    r.head(ne) = ce;
+    for (int k = 0; k < nw; ++k) {
+      J.row(ne + k) = Ji.row(working[k]);
+      r(ne + k) = std::max(0.0, ci(working[k]));
+    }
+    // Variables at a bound move only inwards: freeze them (their column out of J).
+    for (int k = 0; k < z.size(); ++k)
+      if (z(k) <= lb(k) || z(k) >= ub(k)) J.col(k).setZero();
+    MatrixXd A = J * J.transpose();
+    A.diagonal().array() += 1e-12 * (1.0 + A.diagonal().maxCoeff());
+    const VectorXd step = -J.transpose() * A.ldlt().solve(r);
+    bool improved = false;
+    for (double alpha = 1.0; alpha > 1e-3 && !improved; alpha *= 0.5) {
+      const VectorXd z_new = (z + alpha * step).cwiseMax(lb).cwiseMin(ub);
+      program.equalities(z_new, ce_new, nullptr);
+      program.inequalities(z_new, ci_new, nullptr);
+      ++evaluations;
+      const double v_new = violation(ce_new, ci_new);
+      if (v_new < v) {
+        z = z_new;
+        v = v_new;
+        improved = true;
+      }
+    }
+    if (!improved) break;
+    program.equalities(z, ce, &Je);
+    program.inequalities(z, ci, &Ji);
+    ++evaluations;
+  }
+  return v;
+}
+
 /// Largest violation of a program's constraints at z (bounds aside).
 double constraintViolation(SmoothProgram& program, const VectorXd& z) {
   VectorXd ce, ci;
@@ -614,7 +674,7 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
   std::mt19937_64 rng(startSeed(S.seed, index));
   auto optimizer = makeNloptOptimizer(S.method);
   OptimizeOptions opt;
-  opt.max_evaluations = S.max_iterations;
+  opt.max_evaluations = iterationBudget(S, formulation.variableCount());
   opt.max_seconds = S.max_seconds_per_start;
   opt.constraint_tolerance = 0.1 * S.feasibility_tolerance;
   opt.cancel = cancel;
@@ -644,8 +704,21 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
     out.evaluations += r.evaluations;
     out.cancelled = r.cancelled;
     y = r.y;
-    // Close to the manifold but not on it: one more run from there usually lands it.
     double v = formulation.maxScaledViolation(y);
+    // SLSQP, busy with the energy, often ends a hair off the constraints (on hands of many
+    // joints it can circle there until its budget runs out): Gauss-Newton lands it in a few
+    // steps. If that fails, one more SLSQP run from there, and the projection again.
+    auto project = [&] {
+      if (out.cancelled || v <= S.feasibility_tolerance || v >= 1e-1) return;
+      VectorXd z = y;
+      projectOntoConstraints(full, z, 20, 0.1 * S.feasibility_tolerance, out.evaluations);
+      const double v_projected = formulation.maxScaledViolation(z);
+      if (v_projected < v) {
+        y = z;
+        v = v_projected;
+      }
+    };
+    project();
     if (!out.cancelled && v > S.feasibility_tolerance && v < 1e-2) {
       OptimizeOptions o2 = opt;
       o2.max_evaluations = std::max(50, opt.max_evaluations / 2);
@@ -658,6 +731,14 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
         y = r.y;
         v = v2;
       }
+      project();
+    }
+    if (std::getenv("PREHENSILE_DEBUG_STAGES")) {
+      const GraspSolution d = formulation.decode(y);
+      std::fprintf(stderr, "start %d attempt %d: full %.2e (%s), energy %.4g, %d evaluations, %s\n",
+                   index, attempt, v,
+                   d.violations.empty() ? "-" : d.violations.front().group.c_str(), d.energy,
+                   r.evaluations, r.status.c_str());
     }
     if (!have || v < best_violation) {
       // Decode now: the palm's base rotation belongs to this attempt.

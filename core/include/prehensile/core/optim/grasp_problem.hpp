@@ -55,7 +55,8 @@ struct SolverSettings {
   /// Staged initialisation: fresh guesses a start may try until one ends feasible (each
   /// guess goes through the kinematic and statics stages, then the full problem).
   int staged_attempts = 6;
-  int max_iterations = 400;  ///< Per start, per stage.
+  /// Per start, per stage; 0 (the default): iterationBudget chooses from the unknowns.
+  int max_iterations = 0;
   double max_seconds_per_start = 5.0;
   /// Feasibility tolerance on every constraint, relative to the problem's scales
   /// (length, force, torque). 1e-7 leaves margin below the product's 1e-6 guarantee.
@@ -64,6 +65,11 @@ struct SolverSettings {
 };
 
 struct GraspProblem;
+
+/// Evaluations an optimiser run may take: settings.max_iterations when set, else 400 or 8 per
+/// unknown, whichever is more. SLSQP builds its curvature one step at a time, so a hand of 16
+/// to 24 joints (70 to 100 unknowns) needs more steps than the paper's hands (25 to 50).
+int iterationBudget(const SolverSettings& settings, int unknowns);
 
 /// A hand-specific starting point for one attempt of a start: the touching configuration,
 /// the palm pose and, optionally, each contact's surface parameters (empty: the solver picks
