@@ -3,7 +3,9 @@
 //  - feasible grasps per second with every thread;
 //  - --example clearance: the clearance post-check (ClearanceChecker) on a 100k-triangle mesh,
 //    and the import of a 1M-triangle mesh (time and peak memory).
-// usage: prehensile-bench [--example 1|2|all|objects|clearance] [--starts N]
+//  - --example hands: the 16-dof Allegro-class hand on its sphere, on four fingers and three;
+//  - --example FILE.json: any problem file.
+// usage: prehensile-bench [--example 1|2|all|objects|hands|clearance|FILE] [--starts N]
 //                         [--method slsqp|auglag] [--no-staged] [--threads T]
 #include <time.h>
 #include <unistd.h>
@@ -321,7 +323,8 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(
           stderr,
-          "usage: prehensile-bench [--example 1|2|all|objects|clearance] [--starts N]\n"
+          "usage: prehensile-bench [--example 1|2|all|objects|hands|clearance|FILE.json]\n"
+          "       [--starts N]\n"
           "       [--threads T] [--method slsqp|auglag|both] [--no-staged | --compare-staging]\n");
       return 2;
     }
@@ -336,6 +339,12 @@ int main(int argc, char** argv) {
       if (example == "1" || example == "all") run("example1.json", starts, m, s, threads);
       if (example == "2" || example == "all" || example == "objects")
         run("example2.json", starts, m, s, threads);
+      if (example == "hands") {
+        run("allegro_sphere40_pads.json", starts, m, s, threads);
+        run("allegro_sphere40_three.json", starts, m, s, threads);
+      }
+      if (example.ends_with(".json"))
+        run(std::filesystem::absolute(example), starts, m, s, threads);
       if (example == "objects") {
         // The shipped mesh objects (SAH with pads), next to the parametric ellipsoid above.
         std::vector<std::filesystem::path> files;

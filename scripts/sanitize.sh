@@ -30,12 +30,13 @@ case "$kind" in
     # Left to the release stage: tests that repeat, at length, code paths other tests take
     # here (the geometry check over every shipped problem, the mesh-versus-ellipsoid energies,
     # the thin-phalanx optimum, the 100k-triangle query cost, the second batch-sharding run,
+    # the 16-dof hand's feasible fraction,
     # the full diagnosis of the printed Example 1, two of the three shipped-mesh solves), and
     # the solver property runs (label "property", the corpus replay included): here a few
     # random problems, each in its own process.
     slow='^Shipped/ShippedProblemsGeometry|^MeshGrasp.EllipsoidMeshMatchesParametricEnergies$'
     slow+='|^GraspSynthesis.Example1WithLineThinPhalanges|^MeshClearance.QueryCostOn100kTriangles$'
-    slow+='|^BatchCommand.TwoShardsCoverTheBatchExactlyOnce$'
+    slow+='|^BatchCommand.TwoShardsCoverTheBatchExactlyOnce$|^SixteenDofHand\.'
     slow+='|^GraspSynthesis.PaperExample1IsDiagnosedAsBlockedByTheMinimumTorque$'
     slow+='|^Objects/ShippedObject.SahFindsFeasibleGraspOnTheMesh/"(tool_handle|mug)"$'
     slow+='|^property_'

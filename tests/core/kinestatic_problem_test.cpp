@@ -65,6 +65,21 @@ void expectJacobianMatches(KinestaticProblem& p, const Eigen::VectorXd& y, bool 
   }
 }
 
+void checkGradientsAt(KinestaticProblem& p, const Eigen::VectorXd& y) {
+  Eigen::VectorXd g;
+  p.objective(y, &g);
+  const double h = 1e-6;
+  for (int k = 0; k < y.size(); ++k) {
+    Eigen::VectorXd yp = y, ym = y;
+    yp(k) += h;
+    ym(k) -= h;
+    const double fd = (p.objective(yp, nullptr) - p.objective(ym, nullptr)) / (2 * h);
+    EXPECT_NEAR(g(k), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "objective, variable " << k;
+  }
+  expectJacobianMatches(p, y, true);
+  expectJacobianMatches(p, y, false);
+}
+
 void checkGradients(const std::shared_ptr<const GraspProblem>& problem, int points) {
   KinestaticProblem p(problem);
   std::mt19937_64 rng(42);
@@ -78,18 +93,7 @@ void checkGradients(const std::shared_ptr<const GraspProblem>& problem, int poin
     // Small rotation parameters, as during a solve (the base rotation carries the rest).
     const VariableLayout& L = p.layout();
     if (!problem->hand->planar) y.segment<3>(L.palm + 3) *= 0.2;
-    Eigen::VectorXd g;
-    p.objective(y, &g);
-    const double h = 1e-6;
-    for (int k = 0; k < y.size(); ++k) {
-      Eigen::VectorXd yp = y, ym = y;
-      yp(k) += h;
-      ym(k) -= h;
-      const double fd = (p.objective(yp, nullptr) - p.objective(ym, nullptr)) / (2 * h);
-      EXPECT_NEAR(g(k), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "objective, variable " << k;
-    }
-    expectJacobianMatches(p, y, true);
-    expectJacobianMatches(p, y, false);
+    checkGradientsAt(p, y);
   }
 }
 
@@ -99,6 +103,32 @@ TEST(KinestaticProblem, Example1GradientsMatchFiniteDifferences) {
 
 TEST(KinestaticProblem, Example2GradientsMatchFiniteDifferences) {
   checkGradients(loadExample("example2.json"), 5);
+}
+
+// Four fingers on pads, a hand in metres whose first finger joints turn about the finger's
+// own axis, and fingers side by side (self-collision rows active): near the grasps of two
+// starts. (At random points this hand lies deep inside its sphere, where the
+// inside distance of a cylinder has creases that central differences straddle.)
+TEST(KinestaticProblem, FourFingerPadGradientsMatchFiniteDifferences) {
+  GraspProblem problem = *loadExample("allegro_sphere40_pads.json");
+  problem.solver.starts = 2;
+  problem.solver.threads = 1;
+  problem.solver.max_seconds_per_start = 600;
+  const SynthesisResult result = synthesizeGrasps(problem, SynthesisOptions{});
+  std::vector<GraspSolution> grasps = result.solutions;
+  if (result.has_best_infeasible) grasps.push_back(result.best_infeasible);
+  ASSERT_FALSE(grasps.empty());
+  KinestaticProblem p(std::make_shared<const GraspProblem>(problem));
+  // Near each grasp, not at it: there a contact's tangential force can be nil, where the
+  // cone's smoothed norm bends within 1e-6 of the force scale, finer than the differences.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1e-3);
+  for (const GraspSolution& s : grasps) {
+    p.setPalmBaseRotation(s.y_palm_base);
+    Eigen::VectorXd y = s.y;
+    for (int k = 0; k < y.size(); ++k) y(k) += n(rng) * (p.upperBounds()(k) - p.lowerBounds()(k));
+    checkGradientsAt(p, y.cwiseMax(p.lowerBounds()).cwiseMin(p.upperBounds()));
+  }
 }
 
 TEST(KinestaticProblem, SoftFingerAndFrictionlessGradientsMatchFiniteDifferences) {

@@ -139,5 +139,16 @@ TEST_P(ShippedProblemsGeometry, FeasibleGraspsDoNotPenetrate) {
 INSTANTIATE_TEST_SUITE_P(Shipped, ShippedProblemsGeometry, ::testing::ValuesIn(shippedProblems()),
                          testName);
 
+// The shipped 16-dof hand (hands/allegro_class) on its sphere with the default budgets: at
+// least half of the starts feasible, on four fingers and on three (the ring finger without a
+// contact), and none penetrating. The run is deterministic (one thread, no time budget).
+TEST(SixteenDofHand, HalfTheStartsAreFeasibleWithTheDefaults) {
+  for (const char* file : {"allegro_sphere40_pads.json", "allegro_sphere40_three.json"}) {
+    const Outcome o = solveAndCheck(kRoot / "resources/problems" / file, 8);
+    EXPECT_GE(o.feasible, 4) << file;
+    expectNoPenetration(file, o);
+  }
+}
+
 }  // namespace
 }  // namespace prehensile

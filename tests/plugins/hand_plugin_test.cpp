@@ -69,7 +69,8 @@ TEST(HandRegistry, ListsTheThreeCompiledPluginsAndTheDataOnlyHands) {
   for (const Expected& want : {Expected{"planar_two_finger", HandSource::kPlugin, 2, 4},
                                Expected{"schunk_sah", HandSource::kPlugin, 3, 10},
                                Expected{"barrett_bh", HandSource::kPlugin, 3, 7},
-                               Expected{"barrett_bh_inner", HandSource::kData, 3, 7}}) {
+                               Expected{"barrett_bh_inner", HandSource::kData, 3, 7},
+                               Expected{"allegro_class", HandSource::kData, 4, 16}}) {
     const HandEntry* e = r.find(want.id);
     ASSERT_NE(e, nullptr) << want.id;
     EXPECT_EQ(e->source, want.source) << want.id;
@@ -201,7 +202,7 @@ TEST(HandRegistry, FirstHandOfAnIdWins) {
   // The build folder twice under two spellings: scanned once, no duplicate errors.
   const HandRegistry r = HandRegistry::scan({{kBuildPlugins, kBuildPlugins / "."}, {kRoot}});
   EXPECT_TRUE(r.errors().empty());
-  EXPECT_EQ(r.hands().size(), 4u);  // the three plugins and barrett_bh_inner
+  EXPECT_EQ(r.hands().size(), 5u);  // the three plugins, barrett_bh_inner and allegro_class
 }
 
 TEST(OutOfTreePlugin, TemplateLoadsAndSolves) {
