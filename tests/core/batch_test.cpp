@@ -82,6 +82,9 @@ std::vector<fs::path> writeProblems(const fs::path& dir, int count) {
     p["name"] = "ex1_" + std::to_string(i);
     p["solver"]["seed"] = 10 + i;
     p["solver"]["starts"] = 12;
+    // No time budget: on a loaded machine or a sanitizer build a start cut short by the clock
+    // would make the two runs differ.
+    p["solver"]["max_seconds_per_start"] = 600;
     p["hand"] = (kRoot / base["hand"].get<std::string>()).string();
     const fs::path f = dir / ("ex1_" + std::to_string(i) + ".json");
     std::ofstream(f) << p.dump(2);

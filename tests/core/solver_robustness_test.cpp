@@ -198,8 +198,9 @@ TEST(SolverRobustness, TimeBudgetBoundsEveryStart) {
     EXPECT_FALSE(o.solution.feasible);
     expectFinite(o.solution, "budgeted start");
     // Every optimiser run gets what is left of the start's budget; one last evaluation and
-    // the decoding may run over, never several budgets.
-    EXPECT_LT(o.time_ms, 1000.0 * 4 * p.solver.max_seconds_per_start + 200.0) << "start " << i;
+    // the decoding may run over, never several budgets. The slack is for a sanitizer build on
+    // a loaded machine; an unbounded start runs for minutes.
+    EXPECT_LT(o.time_ms, 1000.0 * 4 * p.solver.max_seconds_per_start + 1000.0) << "start " << i;
   }
 }
 

@@ -228,7 +228,8 @@ double leastSquaresProjection(SmoothProgram& stage, VectorXd& z, int max_iterati
 /// point of the constraint manifold, where SLSQP, busy with the objective, can stall a hair's
 /// breadth off it. Returns the final largest violation.
 double projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_iterations,
-                              double target, int& evaluations) {
+                              double target, std::chrono::steady_clock::time_point deadline,
+                              int& evaluations) {
   VectorXd ce, ci, ce_new, ci_new;
   MatrixXd Je, Ji;
   const VectorXd& lb = program.lowerBounds();
@@ -241,6 +242,7 @@ double projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_itera
   ++evaluations;
   double v = violation(ce, ci);
   for (int it = 0; it < max_iterations && v > target; ++it) {
+    if (std::chrono::steady_clock::now() > deadline) break;
     const double margin = 10.0 * v;
     std::vector<int> working;
     for (int i = 0; i < ci.size(); ++i)
@@ -711,7 +713,9 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
     auto project = [&] {
       if (out.cancelled || v <= S.feasibility_tolerance || v >= 1e-1) return;
       VectorXd z = y;
-      projectOntoConstraints(full, z, 20, 0.1 * S.feasibility_tolerance, out.evaluations);
+      const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(S.max_seconds_per_start));
+      projectOntoConstraints(full, z, 20, 0.1 * S.feasibility_tolerance, deadline, out.evaluations);
       const double v_projected = formulation.maxScaledViolation(z);
       if (v_projected < v) {
         y = z;
