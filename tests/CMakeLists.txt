@@ -2,7 +2,8 @@ include(GoogleTest)
 file(GLOB PREHENSILE_CORE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp")
 # The independent checkers (support/), shared by the test suite and the property runner.
 add_library(prehensile_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/solution_checker.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/support/urdf_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/geometry_checker.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/urdf_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/geometry_checker.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/mesh_file.cpp)
 target_include_directories(prehensile_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prehensile_test_support PUBLIC Eigen3::Eigen urdfdom::urdfdom_model fcl
   nlohmann_json::nlohmann_json assimp::assimp)

@@ -22,9 +22,10 @@ add_subdirectory("${PROJECT_SOURCE_DIR}/plugins/template" "${CMAKE_CURRENT_BINAR
 
 add_executable(plugin_tests hand_plugin_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../support/solution_checker.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../support/urdf_model.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/../support/urdf_model.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../support/mesh_file.cpp)
 target_link_libraries(plugin_tests PRIVATE prehensile_core GTest::gtest GTest::gtest_main
-  urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json)
+  urdfdom::urdfdom_model fcl nlohmann_json::nlohmann_json assimp::assimp)
 target_include_directories(plugin_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(plugin_tests prehensile_hand_planar_two_finger prehensile_hand_schunk_sah
   prehensile_hand_barrett_bh my_hand_plugin test_plugin_wrong_api test_plugin_abi_mismatch

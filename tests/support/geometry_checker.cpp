@@ -1,10 +1,9 @@
-// FCL and assimp stay in this file (FCL's headers cost about 7 s per file). See
+// FCL stays in this file (its headers cost about 7 s per file); mesh files are read by
+// support/mesh_file.cpp. See
 // geometry_checker.hpp for what is measured and how.
 
 #include "support/geometry_checker.hpp"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/convex.h>
@@ -14,7 +13,6 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
-#include <assimp/Importer.hpp>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -31,6 +29,7 @@
 #include <stdexcept>
 
 #include "support/json_access.hpp"
+#include "support/mesh_file.hpp"
 #include "support/urdf_model.hpp"
 
 namespace prehensile::checker {
@@ -236,39 +235,11 @@ std::shared_ptr<const MeshData> makeMesh(std::vector<Vector3d> vertices, Triangl
   return m;
 }
 
-/// A mesh file through assimp: node transforms applied, then `scale` per axis.
+/// A mesh file (support/mesh_file.hpp) as a solid to measure against.
 std::shared_ptr<const MeshData> loadMeshFile(const fs::path& path, const Vector3d& scale) {
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
-  if (!scene || !scene->mRootNode) {
-    throw FileError("cannot read the mesh " + path.string() + ": " + importer.GetErrorString());
-  }
-  std::vector<Vector3d> vertices;
-  Triangles triangles;
-  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene->mRootNode, aiMatrix4x4()}};
-  while (!stack.empty()) {
-    const auto [node, parent] = stack.back();
-    stack.pop_back();
-    const aiMatrix4x4 X = parent * node->mTransformation;
-    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      const aiMesh& mesh = *scene->mMeshes[node->mMeshes[k]];
-      const int base = static_cast<int>(vertices.size());
-      for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
-        const aiVector3D p = X * mesh.mVertices[i];
-        vertices.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
-      }
-      for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-        const aiFace& face = mesh.mFaces[f];
-        if (face.mNumIndices != 3) continue;  // points and lines have no surface
-        triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
-                               base + static_cast<int>(face.mIndices[1]),
-                               base + static_cast<int>(face.mIndices[2]));
-      }
-    }
-    for (unsigned c = 0; c < node->mNumChildren; ++c) stack.emplace_back(node->mChildren[c], X);
-  }
-  if (triangles.empty()) throw FileError("the mesh " + path.string() + " holds no triangles");
-  return makeMesh(std::move(vertices), std::move(triangles), true);
+  MeshFile file = readMeshFile(path, scale);
+  if (file.triangles.empty()) throw FileError("the mesh " + path.string() + " holds no triangles");
+  return makeMesh(std::move(file.vertices), std::move(file.triangles), true);
 }
 
 /// A grid surface: rings j = 1..nv-1 of nu points, one pole before and one after (the

@@ -1,10 +1,7 @@
 #include "support/solution_checker.hpp"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -15,6 +12,7 @@
 #include <stdexcept>
 
 #include "support/json_access.hpp"
+#include "support/mesh_file.hpp"
 #include "support/urdf_model.hpp"
 
 namespace prehensile::checker {
@@ -176,27 +174,9 @@ Object readObject(const json& o) {
 /// The largest distance of a mesh file's vertices from the origin, times `scale` (the length
 /// scale of a mesh object), read through assimp with the scene's node transforms.
 double meshRadius(const fs::path& path, double scale) {
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path.string(), 0);
-  if (!scene || !scene->mRootNode) {
-    throw FileError("cannot read the mesh " + path.string() + ": " + importer.GetErrorString());
-  }
   double radius = 0.0;
-  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene->mRootNode, aiMatrix4x4()}};
-  while (!stack.empty()) {
-    const auto [node, parent] = stack.back();
-    stack.pop_back();
-    const aiMatrix4x4 X = parent * node->mTransformation;
-    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      const aiMesh& mesh = *scene->mMeshes[node->mMeshes[k]];
-      for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
-        const aiVector3D v = X * mesh.mVertices[i];
-        radius =
-            std::max(radius, std::sqrt(double(v.x) * v.x + double(v.y) * v.y + double(v.z) * v.z));
-      }
-    }
-    for (unsigned c = 0; c < node->mNumChildren; ++c) stack.emplace_back(node->mChildren[c], X);
-  }
+  for (const Vector3d& v : readMeshFile(path, Vector3d::Ones()).vertices)
+    radius = std::max(radius, v.norm());
   if (!(radius > 0.0)) throw FileError("the mesh " + path.string() + " has no extent");
   return radius * scale;
 }

@@ -1143,28 +1143,6 @@ struct ClearanceChecker::Impl {
   }
 };
 
-namespace {
-
-/// Whether a revolute joint lies between the palm and `link`.
-bool movesOnPalm(const HandModel& hand, int link) {
-  for (int l = link; l > 0;) {
-    const int j = hand.links[static_cast<std::size_t>(l)].parent_joint;
-    if (j < 0) return false;
-    if (hand.joints[static_cast<std::size_t>(j)].type == JointType::kRevolute) return true;
-    l = hand.joints[static_cast<std::size_t>(j)].parent_link;
-  }
-  return false;
-}
-
-/// A link whose parent joint's parent link is fixed to the palm: adjacent to it in the tree
-/// (fixed joints merge links).
-bool mountedOnPalm(const HandModel& hand, int link) {
-  const int j = hand.links[static_cast<std::size_t>(link)].parent_joint;
-  return j >= 0 && !movesOnPalm(hand, hand.joints[static_cast<std::size_t>(j)].parent_link);
-}
-
-}  // namespace
-
 ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurface& object)
     : impl_(std::make_unique<Impl>()) {
   if (const auto* e = dynamic_cast<const Ellipsoid*>(&object)) {
@@ -1234,7 +1212,7 @@ ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurfac
       // Every finger link but those mounted on the palm (one revolute joint from it); pairs
       // overlapping at rest are left out below.
       for (const int l : finger_links[f])
-        if (!mountedOnPalm(hand, l))
+        if (!hand.mountedOnPalm(l))
           candidates.push_back({LinkPairClearance::Kind::kFingerPalm, l, 0});
     }
   }

@@ -41,6 +41,21 @@ int HandModel::findFinger(const std::string& finger_name) const {
   return -1;
 }
 
+bool HandModel::movesOnPalm(int link) const {
+  for (int l = link; l > 0;) {
+    const int j = links[static_cast<std::size_t>(l)].parent_joint;
+    if (j < 0) return false;
+    if (joints[static_cast<std::size_t>(j)].type == JointType::kRevolute) return true;
+    l = joints[static_cast<std::size_t>(j)].parent_link;
+  }
+  return false;
+}
+
+bool HandModel::mountedOnPalm(int link) const {
+  const int j = links[static_cast<std::size_t>(link)].parent_joint;
+  return j >= 0 && !movesOnPalm(joints[static_cast<std::size_t>(j)].parent_link);
+}
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -221,26 +221,27 @@ double leastSquaresProjection(SmoothProgram& stage, VectorXd& z, int max_iterati
   return std::sqrt(cost);
 }
 
+/// Largest violation of equality values ce and inequality values ci (<= 0 holds).
+double largestViolation(const VectorXd& ce, const VectorXd& ci) {
+  return std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0, ci.size() ? ci.maxCoeff() : 0.0);
+}
+
 /// Gauss-Newton projection onto the constraints: minimum-norm steps
 ///   dz = -J^T (J J^T + mu I)^-1 r
 /// on the equalities and on the inequalities that are violated or close to it (held where
 /// they are), with a backtracking line search on the largest violation. Quadratic near a regular
 /// point of the constraint manifold, where SLSQP, busy with the objective, can stall a hair's
-/// breadth off it. Returns the final largest violation.
-double projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_iterations,
-                              double target, std::chrono::steady_clock::time_point deadline,
-                              int& evaluations) {
+/// breadth off it. z ends at the least violating point it reached (bounds kept).
+void projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_iterations, double target,
+                            std::chrono::steady_clock::time_point deadline, int& evaluations) {
   VectorXd ce, ci, ce_new, ci_new;
   MatrixXd Je, Ji;
   const VectorXd& lb = program.lowerBounds();
   const VectorXd& ub = program.upperBounds();
-  auto violation = [&](const VectorXd& e, const VectorXd& i) {
-    return std::max(e.size() ? e.cwiseAbs().maxCoeff() : 0.0, i.size() ? i.maxCoeff() : 0.0);
-  };
   program.equalities(z, ce, &Je);
   program.inequalities(z, ci, &Ji);
   ++evaluations;
-  double v = violation(ce, ci);
+  double v = largestViolation(ce, ci);
   for (int it = 0; it < max_iterations && v > target; ++it) {
     if (std::chrono::steady_clock::now() > deadline) break;
     const double margin = 10.0 * v;
@@ -268,7 +269,7 @@ double projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_itera
       program.equalities(z_new, ce_new, nullptr);
       program.inequalities(z_new, ci_new, nullptr);
       ++evaluations;
-      const double v_new = violation(ce_new, ci_new);
+      const double v_new = largestViolation(ce_new, ci_new);
       if (v_new < v) {
         z = z_new;
         v = v_new;
@@ -280,7 +281,6 @@ double projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_itera
     program.inequalities(z, ci, &Ji);
     ++evaluations;
   }
-  return v;
 }
 
 /// Largest violation of a program's constraints at z (bounds aside).
@@ -288,7 +288,7 @@ double constraintViolation(SmoothProgram& program, const VectorXd& z) {
   VectorXd ce, ci;
   program.equalities(z, ce, nullptr);
   program.inequalities(z, ci, nullptr);
-  return std::max(ce.size() ? ce.cwiseAbs().maxCoeff() : 0.0, ci.size() ? ci.maxCoeff() : 0.0);
+  return largestViolation(ce, ci);
 }
 
 /// A number in [lo, hi] biased towards the middle (triangular), as the paper's guesses are.
@@ -687,6 +687,8 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(S.max_seconds_per_start));
   // A start is a sequence of attempts from fresh guesses (staged initialisation only): cheap
   // stages that fail, or a full solve that does not land, move on to the next guess.
   const int attempts = S.staged_initialisation ? std::max(1, S.staged_attempts) : 1;
@@ -713,9 +715,8 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
     auto project = [&] {
       if (out.cancelled || v <= S.feasibility_tolerance || v >= 1e-1) return;
       VectorXd z = y;
-      const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                     std::chrono::duration<double>(S.max_seconds_per_start));
       projectOntoConstraints(full, z, 20, 0.1 * S.feasibility_tolerance, deadline, out.evaluations);
+      // The problem's own measure decides: it counts bounds, and a NaN as infinite.
       const double v_projected = formulation.maxScaledViolation(z);
       if (v_projected < v) {
         y = z;

@@ -412,10 +412,8 @@ void KinestaticProblem::Impl::buildPenetration() {
         rows.push_back(std::move(row));
       }
       std::vector<int> away_from_palm;
-      for (const int l : finger_links[fa]) {
-        const int j = hand->links[l].parent_joint;
-        if (j >= 0 && !link_path[hand->joints[j].parent_link].empty()) away_from_palm.push_back(l);
-      }
+      for (const int l : finger_links[fa])
+        if (!hand->mountedOnPalm(l)) away_from_palm.push_back(l);
       if (away_from_palm.empty() || fixed_links.empty()) continue;
       PenetrationRow row;
       row.kind = PenetrationRow::Kind::kSelf;

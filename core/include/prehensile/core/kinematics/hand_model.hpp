@@ -121,6 +121,12 @@ struct HandModel {
   int findLink(const std::string& link_name) const;
   int findJoint(const std::string& joint_name) const;
   int findFinger(const std::string& finger_name) const;
+  /// Whether a revolute joint lies between the palm and the link (else it is fixed to it).
+  bool movesOnPalm(int link) const;
+  /// Whether the link is mounted on the palm: its parent joint's parent is fixed to the palm
+  /// (one revolute joint from it; fixed joints merge links). Such a link touches the palm by
+  /// construction, so finger-palm collision leaves it out.
+  bool mountedOnPalm(int link) const;
 };
 
 /// Where a URDF's `package://NAME/path` URIs point (ROS packages). Searched in this order:
