@@ -231,9 +231,14 @@ double largestViolation(const VectorXd& ce, const VectorXd& ci) {
 /// on the equalities and on the inequalities that are violated or close to it (held where
 /// they are), with a backtracking line search on the largest violation. Quadratic near a regular
 /// point of the constraint manifold, where SLSQP, busy with the objective, can stall a hair's
-/// breadth off it. z ends at the least violating point it reached (bounds kept).
+/// breadth off it. z ends at the least violating point it reached (bounds kept). Stops at the
+/// deadline or once `cancel` is set, checked before every evaluation as the optimisers do.
 void projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_iterations, double target,
-                            std::chrono::steady_clock::time_point deadline, int& evaluations) {
+                            std::chrono::steady_clock::time_point deadline,
+                            const std::atomic<bool>* cancel, int& evaluations) {
+  auto stop = [&] {
+    return (cancel && cancel->load()) || std::chrono::steady_clock::now() > deadline;
+  };
   VectorXd ce, ci, ce_new, ci_new;
   MatrixXd Je, Ji;
   const VectorXd& lb = program.lowerBounds();
@@ -243,7 +248,7 @@ void projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_iterati
   ++evaluations;
   double v = largestViolation(ce, ci);
   for (int it = 0; it < max_iterations && v > target; ++it) {
-    if (std::chrono::steady_clock::now() > deadline) break;
+    if (stop()) break;
     const double margin = 10.0 * v;
     std::vector<int> working;
     for (int i = 0; i < ci.size(); ++i)
@@ -264,7 +269,7 @@ void projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_iterati
     A.diagonal().array() += 1e-12 * (1.0 + A.diagonal().maxCoeff());
     const VectorXd step = -J.transpose() * A.ldlt().solve(r);
     bool improved = false;
-    for (double alpha = 1.0; alpha > 1e-3 && !improved; alpha *= 0.5) {
+    for (double alpha = 1.0; alpha > 1e-3 && !improved && !stop(); alpha *= 0.5) {
       const VectorXd z_new = (z + alpha * step).cwiseMax(lb).cwiseMin(ub);
       program.equalities(z_new, ce_new, nullptr);
       program.inequalities(z_new, ci_new, nullptr);
@@ -276,7 +281,7 @@ void projectOntoConstraints(SmoothProgram& program, VectorXd& z, int max_iterati
         improved = true;
       }
     }
-    if (!improved) break;
+    if (!improved || stop()) break;
     program.equalities(z, ce, &Je);
     program.inequalities(z, ci, &Ji);
     ++evaluations;
@@ -715,7 +720,9 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
     auto project = [&] {
       if (out.cancelled || v <= S.feasibility_tolerance || v >= 1e-1) return;
       VectorXd z = y;
-      projectOntoConstraints(full, z, 20, 0.1 * S.feasibility_tolerance, deadline, out.evaluations);
+      projectOntoConstraints(full, z, 20, 0.1 * S.feasibility_tolerance, deadline, cancel,
+                             out.evaluations);
+      out.cancelled = cancel && cancel->load();
       // The problem's own measure decides: it counts bounds, and a NaN as infinite.
       const double v_projected = formulation.maxScaledViolation(z);
       if (v_projected < v) {
