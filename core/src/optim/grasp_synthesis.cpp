@@ -166,9 +166,10 @@ class KinematicStage final : public SmoothProgram {
 /// Stage 1a: Levenberg-Marquardt on the kinematic stage's constraints as least squares
 /// (equalities, and inequalities as hinges max(0, c)), bounds by projection. Brings a random
 /// guess onto the object before SLSQP sees the constraints, the way the paper introduces
-/// them one at a time. Returns the final residual norm.
+/// them one at a time. Stops once `cancel` is set, checked before every step. Returns the final
+/// residual norm.
 double leastSquaresProjection(SmoothProgram& stage, VectorXd& z, int max_iterations,
-                              int& evaluations) {
+                              const std::atomic<bool>* cancel, int& evaluations) {
   VectorXd ce, ci;
   MatrixXd Je, Ji;
   auto residual = [&](const VectorXd& x, VectorXd& r, MatrixXd* J) {
@@ -195,6 +196,7 @@ double leastSquaresProjection(SmoothProgram& stage, VectorXd& z, int max_iterati
   double mu = 1e-3;
   // Loose on purpose: SLSQP takes over from here, so a residual of 1e-5 (scaled) is enough.
   for (int it = 0; it < max_iterations && cost > 1e-10; ++it) {
+    if (cancel && cancel->load()) break;
     const double previous = cost;
     const MatrixXd H = J.transpose() * J;
     const VectorXd g = J.transpose() * r;
@@ -642,8 +644,12 @@ bool stagedGuess(KinestaticProblem& formulation, GraspOptimizer& optimizer,
   KinematicStage stage(formulation, y);
   VectorXd z = stage.toZ(y);
   const int e0 = out.evaluations;
-  leastSquaresProjection(stage, z, 60, out.evaluations);
+  leastSquaresProjection(stage, z, 60, opt.cancel, out.evaluations);
   const int e_lm = out.evaluations - e0;
+  if (opt.cancel && opt.cancel->load()) {
+    out.cancelled = true;
+    return false;
+  }
   OptimizeOptions o1 = opt;
   o1.constraint_tolerance = 1e-9;
   // The stage's objective is a sum of squares that reaches zero for a balanced geometry.
