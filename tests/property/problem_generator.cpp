@@ -99,7 +99,11 @@ struct HandInfo {
   double large_hi;                    ///< Up to this: large beside the palm.
   double contact_k_lo, contact_k_hi;  ///< Contact stiffness, N/unit.
   double mass_hi;                     ///< Heaviest object, kg.
-  double weight;                      ///< How often it is drawn.
+  double weight;                      ///< How often it is drawn, relative to the others.
+  /// When > 0: the hand is drawn with this probability from a stream of its own, before the
+  /// others' weighted draw (which then still takes place, and is overridden), so that adding
+  /// it left every other problem of a seed as it was.
+  double share = 0;
 };
 
 const std::vector<HandInfo>& hands() {
@@ -200,6 +204,29 @@ const std::vector<HandInfo>& hands() {
        20,
        1.5,
        0.11},
+      // Slow (a start takes about 0.5 s): a small share keeps the average problem cheap.
+      {"allegro",
+       "hands/allegro_class/allegro_class.hand.json",
+       "",
+       false,
+       1.0,
+       {"thumb", "index", "middle", "ring"},
+       true,
+       {"thumb_j0", "thumb_j1", "thumb_j2", "thumb_j3", "index_j0", "index_j1", "index_j2",
+        "index_j3", "middle_j0", "middle_j1", "middle_j2", "middle_j3", "ring_j0", "ring_j1",
+        "ring_j2", "ring_j3"},
+       {0.4, 0.3, 0.2, 0.1, 0.3, 0.3, 0.2, 0.1, 0.3, 0.3, 0.2, 0.1, 0.3, 0.3, 0.2, 0.1},
+       0.01,
+       0.7,
+       0.12,
+       0.02,
+       0.05,
+       0.1,
+       500,
+       20000,
+       1.0,
+       0,
+       0.08},
   };
   return table;
 }
@@ -444,15 +471,25 @@ struct Region {  // A mesh region (hand unit).
 class Generator {
  public:
   Generator(std::uint64_t seed, std::uint64_t index, const GeneratorOptions& options)
-      : rng_(seed * 0x9E3779B97F4A7C15ull ^ (index + 0x632BE59BD9B4E019ull)), options_(options) {
+      : rng_(seed * 0x9E3779B97F4A7C15ull ^ (index + 0x632BE59BD9B4E019ull)),
+        // The salt is one under which none of the problems docs/fuzzing.md, the corpus and
+        // the tests name by seed and index (s100-i3904, ...) draws a hand by share.
+        own_(seed * 0xD1B54A32D192ED03ull ^ (index + 0x8CB92BA72F3D8DDBull)),
+        options_(options) {
     rng_.next();
+    own_.next();
     out_.name = "s" + std::to_string(seed) + "-i" + std::to_string(index);
   }
 
   GeneratedProblem run() {
     const auto& table = hands();
+    // Hands with a share of their own first (each from its own stream), then the weighted
+    // draw among the others, made in any case so that the main stream stays as it was.
+    const HandInfo* own = nullptr;
+    for (const auto& h : table)
+      if (h.share > 0 && own_.chance(h.share) && !own) own = &h;
     std::vector<double> w;
-    for (const auto& h : table) w.push_back(h.weight);
+    for (const auto& h : table) w.push_back(h.share > 0 ? 0.0 : h.weight);
     int pick = 0;
     {
       double total = 0, r;
@@ -460,10 +497,12 @@ class Generator {
       r = rng_.unit() * total;
       for (pick = 0; pick + 1 < static_cast<int>(w.size()) && r >= w[pick]; ++pick) r -= w[pick];
     }
-    hand_ = &table[pick];
-    metres_ = rng_.chance(0.15);
+    hand_ = own ? own : &table[pick];
+    // Rescaled to metres: only hands not in metres already.
+    metres_ = rng_.chance(0.15) && hand_->unit_in_m != 1.0;
     f_ = metres_ ? hand_->unit_in_m : 1.0;
-    const std::string unit = metres_ ? "m" : (hand_->unit_in_m == 0.01 ? "cm" : "mm");
+    const std::string unit =
+        metres_ || hand_->unit_in_m == 1.0 ? "m" : (hand_->unit_in_m == 0.01 ? "cm" : "mm");
 
     Json p;
     p["format"] = "prehensile-problem/1";
@@ -933,6 +972,7 @@ class Generator {
   }
 
   Rng rng_;
+  Rng own_;  ///< The stream of the hands drawn by share (HandInfo::share).
   GeneratorOptions options_;
   GeneratedProblem out_;
   const HandInfo* hand_ = nullptr;

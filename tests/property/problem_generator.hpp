@@ -7,8 +7,9 @@
 // What it draws (docs/fuzzing.md, "Solver properties", has the ranges):
 //  - a hand: the shipped planar two-finger hand, the SAH and the Barrett-like hand (by
 //    sidecar path or by plugin id), the data-only barrett_bh_inner, the one-finger test
-//    hand tests/data/hands/mini; sometimes the same hand rescaled to metres (a URDF and a
-//    sidecar written beside the problem);
+//    hand tests/data/hands/mini, and less often the 16-dof allegro_class (in metres, slow);
+//    sometimes a millimetre hand rescaled to metres (a URDF and a sidecar written beside the
+//    problem);
 //  - an object for it: an ellipse for planar hands; an ellipsoid, sphere, capped cylinder,
 //    superquadric or a mesh it writes itself (a box, a bent tube, a concave cup; OBJ or ASCII
 //    STL, in the hand's unit or another one) for spatial hands, small enough to sit in the

@@ -350,28 +350,9 @@ void checkMeshContacts(const GraspProblem& p, const SynthesisResult& r,
 }
 
 /// Open findings, recognised by their signature so that a long run keeps looking for new ones
-/// (docs/fuzzing.md, "Open findings"). Each entry goes when its fix lands.
-void classifyKnown(const GraspProblem& p, const SynthesisResult&,
-                   std::vector<PropertyFailure>& failures) {
-  for (PropertyFailure& f : failures) {
-    // F12: a fixed-point contact's own tip link a little deeper than the tolerance at
-    // touching (core's clearance and the checker measure the cut tip link differently);
-    // deeper than twice the tolerance stays a new failure.
-    if (f.property != kGeometry || f.detail.find("hand-object touching: ") == std::string::npos)
-      continue;
-    const auto at = f.detail.find(" depth "), tol_at = f.detail.find("(tolerance ");
-    if (at == std::string::npos || tol_at == std::string::npos) continue;
-    const double depth = std::strtod(f.detail.c_str() + at + 7, nullptr);
-    const double tol = std::strtod(f.detail.c_str() + tol_at + 11, nullptr);
-    for (const ContactSpec& c : p.contacts) {
-      const Finger& finger = p.hand->fingers[static_cast<std::size_t>(c.finger)];
-      const std::string tip = p.hand->links[static_cast<std::size_t>(finger.tip_link)].name;
-      if (!c.use_pad && depth <= 2 * tol &&
-          f.detail.find("touching: " + tip + " vs object") != std::string::npos)
-        f.known = "F12";
-    }
-  }
-}
+/// (docs/fuzzing.md, "Open findings"): a signature sets `f.known` to the finding's id. Each
+/// entry goes when its fix lands. None is open (F12, the last, no longer reproduces).
+void classifyKnown(const GraspProblem&, const SynthesisResult&, std::vector<PropertyFailure>&) {}
 
 std::string resultLine(const SynthesisResult& r) {
   int feasible = 0;

@@ -87,6 +87,7 @@ struct Options {
   --shrink-seconds T    time budget of one shrink (default 900)
   --shrink-per-property N  shrink the first N failures of each property only (default 3)
   --keep                keep every problem's folder, not only failing ones
+                        (with --read-only: every generated problem, in DIR/work)
   --repo DIR            repository root (hands, test data; default the source tree)
   --quiet               one line per failure and the summary only
   --read-only           only generate and read each problem (the generator's own check)
@@ -593,6 +594,7 @@ int main(int argc, char** argv) {
     }
     long long n = 0;
     for (const fs::path& problem : problems) {
+      if (g_stop) break;
       // Work on a copy: the corpus is never written to.
       Task t;
       t.name = problem.parent_path().filename().string();
@@ -603,6 +605,7 @@ int main(int argc, char** argv) {
       t.summary = problem.string();
       t.check.repo_root = opt.repo;
       t.check.determinism = opt.determinism_every != 0;
+      t.check.diagnose = opt.diagnose_every != 0;
       Options o = opt;
       o.shrink = false;
       o.shrink_to.clear();
@@ -626,7 +629,8 @@ int main(int argc, char** argv) {
       try {
         (void)prehensile::readProblemFile(writeProblem(g, folder),
                                           prehensile::ProblemSearchPaths{{opt.repo}});
-        fs::remove_all(folder);
+        // --keep leaves the problems in DIR/work: a folder to pick from for --corpus.
+        if (!opt.keep) fs::remove_all(folder);
       } catch (const std::exception& e) {
         ++refused;
         std::cout << g.name << ": refused: " << e.what() << " | " << g.summary << "\n";

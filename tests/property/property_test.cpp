@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "prehensile/core/io/problem_file.hpp"
 #include "property/problem_generator.hpp"
@@ -64,8 +66,8 @@ TEST(ProblemGenerator, ProblemsAreAcceptedAndCoverTheFormat) {
         << g.name;
   }
   fs::remove_all(dir);
-  for (const char* h :
-       {"planar_two_finger", "mini", "schunk_sah", "barrett_bh", "barrett_bh_inner"})
+  for (const char* h : {"planar_two_finger", "mini", "schunk_sah", "barrett_bh", "barrett_bh_inner",
+                        "allegro_class"})
     EXPECT_TRUE(hands.count(h)) << h;
   for (const char* o : {"ellipse", "ellipsoid", "sphere", "cylinder", "superquadric", "mesh"})
     EXPECT_TRUE(objects.count(o)) << o;
@@ -73,6 +75,35 @@ TEST(ProblemGenerator, ProblemsAreAcceptedAndCoverTheFormat) {
   EXPECT_EQ(fingertips, (std::set<std::string>{"pad", "point"}));
   EXPECT_TRUE(units.count("m"));
   EXPECT_TRUE(units.count("mm"));
+}
+
+// The 16-dof hand is drawn from a stream of its own: adding it left the other problems of a
+// seed as they were, so that the indices in docs/fuzzing.md still name the same problems.
+TEST(ProblemGenerator, HandsDrawnByShareLeaveTheOthersAsTheyWere) {
+  EXPECT_EQ(
+      generateProblem(100, 3904, options())
+          .summary.rfind(
+              "barrett mm | superquadric 26.99 41.7 32.83 e 1.33 0.854 | f1,f2,f3 SF mu 0.898 "
+              "point",
+              0),
+      0u);
+  EXPECT_EQ(
+      generateProblem(100, 3582, options())
+          .summary.rfind("barrett mm | mesh box 21 x 26.4 x 21.6 | f3 PCWF mu 0.179 point", 0),
+      0u);
+  // And none of the other problems named anywhere became one of the 16-dof hand.
+  for (const auto& [seed, index] : std::vector<std::pair<std::uint64_t, std::uint64_t>>{
+           {1, 42},     {1, 152},    {2, 0},      {3, 19},     {3, 35},     {3, 41},
+           {4, 4},      {4, 61},     {4, 77},     {4, 87},     {4, 91},     {4, 109},
+           {100, 128},  {100, 416},  {100, 824},  {100, 1351}, {100, 1465}, {100, 1580},
+           {100, 3286}, {100, 4905}, {100, 6300}, {100, 8921}})
+    EXPECT_NE(generateProblem(seed, index, options()).summary.rfind("allegro", 0), 0u)
+        << seed << " " << index;
+  int allegro = 0;
+  for (std::uint64_t i = 0; i < 1000; ++i)
+    allegro += generateProblem(3, i, options()).summary.rfind("allegro m | ", 0) == 0;
+  EXPECT_GT(allegro, 50);
+  EXPECT_LT(allegro, 110);
 }
 
 Json infeasibleDocument() {
