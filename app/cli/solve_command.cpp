@@ -309,6 +309,14 @@ int runSolve(const std::vector<std::string>& args) {
   std::printf("feasible       %d (%.0f %%)\n", s.feasible,
               s.starts ? 100.0 * s.feasible / s.starts : 0.0);
   std::printf("distinct       %d\n", s.distinct);
+  if (s.rejected_for_clearance > 0)
+    std::printf(
+        "rejected       %d (the exact clearance check found the hand inside the object "
+        "or itself)\n",
+        s.rejected_for_clearance);
+  if (s.stopped_by_budget > 0)
+    std::printf("out of budget  %d (infeasible when an iteration or time limit ran out)\n",
+                s.stopped_by_budget);
   if (!result.solutions.empty()) {
     const GraspSolution& best = result.solutions.front();
     std::printf("best energy    %.6g N %s\n", best.energy, problem.hand->length_unit.c_str());
@@ -323,7 +331,21 @@ int runSolve(const std::vector<std::string>& args) {
     std::printf("\nno feasible grasp found. ");
     if (result.has_best_infeasible) {
       const GraspSolution& b = result.best_infeasible;
-      std::printf("Closest attempt (start %d) still violates:\n", b.start_index);
+      const bool budget =
+          b.stop_reason == StopReason::kIterationLimit || b.stop_reason == StopReason::kTimeLimit;
+      if (budget && !b.violations.empty()) {
+        // A budget that ran out says nothing about which constraint blocks: say so first.
+        const ConstraintViolation& v = b.violations.front();
+        std::printf(
+            "Closest attempt (start %d): %s, max violation %.4g in %s (%d evaluations "
+            "in the start). Raise %s or run more starts. It still violates:\n",
+            b.start_index, toString(b.stop_reason), v.value, v.group.c_str(), b.iterations,
+            b.stop_reason == StopReason::kIterationLimit ? "solver.max_iterations"
+                                                         : "solver.max_seconds_per_start");
+      } else {
+        std::printf("Closest attempt (start %d, %s) still violates:\n", b.start_index,
+                    toString(b.stop_reason));
+      }
       for (const ConstraintViolation& v : b.violations)
         std::printf("  %-26s by %.4g  (%s)\n", v.group.c_str(), v.value, v.detail.c_str());
     } else {

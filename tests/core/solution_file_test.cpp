@@ -254,6 +254,31 @@ TEST_F(SolutionFileIo, HandSelfClearanceRoundTrips) {
   EXPECT_TRUE(std::isnan(back.result.solutions[0].clearance_finger_palm));
 }
 
+TEST_F(SolutionFileIo, StopReasonRoundTripsAndIsChecked) {
+  const GraspProblem p = example1();
+  SynthesisResult r = result(p);
+  r.best_infeasible.stop_reason = StopReason::kIterationLimit;
+  r.stats.stopped_by_budget = 3;
+  json doc = json::parse(serializeSolution(p, r, kRoot));
+  const fs::path file = dir_ / "stop_reason.json";
+  std::ofstream(file) << doc.dump();
+  const SolutionDocument back = readSolutionFile(file);
+  EXPECT_EQ(back.result.best_infeasible.stop_reason, StopReason::kIterationLimit);
+  EXPECT_EQ(back.result.solutions[0].stop_reason, StopReason::kConverged);
+  EXPECT_EQ(back.result.stats.stopped_by_budget, 3);
+  EXPECT_EQ(doc["solutions"][0]["stop_reason"], "converged");
+  doc["solutions"][1]["stop_reason"] = "tired";
+  std::ofstream(file) << doc.dump();
+  try {
+    readSolutionFile(file);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("/solutions/1/stop_reason: "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("\"iteration limit reached\""), std::string::npos) << msg;
+  }
+}
+
 TEST_F(SolutionFileIo, ReadErrorsNameFileAndField) {
   const GraspProblem p = example1();
   json doc = json::parse(serializeSolution(p, result(p), kRoot));

@@ -230,6 +230,34 @@ TEST(SolverRobustness, IterationBudgetEndsEveryStart) {
   const SynthesisResult r = synthesizeGrasps(p, quick());
   EXPECT_EQ(r.stats.starts, 4);
   expectClearOutcome(p, r, "iteration_budget");
+  // The budget, not a constraint, ended every start, and the result says so.
+  ASSERT_TRUE(r.solutions.empty());
+  EXPECT_EQ(r.best_infeasible.stop_reason, StopReason::kIterationLimit);
+  EXPECT_EQ(r.stats.stopped_by_budget, 4);
+}
+
+TEST(SolverRobustness, ConvergedStartsAreNotCountedAsOutOfBudget) {
+  // Example 2 with the defaults: every start lands, so none is counted as cut short.
+  GraspProblem p = example("example2.json");
+  p.solver.starts = 4;
+  p.solver.threads = 2;
+  const SynthesisResult r = synthesizeGrasps(p, quick());
+  ASSERT_FALSE(r.solutions.empty());
+  for (const GraspSolution& s : r.solutions) EXPECT_EQ(s.stop_reason, StopReason::kConverged);
+  EXPECT_EQ(r.stats.stopped_by_budget, 0);
+}
+
+TEST(SolverRobustness, TimeBudgetIsReportedAsSuch) {
+  GraspProblem p = example("allegro_sphere40_pads.json");
+  p.solver.starts = 2;
+  p.solver.threads = 2;
+  p.solver.max_iterations = 1000000;
+  p.solver.max_seconds_per_start = 0.02;
+  const SynthesisResult r = synthesizeGrasps(p, quick());
+  ASSERT_TRUE(r.solutions.empty());
+  ASSERT_TRUE(r.has_best_infeasible);
+  EXPECT_EQ(r.best_infeasible.stop_reason, StopReason::kTimeLimit);
+  EXPECT_EQ(r.stats.stopped_by_budget, 2);
 }
 
 TEST(SolverRobustness, AThrowingPluginHookIsReportedAndStopsTheSearch) {

@@ -253,6 +253,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                     .arg(solver_->lastCancelLatencyMs(), 0, 'f', 0) +
                 message;
     }
+    if (st.stopped_by_budget > 0)
+      message += tr("; %1 ran out of their iteration or time budget").arg(st.stopped_by_budget);
+    if (result.solutions.empty() && result.has_best_infeasible &&
+        result.best_infeasible.stop_reason != StopReason::kConverged &&
+        !result.best_infeasible.violations.empty()) {
+      const ConstraintViolation& v = result.best_infeasible.violations.front();
+      message += tr(". Closest attempt: %1, max violation %2 in %3")
+                     .arg(QString::fromUtf8(toString(result.best_infeasible.stop_reason)))
+                     .arg(v.value, 0, 'g', 3)
+                     .arg(QString::fromStdString(v.group));
+    }
     if (result.solutions.empty() && !result.diagnosis.summary.empty()) {
       message += ". " + QString::fromStdString(result.diagnosis.summary);
     }

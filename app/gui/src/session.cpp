@@ -118,6 +118,7 @@ Json solutionJson(const GraspSolution& s) {
           {"clearance_grasping", number(s.clearance_grasping)},
           {"contacts", contacts},
           {"iterations", s.iterations},
+          {"stop_reason", toString(s.stop_reason)},
           {"solve_time_ms", number(s.solve_time_ms)},
           {"start_index", s.start_index},
           {"y", vec(s.y)}};
@@ -143,6 +144,10 @@ GraspSolution solutionFrom(const Json& j) {
   s.clearance_grasping = number(j.at("clearance_grasping"));
   for (const auto& c : j.at("contacts")) s.contacts.push_back(contactFrom(c));
   s.iterations = integer(j.at("iterations"), "iterations", 0);
+  // Sessions saved before the stop reason was kept have none: the optimiser converged.
+  if (j.contains("stop_reason") &&
+      !parseStopReason(j.at("stop_reason").get<std::string>(), s.stop_reason))
+    throw std::runtime_error("stop_reason: expected one of the solution file's stop reasons");
   s.solve_time_ms = number(j.at("solve_time_ms"));
   s.start_index = integer(j.at("start_index"), "start_index", -1);
   s.y = vecX(j.at("y"));
@@ -161,7 +166,9 @@ Json resultJson(const SynthesisResult& r) {
               {"wall_time_ms", number(st.wall_time_ms)},
               {"threads", st.threads},
               {"seed", st.seed},
-              {"cancelled", st.cancelled}}},
+              {"cancelled", st.cancelled},
+              {"rejected_for_clearance", st.rejected_for_clearance},
+              {"stopped_by_budget", st.stopped_by_budget}}},
             {"has_best_infeasible", r.has_best_infeasible}};
   if (r.has_best_infeasible) j["best_infeasible"] = solutionJson(r.best_infeasible);
   const InfeasibilityDiagnosis& d = r.diagnosis;
@@ -185,6 +192,11 @@ SynthesisResult resultFrom(const Json& j) {
   r.stats.threads = integer(st.at("threads"), "stats/threads", 0);
   r.stats.seed = st.at("seed").get<unsigned long long>();
   r.stats.cancelled = st.at("cancelled").get<bool>();
+  if (st.contains("rejected_for_clearance"))
+    r.stats.rejected_for_clearance =
+        integer(st.at("rejected_for_clearance"), "stats/rejected_for_clearance", 0);
+  if (st.contains("stopped_by_budget"))
+    r.stats.stopped_by_budget = integer(st.at("stopped_by_budget"), "stats/stopped_by_budget", 0);
   r.has_best_infeasible = j.at("has_best_infeasible").get<bool>();
   if (r.has_best_infeasible) r.best_infeasible = solutionFrom(j.at("best_infeasible"));
   const Json& d = j.at("diagnosis");

@@ -110,6 +110,7 @@ Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool 
   }
   j["violations"] = violations;
   j["iterations"] = s.iterations;
+  j["stop_reason"] = toString(s.stop_reason);
   j["solve_time_ms"] = internal::numberJson(s.solve_time_ms);
   j["start_index"] = s.start_index;
   j["best_infeasible"] = best_infeasible;
@@ -214,11 +215,15 @@ std::string serializeDocument(const GraspProblem& problem, const SynthesisResult
     root["diagnosis"] = diag;
   }
   const SynthesisStats& st = result.stats;
-  root["stats"] = {
-      {"starts", st.starts},      {"feasible", st.feasible},
-      {"distinct", st.distinct},  {"wall_time_ms", internal::numberJson(st.wall_time_ms)},
-      {"threads", st.threads},    {"seed", st.seed},
-      {"cancelled", st.cancelled}, {"rejected_for_clearance", st.rejected_for_clearance}};
+  root["stats"] = {{"starts", st.starts},
+                   {"feasible", st.feasible},
+                   {"distinct", st.distinct},
+                   {"wall_time_ms", internal::numberJson(st.wall_time_ms)},
+                   {"threads", st.threads},
+                   {"seed", st.seed},
+                   {"cancelled", st.cancelled},
+                   {"rejected_for_clearance", st.rejected_for_clearance},
+                   {"stopped_by_budget", st.stopped_by_budget}};
   return internal::prettyJson(root);
 }
 
@@ -645,6 +650,14 @@ class SolutionReader {
     if (j.contains("iterations")) {
       s.iterations = static_cast<int>(r_.integer(j["iterations"], at / "iterations", 0, 1 << 30));
     }
+    if (j.contains("stop_reason")) {
+      const std::string text = r_.string(j["stop_reason"], at / "stop_reason");
+      if (!parseStopReason(text, s.stop_reason))
+        r_.failMessage(at / "stop_reason",
+                       "expected \"converged\", \"iteration limit reached\", \"time limit "
+                       "reached\", \"cancelled\" or \"optimiser failure\", found \"" +
+                           text + "\"");
+    }
     if (j.contains("solve_time_ms")) {
       s.solve_time_ms = r_.number(j["solve_time_ms"], at / "solve_time_ms", true);
     }
@@ -665,6 +678,7 @@ class SolutionReader {
     count("distinct", st.distinct);
     count("threads", st.threads);
     count("rejected_for_clearance", st.rejected_for_clearance);
+    count("stopped_by_budget", st.stopped_by_budget);
     if (j.contains("wall_time_ms"))
       st.wall_time_ms = r_.number(j["wall_time_ms"], at / "wall_time_ms", true);
     if (j.contains("seed")) {

@@ -703,8 +703,12 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
   // A start is a sequence of attempts from fresh guesses (staged initialisation only): cheap
   // stages that fail, or a full solve that does not land, move on to the next guess.
   const int attempts = S.staged_initialisation ? std::max(1, S.staged_attempts) : 1;
+  bool out_of_time = false;  // attempts were left when the start's time ran out
   for (int attempt = 0; attempt < attempts && !out.cancelled; ++attempt) {
-    if (attempt > 0 && elapsed() > S.max_seconds_per_start) break;
+    if (attempt > 0 && elapsed() > S.max_seconds_per_start) {
+      out_of_time = true;
+      break;
+    }
     // The time budget is the start's, not each stage's: every optimiser run gets what is left.
     auto remaining = [&] { return std::max(1e-3, S.max_seconds_per_start - elapsed()); };
     opt.max_seconds = remaining();
@@ -720,6 +724,7 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
     out.cancelled = r.cancelled;
     y = r.y;
     double v = formulation.maxScaledViolation(y);
+    StopReason stop = r.stop;
     // SLSQP, busy with the energy, often ends a hair off the constraints (on hands of many
     // joints it can circle there until its budget runs out): Gauss-Newton lands it in a few
     // steps. If that fails, one more SLSQP run from there, and the projection again.
@@ -735,6 +740,12 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
         y = z;
         v = v_projected;
       }
+      // A point the projection lands is the optimiser's answer whatever stopped SLSQP; one it
+      // cannot land keeps SLSQP's reason, unless the start's time ran out meanwhile.
+      if (v <= S.feasibility_tolerance)
+        stop = StopReason::kConverged;
+      else if (std::chrono::steady_clock::now() >= deadline)
+        stop = StopReason::kTimeLimit;
     };
     project();
     if (!out.cancelled && v > S.feasibility_tolerance && v < 1e-2) {
@@ -748,6 +759,7 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
       if (v2 < v) {
         y = r.y;
         v = v2;
+        stop = r.stop;
       }
       project();
     }
@@ -761,12 +773,17 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
     if (!have || v < best_violation) {
       // Decode now: the palm's base rotation belongs to this attempt.
       out.solution = formulation.decode(y);
+      out.solution.stop_reason = out.cancelled ? StopReason::kCancelled : stop;
       best_violation = v;
       have = true;
     }
     if (out.solution.feasible) break;
   }
   if (!have) out.solution = formulation.decode(randomGuess(formulation, rng));
+  if (out.cancelled)
+    out.solution.stop_reason = StopReason::kCancelled;
+  else if (!out.solution.feasible && (out_of_time || !have))
+    out.solution.stop_reason = StopReason::kTimeLimit;
   out.solution.iterations = out.evaluations;
   out.solution.start_index = index;
   out.time_ms =
@@ -937,6 +954,12 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   result.stats.starts = finished;
   result.stats.feasible = feasible;
   result.stats.rejected_for_clearance = rejected_for_clearance;
+  for (int i = 0; i < starts; ++i) {
+    const GraspSolution& s = outcomes[i].solution;
+    if (done[i] && !s.feasible &&
+        (s.stop_reason == StopReason::kIterationLimit || s.stop_reason == StopReason::kTimeLimit))
+      ++result.stats.stopped_by_budget;
+  }
   result.stats.threads = threads;
   result.stats.seed = problem.solver.seed;
   result.stats.cancelled = options.cancel && options.cancel->load();

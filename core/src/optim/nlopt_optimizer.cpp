@@ -144,6 +144,20 @@ class NloptOptimizer final : public GraspOptimizer {
     out.evaluations = data.evaluations;
     out.cancelled = r == NLOPT_FORCED_STOP && options.cancel && options.cancel->load();
     out.status = resultText(r);
+    switch (r) {
+      case NLOPT_MAXEVAL_REACHED:
+        out.stop = StopReason::kIterationLimit;
+        break;
+      case NLOPT_MAXTIME_REACHED:
+        out.stop = StopReason::kTimeLimit;
+        break;
+      case NLOPT_FORCED_STOP:
+        out.stop = out.cancelled ? StopReason::kCancelled : StopReason::kFailed;
+        break;
+      default:
+        out.stop = r < 0 ? StopReason::kFailed : StopReason::kConverged;
+        break;
+    }
     if (local) nlopt_destroy(local);
     nlopt_destroy(opt);
     return out;

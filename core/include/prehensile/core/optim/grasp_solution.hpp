@@ -36,6 +36,23 @@ struct ConstraintViolation {
   std::string detail;  ///< e.g. "joint f1_j2: |tau| = 0.80 < 1"
 };
 
+/// How a start's optimisation ended: for an infeasible result, whether a budget cut it short
+/// (raise it) or the optimiser settled on a point off the constraints (a local minimum of
+/// the violation: more starts, or a relaxation, may help).
+enum class StopReason {
+  kConverged,       ///< The optimiser met its tolerances (feasible or not).
+  kIterationLimit,  ///< The evaluation budget (solver.max_iterations) ran out.
+  kTimeLimit,       ///< The start's time budget (solver.max_seconds_per_start) ran out.
+  kCancelled,
+  kFailed,  ///< The optimiser gave up (round-off, a failed line search).
+};
+
+/// "converged", "iteration limit reached", "time limit reached", "cancelled", "optimiser
+/// failure": the words the solution file and the CLI use.
+const char* toString(StopReason r);
+/// Inverse of toString; false for any other text.
+bool parseStopReason(const std::string& text, StopReason& out);
+
 struct GraspSolution {
   bool feasible = false;
   double energy = 0.0;         ///< (19)
@@ -54,6 +71,8 @@ struct GraspSolution {
   double clearance_finger_palm = std::numeric_limits<double>::quiet_NaN();
   std::vector<SolvedContact> contacts;
   int iterations = 0;
+  /// How the optimiser run that produced this point ended (the last one of its attempt).
+  StopReason stop_reason = StopReason::kConverged;
   double solve_time_ms = 0.0;
   int start_index = -1;
   /// The optimiser's variables, for re-evaluation: its palm rotation is relative to
@@ -74,6 +93,9 @@ struct SynthesisStats {
   /// below minus clearanceTolerance) found the hand inside the object or inside itself: they
   /// are reported infeasible.
   int rejected_for_clearance = 0;
+  /// Starts that ended infeasible because a budget ran out (iteration or time limit), not
+  /// at a point the optimiser had settled on: a larger budget may make them feasible.
+  int stopped_by_budget = 0;
 };
 
 /// Why a problem found no feasible grasp: which constraint groups, relaxed alone, let a

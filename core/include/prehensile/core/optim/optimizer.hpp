@@ -10,6 +10,7 @@
 #include <string>
 
 #include "prehensile/core/optim/grasp_problem.hpp"
+#include "prehensile/core/optim/grasp_solution.hpp"
 
 namespace prehensile {
 
@@ -43,6 +44,7 @@ struct OptimizeResult {
   double objective = 0.0;
   int evaluations = 0;
   bool cancelled = false;
+  StopReason stop = StopReason::kConverged;
   std::string status;  ///< The method's own termination reason.
 };
 
