@@ -8,6 +8,7 @@
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -234,6 +235,64 @@ TEST(MeshClearance, HandPairs) {
   ClearanceRequest off;
   off.include_hand_pairs = false;
   EXPECT_TRUE(checker.compute(st, X, off).hand_pairs.empty());
+}
+
+TEST(MeshClearance, ShallowFaceToFaceOverlapReadsItsDepth) {
+  // The SAH's palm box (30 x 90 x 110 mm) pressed flat into a face of the 100 x 60 x 190 mm
+  // box mesh: the reported distance is minus the depth, down to depths far below the
+  // clearance tolerance (0.27 mm for this hand), never a clamped 0. Into the object's +x
+  // face (60 x 190 mm: the palm face runs over its edges) and its +y face (100 x 190 mm: the
+  // whole palm face is inside it), flat and tilted by a degree.
+  const HandModel hand = sah();
+  MeshObjectSpec spec;
+  spec.file = kRoot / "tests/data/meshes/large_box.obj";
+  spec.regions = {{"side", {50, 0, 0}, 20.0}};
+  const auto object = loadMeshSurface(spec);
+  const Eigen::Vector3d half(50.0, 30.0, 95.0);
+  const ClearanceChecker checker(hand, *object);
+  HandState st(hand);
+  forwardKinematics(hand, Eigen::VectorXd::Zero(hand.dofCount()), st);
+  ClearanceRequest palm_only;
+  palm_only.include_hand_pairs = false;
+  // Palm frame: the box spans x in [-4.3, 25.7], y in [-45, 45], z in [25, 135]; its front
+  // face (x = -4.3, normal -x) is the one pressed in.
+  const Eigen::Vector3d face_centre(-4.3, 0.0, 80.0);
+  const double rad = std::numbers::pi / 180.0;
+  for (const int axis : {0, 1})
+    for (const double tilt : {0.0, 1.0})
+      for (const double depth : {0.02, 0.12, 0.5, 3.0}) {
+        SCOPED_TRACE(testing::Message() << "object face " << (axis == 0 ? "+x" : "+y") << ", tilt "
+                                        << tilt << " deg, depth " << depth);
+        // Palm -x onto the object's -axis direction; then tilted about the world z.
+        const Eigen::Matrix3d onto =
+            axis == 0 ? Eigen::Matrix3d::Identity()
+                      : Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())
+                            .toRotationMatrix();
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        X.linear() = Eigen::AngleAxisd(tilt * rad, Eigen::Vector3d::UnitZ()) * onto;
+        Eigen::Vector3d at = Eigen::Vector3d::Zero();
+        at(axis) = half(axis) - depth;
+        X.translation() = at - X.linear() * face_centre;
+        // The depth of a shallow face-to-face overlap is the deepest point of the palm's
+        // front face over the object's face (along the object's face normal): sampled.
+        double expected = -std::numeric_limits<double>::infinity();
+        for (int i = 0; i <= 400; ++i)
+          for (int j = 0; j <= 400; ++j) {
+            const Eigen::Vector3d p =
+                X * Eigen::Vector3d(-4.3, -45.0 + 90.0 * i / 400, 25.0 + 110.0 * j / 400);
+            bool over = true;
+            for (int d = 0; d < 3; ++d)
+              if (d != axis) over &= std::abs(p(d)) <= half(d);
+            if (over) expected = std::max(expected, half(axis) - p(axis));
+          }
+        ASSERT_GT(expected, 0.0);
+        const ClearanceResult r = checker.compute(st, X, palm_only);
+        double palm = std::numeric_limits<double>::infinity();
+        for (const LinkClearance& lc : r.links)
+          if (lc.link == 0) palm = lc.distance;
+        ASSERT_TRUE(std::isfinite(palm));
+        EXPECT_NEAR(palm, -expected, 0.01 + 0.05 * expected);
+      }
 }
 
 TEST(MeshClearance, QueryCostOn100kTriangles) {
