@@ -13,6 +13,7 @@
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/optim/kinestatic_problem.hpp"
+#include "support/geometry_checker.hpp"
 #include "support/solution_checker.hpp"
 
 namespace prehensile {
@@ -208,6 +209,70 @@ TEST(GraspSynthesis, ProgressIsReportedForEveryStart) {
   synthesizeGrasps(p, options);
   EXPECT_EQ(calls.load(), 5);
   EXPECT_EQ(last_done, 5);
+}
+
+TEST(GraspSynthesis, PassiveFingersAreHeldAtTheirRestPosture) {
+  // Example 2 pinched between thumb and index leaves the SAH's middle finger without a
+  // contact. By default it stays at the hand's rest posture in all three configurations; a
+  // problem's own rest posture moves it; "free" lets it take any posture clear of everything.
+  // Every grasp is checked by both independent checkers (statics, and geometry: the passive
+  // finger stays out of the object).
+  GraspProblem base = example("example2.json");
+  base.contacts.pop_back();
+  const HandModel& hand = *base.hand;
+  ASSERT_EQ(hand.fingers[static_cast<std::size_t>(base.contacts.back().finger)].name, "index");
+  const std::vector<int>& passive =
+      hand.fingers[static_cast<std::size_t>(hand.findFinger("middle"))].dofs;
+  ASSERT_FALSE(passive.empty());
+  Eigen::VectorXd curled = hand.rest_posture;
+  for (const int k : passive)
+    curled(k) = hand.dof_lower(k) + 0.6 * (hand.dof_upper(k) - hand.dof_lower(k));
+  struct Case {
+    const char* name;
+    PassiveFingers mode;
+    Eigen::VectorXd rest;
+  };
+  for (const Case& c :
+       {Case{"rest", PassiveFingers::kRest, {}}, Case{"curled", PassiveFingers::kRest, curled},
+        Case{"free", PassiveFingers::kFree, {}}}) {
+    SCOPED_TRACE(c.name);
+    GraspProblem p = base;
+    p.passive_fingers = c.mode;
+    p.rest_posture = c.rest;
+    p.solver.starts = 8;
+    p.solver.threads = 2;
+    SynthesisOptions options;
+    options.diagnose_infeasible = false;
+    const SynthesisResult r = synthesizeGrasps(p, options);
+    ASSERT_FALSE(r.solutions.empty());
+    const Eigen::VectorXd rest = restPosture(p);
+    double moved = 0.0;
+    for (const GraspSolution& s : r.solutions)
+      for (const int k : passive) {
+        const double off =
+            std::max({std::abs(s.q_touching(k) - rest(k)), std::abs(s.q_grasping(k) - rest(k)),
+                      std::abs(s.q_reference(k) - rest(k))});
+        if (c.mode == PassiveFingers::kRest) {
+          EXPECT_LT(off, 1e-12) << hand.dof_names[static_cast<std::size_t>(k)];
+        }
+        moved = std::max(moved, off);
+        EXPECT_NEAR(s.torques(k), 0.0, 1e-9);
+      }
+    if (c.mode == PassiveFingers::kFree) {
+      EXPECT_GT(moved, 1e-3) << "the free middle finger never moved";
+    }
+    const auto path = std::filesystem::temp_directory_path() /
+                      (std::string("prehensile_passive_") + c.name + ".json");
+    writeFileAtomically(path, serializeSolution(p, r, kRoot));
+    const auto failures = checker::checkSolutionFile(path, kRoot);
+    EXPECT_TRUE(failures.empty()) << checker::formatFailures(failures);
+    const checker::GeometryReport g = checker::checkSolutionGeometry(path, kRoot);
+    EXPECT_TRUE(g.failures.empty()) << checker::formatGeometryReport(g);
+    // The file says where the passive fingers were held, and reads back the same.
+    const SolutionDocument doc = readSolutionFile(path);
+    EXPECT_EQ(doc.problem.passive_fingers, c.mode);
+    EXPECT_TRUE(restPosture(doc.problem).isApprox(rest, 1e-12));
+  }
 }
 
 }  // namespace

@@ -230,6 +230,13 @@ INSTANTIATE_TEST_SUITE_P(
         BrokenCase{"zero_normal.hand.json",
                    {"zero_normal.hand.json", "fingers[0].contact.normal", "zero length"}},
         BrokenCase{"wrong_type.hand.json", {"wrong_type.hand.json", "planar", "boolean"}},
+        BrokenCase{"rest_outside_limits.hand.json",
+                   {"rest_outside_limits.hand.json", "rest_posture.f1_j1", "2 rad",
+                    "outside the joint's limits [0, 1.5]"}},
+        BrokenCase{"rest_unknown_joint.hand.json",
+                   {"rest_unknown_joint.hand.json", "rest_posture.f1_j7", "no joint 'f1_j7'"}},
+        BrokenCase{"rest_not_object.hand.json",
+                   {"rest_not_object.hand.json", "rest_posture", "object keyed by joint name"}},
         BrokenCase{"missing_field.hand.json",
                    {"missing_field.hand.json", "fingers[0].contact", "missing"}},
         BrokenCase{"unknown_field.hand.json",
@@ -267,6 +274,24 @@ INSTANTIATE_TEST_SUITE_P(
 
 // A collision mesh comes with its convex hull, scale applied; an unreadable one is an error
 // naming the link.
+TEST(HandLoader, RestPostureIsZeroInTheLimitsUnlessTheSidecarSaysOtherwise) {
+  const HandModel plain = loadHand(kFixtures / "mini.hand.json");
+  ASSERT_EQ(plain.rest_posture.size(), plain.dofCount());
+  EXPECT_TRUE(plain.rest_posture.isZero());
+  const HandModel rest = loadHand(kFixtures / "rest_posture.hand.json");
+  EXPECT_EQ(rest.rest_posture(0), 0.0);
+  EXPECT_EQ(rest.rest_posture(1), 0.75);
+  // Some of the SAH's joints cannot reach 0 (their lower limits are above it): the nearer limit.
+  const HandModel sah = loadHand(kRoot / "hands/schunk_sah/schunk_sah.hand.json");
+  for (int k = 0; k < sah.dofCount(); ++k) {
+    EXPECT_GE(sah.rest_posture(k), sah.dof_lower(k));
+    EXPECT_LE(sah.rest_posture(k), sah.dof_upper(k));
+    if (sah.dof_lower(k) > 0) {
+      EXPECT_EQ(sah.rest_posture(k), sah.dof_lower(k));
+    }
+  }
+}
+
 TEST(HandLoader, CollisionMeshesCarryTheirConvexHull) {
   const fs::path dir = fs::temp_directory_path() / "prehensile_mesh_collision_hand";
   fs::remove_all(dir);

@@ -108,6 +108,8 @@ void expectSameProblem(const GraspProblem& a, const GraspProblem& b) {
   EXPECT_EQ(a.torque_min, b.torque_min);
   EXPECT_EQ(a.torque_max, b.torque_max);
   EXPECT_EQ(a.external_wrench, b.external_wrench);
+  EXPECT_EQ(a.passive_fingers, b.passive_fingers);
+  EXPECT_EQ(a.rest_posture, b.rest_posture);
   EXPECT_EQ(a.has_palm_bounds, b.has_palm_bounds);
   EXPECT_EQ(a.palm_bounds.lower, b.palm_bounds.lower);
   EXPECT_EQ(a.palm_bounds.upper, b.palm_bounds.upper);
@@ -141,6 +143,8 @@ TEST(ProblemFile, RoundTrip) {
     p.palm_bounds.lower = Eigen::Vector3d(-5, -6, -7);
     p.palm_bounds.upper = Eigen::Vector3d(5, 6, 7.125);
     p.phalanx_samples = 7;
+    p.passive_fingers = PassiveFingers::kFree;
+    p.rest_posture = 0.5 * (p.hand->dof_lower + p.hand->dof_upper);
     p.solver.method = OptimizerMethod::kAuglag;
     p.solver.staged_initialisation = false;
     p.solver.threads = 3;
@@ -299,6 +303,13 @@ TEST(ProblemFile, TypeErrorsNameTheField) {
   expectContains(error(head + R"("joint_stiffness": {"f1_j9": 1}})"),
                  "inline.json: /joint_stiffness/f1_j9: ");
   expectContains(error(R"({"format": "prehensile-problem/2"})"), "inline.json: /format: ");
+  expectContains(error(head + R"("passive_fingers": "limp"})"),
+                 "inline.json: /passive_fingers: expected \"rest\" (held at the rest posture) or "
+                 "\"free\"");
+  expectContains(error(head + R"("rest_posture": {"f1_j9": 0}})"),
+                 "inline.json: /rest_posture/f1_j9: ");
+  expectContains(error(head + R"("rest_posture": {"f1_j1": 9}})"),
+                 "inline.json: /rest_posture/0: joint f1_j1: 9 rad is outside the joint's limits");
   expectContains(error(head + R"("contacts": [{"finger": "f1", "region": {"patch": 3}}]})"),
                  "inline.json: /contacts/0/region/patch: ");
 }

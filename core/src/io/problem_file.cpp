@@ -45,10 +45,11 @@ class ProblemParser {
   GraspProblem parse(const std::string& text) {
     const Json root = internal::parseJsonText(text, r_.origin());
     const Pointer top;
-    r_.requireObject(root, top,
-                     {"format", "name", "description", "hand", "package_paths", "object",
-                      "contact_defaults", "contacts", "joint_stiffness", "torque_limits",
-                      "external_wrench", "palm_bounds", "phalanx_samples", "solver"});
+    r_.requireObject(
+        root, top,
+        {"format", "name", "description", "hand", "package_paths", "object", "contact_defaults",
+         "contacts", "joint_stiffness", "torque_limits", "external_wrench", "palm_bounds",
+         "phalanx_samples", "solver", "passive_fingers", "rest_posture"});
     const Json& format = r_.member(root, top, "format", Json(kFormat).dump());
     if (!format.is_string() || format.get<std::string>() != kFormat) {
       r_.failValue(top / "format", Json(kFormat).dump(), format);
@@ -118,6 +119,23 @@ class ProblemParser {
     }
     if (root.contains("external_wrench")) {
       p.external_wrench = r_.vector(root["external_wrench"], top / "external_wrench", 6);
+    }
+    if (root.contains("passive_fingers")) {
+      const Json& v = root["passive_fingers"];
+      if (v == "rest") {
+        p.passive_fingers = PassiveFingers::kRest;
+      } else if (v == "free") {
+        p.passive_fingers = PassiveFingers::kFree;
+      } else {
+        r_.failValue(top / "passive_fingers",
+                     "\"rest\" (held at the rest posture) or \"free\" (any posture clear of "
+                     "everything)",
+                     v);
+      }
+    }
+    if (root.contains("rest_posture")) {
+      p.rest_posture =
+          readDofVector(root["rest_posture"], top / "rest_posture", hand, hand.rest_posture);
     }
     if (root.contains("palm_bounds")) {
       const Json& b = root["palm_bounds"];
@@ -518,6 +536,8 @@ std::string serializeProblem(const GraspProblem& p) {
   root["torque_limits"] = {{"min", internal::vectorJson(p.torque_min)},
                            {"max", internal::vectorJson(p.torque_max)}};
   root["external_wrench"] = internal::vectorJson(p.external_wrench);
+  root["passive_fingers"] = p.passive_fingers == PassiveFingers::kRest ? "rest" : "free";
+  if (p.rest_posture.size()) root["rest_posture"] = internal::vectorJson(p.rest_posture);
   if (p.has_palm_bounds) {
     root["palm_bounds"] = {{"lower", internal::vectorJson(p.palm_bounds.lower)},
                            {"upper", internal::vectorJson(p.palm_bounds.upper)}};

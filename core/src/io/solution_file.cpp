@@ -155,6 +155,9 @@ Json problemJson(const GraspProblem& p) {
   j["align_normals"] = align;
   j["regions"] = regions;
   j["external_wrench"] = internal::vectorJson(p.external_wrench);
+  // Where the fingers without a contact were held (or "free"), so that the file re-evaluates.
+  j["passive_fingers"] = p.passive_fingers == PassiveFingers::kRest ? "rest" : "free";
+  j["rest_posture"] = internal::vectorJson(restPosture(p));
   return j;
 }
 
@@ -558,6 +561,16 @@ class SolutionReader {
     if (j.contains("external_wrench")) {
       p.external_wrench = r_.vector(j["external_wrench"], at / "external_wrench", 6);
     }
+    // Files written before passive fingers were held at rest had them free.
+    p.passive_fingers = PassiveFingers::kFree;
+    if (j.contains("passive_fingers")) {
+      const Json& v = j["passive_fingers"];
+      if (v != "rest" && v != "free")
+        r_.failValue(at / "passive_fingers", "\"rest\" or \"free\"", v);
+      p.passive_fingers = v == "rest" ? PassiveFingers::kRest : PassiveFingers::kFree;
+    }
+    if (j.contains("rest_posture"))
+      p.rest_posture = r_.vector(j["rest_posture"], at / "rest_posture", m);
   }
 
   Eigen::Vector3d vec3(const Json& parent, const Pointer& at, const char* key) {

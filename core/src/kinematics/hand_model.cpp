@@ -122,6 +122,20 @@ class Sidecar {
   std::string file_;
 };
 
+/// The dof a per-joint table's key names: an independent joint of the hand. A fixed or mimic
+/// joint, or a name the URDF does not have, fails naming `field`.
+std::size_t dofNamed(const Sidecar& sc, const HandModel& hand, const std::string& key,
+                     const std::string& field, const std::string& urdf_name) {
+  const auto it = std::find(hand.dof_names.begin(), hand.dof_names.end(), key);
+  if (it != hand.dof_names.end()) return static_cast<std::size_t>(it - hand.dof_names.begin());
+  const int j = hand.findJoint(key);
+  if (j < 0) sc.fail(field, "no joint '" + key + "' in " + urdf_name);
+  const Joint& joint = hand.joints[static_cast<std::size_t>(j)];
+  if (joint.type == JointType::kFixed) sc.fail(field, "joint '" + key + "' is fixed");
+  sc.fail(field, "joint '" + key + "' is a mimic joint; give the value of '" +
+                     hand.dof_names[static_cast<std::size_t>(joint.dof)] + "' instead");
+}
+
 /// Reads a per-dof table: either one number for every dof or an object keyed by dof name
 /// that must name every dof exactly. `check` validates each value.
 template <typename Check>
@@ -142,16 +156,7 @@ Eigen::VectorXd perDof(const Sidecar& sc, const json& v, const std::string& fiel
   std::vector<bool> seen(static_cast<std::size_t>(m), false);
   for (const auto& [key, value] : v.items()) {
     const std::string f = field + "." + key;
-    const auto it = std::find(hand.dof_names.begin(), hand.dof_names.end(), key);
-    if (it == hand.dof_names.end()) {
-      const int j = hand.findJoint(key);
-      if (j < 0) sc.fail(f, "no joint '" + key + "' in " + urdf_name);
-      const Joint& joint = hand.joints[static_cast<std::size_t>(j)];
-      if (joint.type == JointType::kFixed) sc.fail(f, "joint '" + key + "' is fixed");
-      sc.fail(f, "joint '" + key + "' is a mimic joint; give the value of '" +
-                     hand.dof_names[static_cast<std::size_t>(joint.dof)] + "' instead");
-    }
-    const auto d = static_cast<std::size_t>(it - hand.dof_names.begin());
+    const std::size_t d = dofNamed(sc, hand, key, f, urdf_name);
     out[static_cast<Eigen::Index>(d)] = sc.number(value, f);
     check(out[static_cast<Eigen::Index>(d)], f);
     seen[d] = true;
@@ -243,7 +248,7 @@ HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
   }
   sc.checkKeys(doc,
                {"format", "name", "description", "urdf", "length_unit", "planar", "fingers",
-                "joint_stiffness", "torque_limits"},
+                "joint_stiffness", "torque_limits", "rest_posture"},
                "");
   const std::string format = sc.string(sc.member(doc, "format", "format"), "format");
   if (format != kFormat) {
@@ -482,6 +487,27 @@ HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
       sc.fail("torque_limits", "min " + formatNumber(hand.default_torque_min[d]) + " > max " +
                                    formatNumber(hand.default_torque_max[d]) + " for joint '" +
                                    hand.dof_names[static_cast<std::size_t>(d)] + "'");
+    }
+  }
+
+  // The posture of a finger without a contact: zero where the limits allow it, else the
+  // nearer limit, unless the sidecar names a value (any subset of the independent joints).
+  hand.rest_posture = Eigen::VectorXd::Zero(m).cwiseMax(hand.dof_lower).cwiseMin(hand.dof_upper);
+  if (doc.contains("rest_posture")) {
+    const json& rest = doc["rest_posture"];
+    if (!rest.is_object())
+      sc.fail("rest_posture",
+              std::string("expected an object keyed by joint name, got ") + rest.type_name());
+    for (const auto& [key, value] : rest.items()) {
+      const std::string f = "rest_posture." + key;
+      const std::size_t d = dofNamed(sc, hand, key, f, urdf_name);
+      const double q = sc.number(value, f);
+      const auto i = static_cast<Eigen::Index>(d);
+      if (q < hand.dof_lower[i] || q > hand.dof_upper[i])
+        sc.fail(f, formatNumber(q) + " rad is outside the joint's limits [" +
+                       formatNumber(hand.dof_lower[i]) + ", " + formatNumber(hand.dof_upper[i]) +
+                       "]");
+      hand.rest_posture[i] = q;
     }
   }
 

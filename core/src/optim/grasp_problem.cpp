@@ -159,6 +159,17 @@ void validate(const GraspProblem& p) {
     }
   }
 
+  if (p.rest_posture.size()) {
+    requireSize("/rest_posture", p.rest_posture, m, dofs);
+    requireFinite("/rest_posture", p.rest_posture);
+    for (int i = 0; i < m; ++i)
+      if (p.rest_posture[i] < hand.dof_lower[i] || p.rest_posture[i] > hand.dof_upper[i])
+        fail("/rest_posture/" + std::to_string(i),
+             "joint " + dofName(hand, i) + ": " + str(p.rest_posture[i]) +
+                 " rad is outside the joint's limits [" + str(hand.dof_lower[i]) + ", " +
+                 str(hand.dof_upper[i]) + "]");
+  }
+
   requireFinite("/external_wrench", p.external_wrench);
   if (p.has_palm_bounds) {
     requireFinite("/palm_bounds/lower", p.palm_bounds.lower);
@@ -195,6 +206,15 @@ void validate(const GraspProblem& p) {
   if (s.max_solutions < 1) {
     fail("/solver/max_solutions", "must be >= 1, got " + std::to_string(s.max_solutions));
   }
+}
+
+Eigen::VectorXd restPosture(const GraspProblem& p) {
+  const HandModel& hand = *p.hand;
+  const int m = hand.dofCount();
+  Eigen::VectorXd q = p.rest_posture.size() == m      ? p.rest_posture
+                      : hand.rest_posture.size() == m ? hand.rest_posture
+                                                      : Eigen::VectorXd::Zero(m);
+  return q.cwiseMax(hand.dof_lower).cwiseMin(hand.dof_upper);
 }
 
 }  // namespace prehensile

@@ -478,8 +478,9 @@ void KinestaticProblem::Impl::buildRows() {
     eq_rows.push_back({ConstraintGroup::kObjectBalance, S.force * S.length,
                        force_unit + " " + len_unit, std::string("moment ") + axes[d]});
   // (13) at every joint: a finger without a contact has J^T f = 0, so it carries no torque
-  // (q_r = q_g); nor does it move between touching and grasping (q_t = q_g). It is passive,
-  // in any posture its limits and the collision rows allow.
+  // (q_r = q_g); nor does it move between touching and grasping (q_t = q_g). It is passive:
+  // held at the rest posture (the bounds fix it), or with passive_fingers "free" in any
+  // posture its limits and the collision rows allow.
   for (int k = 0; k < m; ++k)
     eq_rows.push_back({ConstraintGroup::kHandBalance, S.torque, torque_unit,
                        "joint " + hand->dof_names[k] + (dof_active[k] ? "" : " (no contact)")});
@@ -536,12 +537,19 @@ void KinestaticProblem::Impl::buildBounds() {
     qlo(j.dof) = std::max(qlo(j.dof), lo);
     qhi(j.dof) = std::min(qhi(j.dof), hi);
   }
+  const VectorXd rest = restPosture(*problem);
   for (int k = 0; k < m; ++k) {
     const double span = std::min(tau_max(k) / kq(k), std::numbers::pi);
     lb(L.q_reference + k) = qlo(k) - span;
     ub(L.q_reference + k) = qhi(k) + span;
     lb(L.q_grasping + k) = lb(L.q_touching + k) = qlo(k);
     ub(L.q_grasping + k) = ub(L.q_touching + k) = qhi(k);
+    if (!dof_active[k] && problem->passive_fingers == PassiveFingers::kRest) {
+      // A finger without a contact stays where it rests, in all three configurations (it
+      // carries no torque, so q_r = q_g): equal bounds fix it.
+      const double q = std::clamp(rest(k), qlo(k), qhi(k));
+      for (const int at : {L.q_reference, L.q_grasping, L.q_touching}) lb(at + k) = ub(at + k) = q;
+    }
   }
   // Palm position: within reach of the object unless the problem bounds it.
   const double box = object->boundingRadius() + finger_reach;

@@ -110,6 +110,9 @@ struct HandModel {
   Eigen::VectorXd dof_lower, dof_upper;     ///< rad
   Eigen::VectorXd default_joint_stiffness;  ///< torque per rad, in dof order
   Eigen::VectorXd default_torque_min, default_torque_max;  ///< in dof order
+  /// rad, in dof order: where a finger without a contact is held (GraspProblem::passive_fingers).
+  /// Zero clamped into the limits unless the sidecar's `rest_posture` names a value.
+  Eigen::VectorXd rest_posture;
   std::vector<Finger> fingers;
   /// What loading noticed but did not refuse, one sentence each (e.g. a phalanx with no
   /// collision geometry, which the solver then cannot keep out of the object).

@@ -86,6 +86,13 @@ struct InitialGuess {
 using InitialGuessFunction =
     std::function<bool(const GraspProblem& problem, std::mt19937_64& rng, InitialGuess& guess)>;
 
+/// What a finger without a contact does (item 4 of the passive-finger rule: no torque, no
+/// torque minimum, clear of the object and of the other fingers).
+enum class PassiveFingers {
+  kRest,  ///< Held at the rest posture (GraspProblem::rest_posture, else the hand's).
+  kFree,  ///< Any posture within its limits that the collision rows allow.
+};
+
 /// A complete grasp synthesis problem.
 struct GraspProblem {
   std::string name;
@@ -98,6 +105,10 @@ struct GraspProblem {
   std::vector<ContactSpec> contacts;       ///< One per finger taking part.
   Eigen::VectorXd joint_stiffness;         ///< K_q diagonal, dof order
   Eigen::VectorXd torque_min, torque_max;  ///< (15), (16), dof order
+  PassiveFingers passive_fingers = PassiveFingers::kRest;
+  /// rad, dof order: where passive fingers are held; empty: HandModel::rest_posture. Only the
+  /// dofs of fingers without a contact are read.
+  Eigen::VectorXd rest_posture;
   /// External wrench on the object (force, moment), e.g. gravity; zero in the paper.
   Eigen::Matrix<double, 6, 1> external_wrench = Eigen::Matrix<double, 6, 1>::Zero();
   bool has_palm_bounds = false;
@@ -113,5 +124,9 @@ struct GraspProblem {
 /// Checks a problem for nonsense (sizes, signs, regions outside the domain, a hand's finger
 /// used twice). @throws std::invalid_argument with a message naming the field.
 void validate(const GraspProblem& problem);
+
+/// The rest posture the problem holds passive fingers at: its own, else the hand's, else
+/// zero, clamped into the joint limits.
+Eigen::VectorXd restPosture(const GraspProblem& problem);
 
 }  // namespace prehensile
