@@ -39,6 +39,8 @@ case "$kind" in
     slow+='|^BatchCommand.TwoShardsCoverTheBatchExactlyOnce$|^SixteenDofHand\.'
     slow+='|^GraspSynthesis.PaperExample1IsDiagnosedAsBlockedByTheMinimumTorque$'
     slow+='|^Objects/ShippedObject.SahFindsFeasibleGraspOnTheMesh/"(tool_handle|mug)"$'
+    slow+='|^BatchCommand.KilledAndResumedGivesTheSameFilesAsOneRun$'
+    slow+='|^KinestaticProblem.FourFingerPadGradientsMatchFiniteDifferences$'
     slow+='|^property_'
     ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 1500 \
       -E "^gui_tests\$|$slow" "$@"
@@ -63,8 +65,10 @@ case "$kind" in
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:die_after_fork=0:suppressions=$supp/tsan.supp"
     # The threaded parts: the solver's thread pool, cancellation and progress, batch
     # synthesis, and the workbench's background solve.
+    # The threaded paths; the long single-threaded repeats (already run under ASan or in the
+    # release stage) are left out.
     "$build/tests/core_tests" \
-      --gtest_filter='GraspSynthesis.*:SolverRobustness.*:Batch*.*:*Cancel*:*Thread*'
+      --gtest_filter='GraspSynthesis.*:SolverRobustness.*:Batch*.*:*Cancel*:*Thread*-GraspSynthesis.Example1WithLineThinPhalanges*:GraspSynthesis.PaperExample1IsDiagnosedAsBlockedByTheMinimumTorque:BatchCommand.KilledAndResumedGivesTheSameFilesAsOneRun'
     if [[ " ${targets[*]} " == *" gui_tests "* ]]; then
       ctest --test-dir "$build" --output-on-failure -R '^gui_tests$' --timeout 1500 "$@"
     fi
