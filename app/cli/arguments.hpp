@@ -32,16 +32,9 @@ bool parseNumber(const std::string& text, T& value) {
 /// Adds `--package-path NAME=DIR` to `packages`; false (and `error` says why) when the value
 /// is not NAME=DIR with both parts non-empty.
 inline bool addPackagePath(const std::string& value, PackagePaths& packages, std::string& error) {
-  const auto eq = value.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) {
-    error =
-        "--package-path expects NAME=DIR (a ROS package name and its folder), got '" + value + "'";
-    return false;
-  }
-  std::error_code ec;
-  const std::filesystem::path dir = std::filesystem::absolute(value.substr(eq + 1), ec);
-  packages.packages[value.substr(0, eq)] = ec ? std::filesystem::path(value.substr(eq + 1)) : dir;
-  return true;
+  if (addPackagePath(packages, value, error)) return true;
+  error = "--package-path " + error;
+  return false;
 }
 
 }  // namespace prehensile::cli

@@ -11,6 +11,10 @@ namespace {
 
 const QCommandLineOption kPluginPath("plugin-path", "Also load hand plugins from DIR (first).",
                                      "DIR");
+const QCommandLineOption kPackagePath(
+    "package-path",
+    "Where the hand URDF's package://NAME/ meshes are, for this run (before the saved ones).",
+    "NAME=DIR");
 const QCommandLineOption kSolve("solve", "Start solving once the window is up.");
 const QCommandLineOption kRestore("restore-autosave",
                                   "Restore the session of a workbench that did not exit cleanly.");
@@ -26,7 +30,7 @@ void describe(QCommandLineParser& parser) {
   parser.addVersionOption();
   parser.addPositionalArgument("file", "A session, problem (*.json) or mesh file to open.",
                                "[file]");
-  parser.addOptions({kPluginPath, kSolve, kRestore, kDiscard});
+  parser.addOptions({kPluginPath, kPackagePath, kSolve, kRestore, kDiscard});
 }
 
 }  // namespace
@@ -60,6 +64,14 @@ int main(int argc, char** argv) {
   }
 
   prehensile::gui::MainWindow window;
+  if (parser.isSet(kPackagePath)) {
+    QString error;
+    if (!window.setPackagePaths(parser.values(kPackagePath) + window.packagePaths(), &error,
+                                false)) {
+      std::fprintf(stderr, "prehensile: --package-path: %s\n", error.toLocal8Bit().constData());
+      return 2;
+    }
+  }
   window.show();
   using Choice = prehensile::gui::MainWindow::AutosaveChoice;
   const Choice choice = parser.isSet(restore)   ? Choice::kRestore

@@ -365,6 +365,51 @@ class GuiTests : public QObject {
     QVERIFY(window->resultsPanel()->count() >= 1);
   }
 
+  void packagePathsResolveAHandsMeshes() {
+    // A hand whose URDF names its meshes by package://sah_metres_meshes/, copied where no
+    // folder above it is that package: the problem cannot load until the workbench is told
+    // where the package is; a malformed or missing entry is refused and changes nothing.
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString data = QStringLiteral(PREHENSILE_DATA_DIR);
+    const QString hands = data + "/tests/data/hands";
+    for (const char* f : {"sah_package_uris.hand.json", "sah_package_uris.urdf"})
+      QVERIFY(QFile::copy(hands + "/sah_package_uris/" + f, dir.filePath(f)));
+    QFile problem_in(data + "/tests/data/problems/sah_m_meshes_ellipsoid.json");
+    QVERIFY(problem_in.open(QIODevice::ReadOnly));
+    QByteArray text = problem_in.readAll();
+    text.replace("../hands/sah_metres_meshes/sah_metres_meshes.hand.json",
+                 "sah_package_uris.hand.json");
+    QFile problem_out(dir.filePath("problem.json"));
+    QVERIFY(problem_out.open(QIODevice::WriteOnly));
+    problem_out.write(text);
+    problem_out.close();
+
+    MainWindow window;
+    window.setDialogsEnabled(false);
+    QVERIFY(window.setPackagePaths({}, nullptr, false));
+    QSignalSpy errors(&window, &MainWindow::errorReported);
+    QVERIFY(!window.openProblem(dir.filePath("problem.json")));
+    QVERIFY2(errors.last().at(0).toString().contains("package 'sah_metres_meshes' not found"),
+             qPrintable(errors.last().at(0).toString()));
+
+    QString error;
+    QVERIFY(!window.setPackagePaths({"sah_metres_meshes"}, &error, false));
+    QVERIFY2(error.contains("package path 1") && error.contains("NAME=DIR"), qPrintable(error));
+    QVERIFY(!window.setPackagePaths({"", "sah_metres_meshes=" + dir.filePath("nowhere")}, &error,
+                                    false));
+    QVERIFY2(error.contains("package path 2") && error.contains("does not exist"),
+             qPrintable(error));
+    QVERIFY(window.packagePaths().isEmpty());
+
+    QVERIFY(window.setPackagePaths({"sah_metres_meshes=" + hands + "/sah_metres_meshes"}, &error,
+                                   false));
+    QVERIFY2(window.openProblem(dir.filePath("problem.json")),
+             qPrintable(errors.isEmpty() ? QString() : errors.last().at(0).toString()));
+    QCOMPARE(QString::fromStdString(window.session().problem.hand->name),
+             QString("sah_package_uris"));
+  }
+
   // Found by fuzz_session: numbers a hand-edited session may hold that the reader once took
   // on trust (a count of 1e95, undefined behaviour as an int; a finger the hand lacks).
   void sessionNumbersOutOfRangeAreRefused() {

@@ -173,6 +173,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   buildMenus();
   statusBar()->showMessage(tr("Ready"));
+  // The package paths of the last run, each checked again (a folder may have gone since).
+  QStringList kept;
+  for (const QString& entry : QSettings().value("packagePaths").toStringList()) {
+    QString error;
+    if (setPackagePaths(kept + QStringList{entry}, &error, false))
+      kept << entry;
+    else
+      log(tr("A saved package path is left out: %1").arg(error));
+  }
+  package_paths_ = kept;
 
   connect(solve_button_, &QPushButton::clicked, this, &MainWindow::solve);
   connect(cancel_button_, &QPushButton::clicked, this, &MainWindow::cancelSolve);
@@ -404,6 +414,8 @@ void MainWindow::buildMenus() {
   redo_action_->setShortcut(QKeySequence::Redo);
   edit->addAction(undo_action_);
   edit->addAction(redo_action_);
+  edit->addSeparator();
+  edit->addAction(tr("&Package paths..."), this, &MainWindow::editPackagePaths);
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(tr("&Fit to scene"), QKeySequence(tr("F")), view_, &GraspView::fitToScene);
@@ -490,7 +502,58 @@ QString MainWindow::askPath(bool save, const QString& title, const QString& filt
               : QFileDialog::getOpenFileName(this, title, dir, filter);
 }
 
-ProblemSearchPaths MainWindow::searchPaths() const { return {dataDirs(), {}}; }
+ProblemSearchPaths MainWindow::searchPaths() const {
+  ProblemSearchPaths search{dataDirs(), {}};
+  std::string ignored;  // every entry was checked when it was set
+  for (const QString& entry : package_paths_)
+    addPackagePath(search.packages, entry.toStdString(), ignored);
+  return search;
+}
+
+bool MainWindow::setPackagePaths(const QStringList& entries, QString* error, bool persist) {
+  QStringList kept;
+  for (int i = 0; i < entries.size(); ++i) {
+    const QString entry = entries[i].trimmed();
+    if (entry.isEmpty()) continue;
+    PackagePaths check;
+    std::string why;
+    QString problem;
+    if (!addPackagePath(check, entry.toStdString(), why)) {
+      problem = QString::fromStdString(why);
+    } else if (!fs::is_directory(check.packages.begin()->second)) {
+      problem = tr("the folder '%1' does not exist")
+                    .arg(QString::fromStdString(check.packages.begin()->second.string()));
+    }
+    if (!problem.isEmpty()) {
+      if (error) *error = tr("package path %1 ('%2'): %3").arg(i + 1).arg(entry, problem);
+      return false;
+    }
+    kept << entry;
+  }
+  package_paths_ = kept;
+  if (persist) QSettings().setValue("packagePaths", package_paths_);
+  return true;
+}
+
+void MainWindow::editPackagePaths() {
+  bool ok = false;
+  QString text = package_paths_.join('\n');
+  for (;;) {
+    text = QInputDialog::getMultiLineText(
+        this, tr("Package paths"),
+        tr("Where hands' package://NAME/... meshes are: one NAME=DIR a line.\nSearched before "
+           "a problem file's package_paths, ROS_PACKAGE_PATH and the folders above the URDF."),
+        text, &ok);
+    if (!ok) return;
+    QString error;
+    if (setPackagePaths(text.split('\n'), &error)) {
+      log(tr("Package paths: %1")
+              .arg(package_paths_.isEmpty() ? tr("none") : package_paths_.join(", ")));
+      return;
+    }
+    reportError(error);
+  }
+}
 
 void MainWindow::log(const QString& message) {
   log_->appendPlainText(QDateTime::currentDateTime().toString("hh:mm:ss  ") + message);

@@ -80,6 +80,14 @@ class MainWindow : public QMainWindow {
   /// Milliseconds from Cancel to the search returning, for the last cancelled solve.
   double lastCancelLatencyMs() const;
 
+  /// Where hands' package://NAME/... URIs point, one "NAME=DIR" per entry, before a problem
+  /// file's own "package_paths" and ROS_PACKAGE_PATH (Edit > Package paths...). False, with
+  /// `error` naming the entry and what is wrong, if one is not NAME=DIR or its folder does
+  /// not exist; the paths are then as they were. `persist`: kept in the settings for the
+  /// next start (the command line's --package-path is for this run only).
+  bool setPackagePaths(const QStringList& entries, QString* error = nullptr, bool persist = true);
+  QStringList packagePaths() const { return package_paths_; }
+
   /// Errors open a dialog as well as going to the log (off in tests).
   void setDialogsEnabled(bool enabled) { dialogs_ = enabled; }
 
@@ -134,6 +142,7 @@ class MainWindow : public QMainWindow {
   void addRecentObject(const QString& path);
   void rebuildRecentObjectsMenu();
   void showAbout();
+  void editPackagePaths();
   void scheduleAutosave();
   /// The session as it stands, with the running solve's best grasp as its results.
   Session sessionForAutosave() const;
@@ -141,6 +150,7 @@ class MainWindow : public QMainWindow {
   void pushProblemEdit(const QString& what, const GraspProblem& before, const GraspProblem& after);
 
   HandCatalog catalog_;
+  QStringList package_paths_;
   Session session_;
   QString session_path_;
   std::optional<GraspSolution> live_best_;  // best grasp of the running solve

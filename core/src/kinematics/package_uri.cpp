@@ -122,3 +122,19 @@ fs::path resolvePackageUri(const std::string& uri, const fs::path& urdf_dir,
 }
 
 }  // namespace prehensile::internal
+
+namespace prehensile {
+
+bool addPackagePath(PackagePaths& packages, const std::string& value, std::string& error) {
+  const auto eq = value.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) {
+    error = "expects NAME=DIR (a ROS package name and its folder), got '" + value + "'";
+    return false;
+  }
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::absolute(value.substr(eq + 1), ec);
+  packages.packages[value.substr(0, eq)] = ec ? std::filesystem::path(value.substr(eq + 1)) : dir;
+  return true;
+}
+
+}  // namespace prehensile

@@ -142,6 +142,11 @@ struct PackagePaths {
   bool use_ros_package_path = true;
 };
 
+/// Adds "NAME=DIR" (a ROS package name and its folder, made absolute) to `packages`, as the
+/// command line's --package-path and the workbench's setting give it. False, with `error`
+/// saying what was expected, when either part is empty or there is no '='.
+bool addPackagePath(PackagePaths& packages, const std::string& name_eq_dir, std::string& error);
+
 /// Loads a hand from its sidecar file (JSON, format "prehensile-hand/1"), which names the
 /// URDF beside it. See docs/hand-format.md.
 /// @throws std::runtime_error naming the file and the field that is wrong or missing.
