@@ -4,6 +4,9 @@
 //  - --example clearance: the clearance post-check (ClearanceChecker) on a 100k-triangle mesh,
 //    and the import of a 1M-triangle mesh (time and peak memory).
 //  - --example hands: the 16-dof Allegro-class hand on its sphere, on four fingers and three;
+//  - --example responsiveness: how long a Cancel takes to return a running search (example 2,
+//    two threads, cancelled at staggered moments), and how long the grasp quality measures
+//    of a solved grasp take (examples 1 and 2);
 //  - --example FILE.json: any problem file.
 // usage: prehensile-bench [--example 1|2|all|objects|hands|clearance|FILE] [--starts N]
 //                         [--method slsqp|auglag] [--no-staged] [--threads T]
@@ -11,6 +14,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -25,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "prehensile/core/analysis/grasp_quality.hpp"
 #include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
@@ -91,6 +96,50 @@ void run(const std::filesystem::path& file, int starts, OptimizerMethod method, 
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Cancel latency and quality-measure cost: the figures the workbench's responsiveness rests
+/// on (the tests check what happens, not how fast).
+void responsivenessBench() {
+  const std::filesystem::path root = PREHENSILE_DATA_DIR;
+  GraspProblem p =
+      readProblemFile(root / "resources/problems/example2.json", ProblemSearchPaths{{root}});
+  p.solver.starts = 400;
+  p.solver.threads = 2;
+  std::vector<double> latency;
+  for (int k = 0; k < 10; ++k) {
+    std::atomic<bool> cancel{false};
+    SynthesisOptions options;
+    options.cancel = &cancel;
+    options.diagnose_infeasible = false;
+    std::chrono::steady_clock::time_point at;
+    std::thread stopper([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100 + 37 * k));
+      at = std::chrono::steady_clock::now();
+      cancel = true;
+    });
+    synthesizeGrasps(p, options);
+    const auto back = std::chrono::steady_clock::now();
+    stopper.join();
+    latency.push_back(std::chrono::duration<double, std::milli>(back - at).count());
+  }
+  std::printf("cancel latency (example 2, 2 threads, 10 cancels): median %.1f ms, max %.1f ms\n",
+              percentile(latency, 0.5), *std::max_element(latency.begin(), latency.end()));
+  for (const char* file : {"example1.json", "example2.json"}) {
+    GraspProblem q =
+        readProblemFile(root / "resources/problems" / file, ProblemSearchPaths{{root}});
+    q.solver.starts = 8;
+    const SynthesisResult r = synthesizeGrasps(q);
+    if (r.solutions.empty()) continue;
+    std::vector<double> ms;
+    for (int k = 0; k < 20; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      computeGraspQuality(q, r.solutions.front());
+      ms.push_back(msSince(t0));
+    }
+    std::printf("grasp quality measures (%s, best grasp, 20 runs): median %.2f ms, max %.2f ms\n",
+                file, percentile(ms, 0.5), *std::max_element(ms.begin(), ms.end()));
+  }
 }
 
 /// A closed bumpy ellipsoid (latitude-longitude grid, one vertex per pole): 2 nu (nv - 1)
@@ -323,7 +372,8 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(
           stderr,
-          "usage: prehensile-bench [--example 1|2|all|objects|hands|clearance|FILE.json]\n"
+          "usage: prehensile-bench [--example 1|2|all|objects|hands|clearance|responsiveness|\n"
+          "                         FILE.json]\n"
           "       [--starts N]\n"
           "       [--threads T] [--method slsqp|auglag|both] [--no-staged | --compare-staging]\n");
       return 2;
@@ -332,6 +382,10 @@ int main(int argc, char** argv) {
   std::printf("machine: %u hardware threads\n", std::thread::hardware_concurrency());
   if (example == "clearance") {
     clearanceBench(starts);
+    return 0;
+  }
+  if (example == "responsiveness") {
+    responsivenessBench();
     return 0;
   }
   for (OptimizerMethod m : methods)

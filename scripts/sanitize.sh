@@ -35,7 +35,7 @@ case "$kind" in
     # the solver property runs (label "property", the corpus replay included): here a few
     # random problems, each in its own process.
     slow='^Shipped/ShippedProblemsGeometry|^MeshGrasp.EllipsoidMeshMatchesParametricEnergies$'
-    slow+='|^GraspSynthesis.Example1WithLineThinPhalanges|^MeshClearance.QueryCostOn100kTriangles$'
+    slow+='|^GraspSynthesis.Example1WithLineThinPhalanges'
     slow+='|^BatchCommand.TwoShardsCoverTheBatchExactlyOnce$|^SixteenDofHand\.'
     slow+='|^GraspSynthesis.PaperExample1IsDiagnosedAsBlockedByTheMinimumTorque$'
     slow+='|^Objects/ShippedObject.SahFindsFeasibleGraspOnTheMesh/"(tool_handle|mug)"$'

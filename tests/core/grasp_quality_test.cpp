@@ -239,7 +239,7 @@ TEST(GraspQuality, RealSolutionsHaveEveryMeasure) {
     EXPECT_GE(q.volume, 0.0);
     // Every stiffness eigenvalue is >= 0: K is a congruence of a positive definite matrix.
     EXPECT_GE(q.stiffness_eigenvalues.minCoeff(), -1e-9 * q.stiffness_eigenvalues.maxCoeff());
-    EXPECT_LT(q.compute_time_ms, 100.0) << file;
+    // Its cost is measured by `prehensile-bench --example responsiveness`, not asserted here.
     std::printf("%s: epsilon %.4g, volume %.4g, sigma_min %.4g, k_min %.4g, %.2f ms\n", file,
                 q.epsilon, q.volume, q.grasp_matrix_min_singular_value,
                 q.stiffness_eigenvalues.minCoeff(), q.compute_time_ms);

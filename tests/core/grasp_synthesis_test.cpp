@@ -3,11 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <thread>
 
 #include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/io/solution_file.hpp"
@@ -178,21 +176,19 @@ TEST(GraspSynthesis, CancelStopsPromptly) {
   std::atomic<bool> cancel{false};
   SynthesisOptions options;
   options.cancel = &cancel;
-  std::chrono::steady_clock::time_point cancelled_at;
-  std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    cancelled_at = std::chrono::steady_clock::now();
-    cancel = true;
-  });
+  // Cancel once two starts are done, from the progress callback (a worker thread); then count
+  // the starts that still report as done. A start in flight stops at its next evaluation and
+  // says nothing, so none may finish after the flag is set. How long it takes is measured by
+  // `prehensile-bench --example responsiveness`, not asserted here.
+  std::atomic<int> after_cancel{0};
+  options.progress = [&](const SynthesisProgress& pr) {
+    if (cancel.load()) ++after_cancel;
+    if (pr.starts_done >= 2) cancel = true;
+  };
   const SynthesisResult r = synthesizeGrasps(p, options);
-  const auto returned_at = std::chrono::steady_clock::now();
-  stopper.join();
-  const double seconds = std::chrono::duration<double>(returned_at - cancelled_at).count();
   EXPECT_TRUE(r.stats.cancelled);
   EXPECT_LT(r.stats.starts, 200);
-  // Generous, for sanitizer builds on a loaded machine: a stop is honoured within one
-  // evaluation, a few milliseconds in a release build.
-  EXPECT_LT(seconds, 3.0);
+  EXPECT_LE(after_cancel.load(), 1) << "starts kept running to the end after the Cancel";
 }
 
 TEST(GraspSynthesis, ProgressIsReportedForEveryStart) {

@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -293,55 +292,6 @@ TEST(MeshClearance, ShallowFaceToFaceOverlapReadsItsDepth) {
         ASSERT_TRUE(std::isfinite(palm));
         EXPECT_NEAR(palm, -expected, 0.01 + 0.05 * expected);
       }
-}
-
-TEST(MeshClearance, QueryCostOn100kTriangles) {
-  // A 100k-triangle blob-like sphere mesh; one full-hand clearance query, for the report.
-  const HandModel hand = sah();
-  auto e = makeParametricSurface("ellipsoid", {{"semi_axes", {50, 45, 40}}});
-  Mesh m;
-  const TriangleMesh t = e->tessellate(316);  // about 100k triangles
-  m.vertices = t.vertices;
-  m.triangles = t.triangles;
-  repairMesh(m, 1e-9);
-  const std::size_t triangles = m.triangles.size();
-  auto field = std::make_shared<const MeshDistanceField>(std::move(m));
-  const MeshSurface mesh(field, MeshObjectSpec{"", "ellipsoid", 1.0, {{"a", {50, 0, 0}, 5}}});
-  const auto t0 = std::chrono::steady_clock::now();
-  const ClearanceChecker checker(hand, mesh);
-  const double build_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  HandState st(hand);
-  std::mt19937 rng(4);
-  const int queries = 40;
-  // Hand poses around the object, 0 to 30 mm off its surface: the post-check's situation.
-  double object_ms = 0.0, pairs_ms = 0.0, sdf_us = 0.0;
-  ClearanceRequest object_only;
-  object_only.include_hand_pairs = false;
-  for (int k = 0; k < queries; ++k) {
-    forwardKinematics(hand, randomQ(hand, rng), st);
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = randomRotation(rng);
-    X.translation() = Eigen::Vector3d(0, 0, 130 + k * 0.75);
-    const auto a = std::chrono::steady_clock::now();
-    const ClearanceResult r = checker.compute(st, X, object_only);
-    const auto b = std::chrono::steady_clock::now();
-    (void)checker.compute(st, X);
-    const auto c = std::chrono::steady_clock::now();
-    object_ms += std::chrono::duration<double, std::milli>(b - a).count();
-    pairs_ms += std::chrono::duration<double, std::milli>((c - b) - (b - a)).count();
-    EXPECT_FALSE(r.links.empty());
-    for (int i = 0; i < 100; ++i)
-      (void)mesh.insideOutside(Eigen::Vector3d(i * 0.5, 10, 45 + 0.1 * k));
-    sdf_us +=
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c).count() /
-        100;
-  }
-  std::printf(
-      "[ mesh     ] %zu triangles: checker build %.1f ms; one clearance query: %.3f ms "
-      "hand vs object (%zu links), %.3f ms more for hand pairs; insideOutside %.2f us\n",
-      triangles, build_ms, object_ms / queries, hand.links.size(), pairs_ms / queries,
-      sdf_us / queries);
 }
 
 }  // namespace
