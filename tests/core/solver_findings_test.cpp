@@ -7,10 +7,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/io/solution_file.hpp"
+#include "prehensile/core/kinematics/forward_kinematics.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "support/geometry_checker.hpp"
 #include "support/solution_checker.hpp"
@@ -154,6 +158,37 @@ TEST(SolverFindings, DiagnosisWeakestJointIsInContact) {
   EXPECT_GT(d.smallest_torque_min, 0.0) << d.summary;
   EXPECT_GE(d.smallest_torque, d.torque_min_fraction * d.smallest_torque_min * (1 - 1e-6))
       << d.summary;
+}
+
+TEST(SolverFindings, SuperquadricPoleDepthIsMeasuredInFull) {
+  // F12 on a superquadric: the Barrett's tip link 0.25 mm inside a pointed pole (exponent
+  // 1.47) at touching, which core's post-check once read as 0.075 mm (its tessellation of
+  // the object, 96 x 48, lies inside the surface by more than the tolerance there) and passed.
+  // The grasp as it was found, re-measured by core: as deep as the independent check says,
+  // to within the checker's own tessellation, and so beyond the tolerance.
+  const fs::path dir = kRoot / "tests/data/property-corpus/F12-superquadric-pole-depth";
+  const fs::path file = dir / "solution-before-fix.json";
+  const checker::GeometryReport g = checker::checkSolutionGeometry(file, kRoot);
+  ASSERT_EQ(g.solutions.size(), 1u);
+  const double exact = g.solutions[0].min_touching;
+  ASSERT_LT(exact, -2e-4);
+  const GraspProblem p = readProblemFile(dir / "problem.json", ProblemSearchPaths{{kRoot}, {}});
+  std::ifstream in(file);
+  const nlohmann::json s = nlohmann::json::parse(in).at("solutions").at(0);
+  Eigen::Matrix4d T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T(r, c) = s.at("palm_pose").at(r).at(c).get<double>();
+  Eigen::Isometry3d X_WP(T);
+  Eigen::VectorXd q(p.hand->dofCount());
+  for (int k = 0; k < q.size(); ++k) q(k) = s.at("q_touching").at(k).get<double>();
+  HandState st(*p.hand);
+  forwardKinematics(*p.hand, q, st);
+  ClearanceRequest request;
+  for (const Finger& f : p.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
+  request.include_hand_pairs = false;
+  const ClearanceResult r = ClearanceChecker(*p.hand, *p.object).compute(st, X_WP, request);
+  EXPECT_NEAR(r.min_distance, exact, 3e-5);
+  EXPECT_LT(r.min_distance, -clearanceTolerance(*p.hand));
 }
 
 }  // namespace

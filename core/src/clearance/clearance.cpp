@@ -63,9 +63,14 @@ namespace {
 
 using GeometryPtr = std::shared_ptr<fcl::CollisionGeometryd>;
 
-/// Tessellation of objects that have no FCL primitive (ellipse band, superquadric):
-/// 96 x 48 quads, about 9k triangles.
+/// Tessellation of objects that have no FCL primitive: the ellipse band at 96 x 48 quads
+/// (about 9k triangles), measured by FCL; a superquadric at 256 x 128 (about 65k), measured
+/// as a mesh object is (its signed distance field and the depth sampling of
+/// meshDepthEstimate). FCL's collide() depth against a fine tessellation is a per-triangle
+/// figure, not the shape's depth: on a superquadric's pointed pole it read 0.075 mm, then
+/// 0.015 mm on a finer mesh, for a tip link 0.25 mm inside.
 constexpr int kObjectResolution = 96;
+constexpr int kSuperquadricResolution = 256;
 /// |cos| above which a shape axis counts as parallel to the phalanx direction.
 constexpr double kAlignedCos = 1.0 - 1e-9;
 /// Half height of the prism a planar mesh object is stretched to, in bounding radii.
@@ -1161,6 +1166,12 @@ ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurfac
   } else if (const auto* m = dynamic_cast<const MeshSurface*>(&object)) {
     // The mesh's own box tree serves the distance queries: no FCL model to build.
     impl_->mesh_field = m->field();
+  } else if (!object.planar()) {
+    const TriangleMesh tessellation = object.tessellate(kSuperquadricResolution);
+    Mesh mesh;
+    mesh.vertices = tessellation.vertices;
+    mesh.triangles = tessellation.triangles;
+    impl_->mesh_field = std::make_shared<MeshDistanceField>(std::move(mesh));
   } else {
     TriangleMesh mesh = object.tessellate(kObjectResolution);
     if (object.planar()) {
