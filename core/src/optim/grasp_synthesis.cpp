@@ -1109,6 +1109,15 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
       }
     }
   }
+  char buffer[256];
+  // A grasp that meets the whole problem was found: nothing blocks, so no other relaxation
+  // is tried (each would only "work" too, and name a group that does not block).
+  if (d.missed_feasible) {
+    d.summary =
+        "a relaxed re-solve found a grasp that meets every constraint, torque minimum included: "
+        "the search's starts missed feasible grasps; run more starts";
+    return d;
+  }
   // Friction (10), torque max (15), alignment (2): relaxed one at a time.
   if (!cancelled()) {
     GraspProblem p = base;
@@ -1128,12 +1137,7 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
     if (feasible(p, nullptr)) d.blocking.push_back("normal alignment (2)");
   }
 
-  char buffer[256];
-  if (d.missed_feasible && d.blocking.empty()) {
-    d.summary =
-        "a relaxed re-solve found a grasp that meets every constraint, torque minimum included: "
-        "the search's starts missed feasible grasps; run more starts";
-  } else if (out_of_time && d.blocking.empty()) {
+  if (out_of_time && d.blocking.empty()) {
     std::snprintf(buffer, sizeof buffer,
                   "the diagnosis reached its time bound (%.3g s) before any relaxation made the "
                   "problem feasible; run it longer (diagnosis_max_seconds) or check "
