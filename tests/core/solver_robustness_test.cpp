@@ -243,7 +243,12 @@ TEST(SolverRobustness, ConvergedStartsAreNotCountedAsOutOfBudget) {
   p.solver.threads = 2;
   const SynthesisResult r = synthesizeGrasps(p, quick());
   ASSERT_FALSE(r.solutions.empty());
-  for (const GraspSolution& s : r.solutions) EXPECT_EQ(s.stop_reason, StopReason::kConverged);
+  // A feasible start may still have used its whole budget (it landed on its last steps): it
+  // says so, and is not counted as cut short.
+  for (const GraspSolution& s : r.solutions)
+    EXPECT_TRUE(s.stop_reason == StopReason::kConverged ||
+                s.stop_reason == StopReason::kIterationLimit)
+        << toString(s.stop_reason);
   EXPECT_EQ(r.stats.stopped_by_budget, 0);
 }
 

@@ -308,12 +308,33 @@ void KinestaticProblem::Impl::buildLayout() {
 
 void KinestaticProblem::Impl::buildPlaneTests() {
   // The paper's tangent-plane test (3) at every joint origin of a contact's finger, fixed
-  // joints included: a knuckle mounted on the palm is as much a part of the finger.
+  // joints included: a knuckle mounted on the palm is as much a part of the finger. A fixed
+  // joint whose origin is that of a revolute joint of the same finger in every posture (the
+  // SAH's base frames, at zero offset: checked in two postures) adds no test, only a copy of
+  // a row, and copies change the search's steps (least-squares weights, SLSQP's active
+  // sets): it is left out.
+  HandState st_a(*hand), st_b(*hand);
+  forwardKinematics(*hand, VectorXd::Zero(m).cwiseMax(hand->dof_lower).cwiseMin(hand->dof_upper),
+                    st_a);
+  forwardKinematics(
+      *hand, 0.5 * (hand->dof_lower + hand->dof_upper) + 0.1 * (hand->dof_upper - hand->dof_lower),
+      st_b);
+  const double same = 1e-9 * S.length;
   for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
     const Finger& f = hand->fingers[contacts[ci].finger];
     for (const int link : f.links) {
       const int pj = hand->links[link].parent_joint;
-      if (pj >= 0)
+      if (pj < 0) continue;
+      bool copy = false;
+      if (hand->joints[pj].type != JointType::kRevolute)
+        for (const int other : f.links) {
+          const int oj = hand->links[other].parent_joint;
+          if (other == link || oj < 0 || hand->joints[oj].type != JointType::kRevolute) continue;
+          copy = copy ||
+                 ((st_a.X_PL[link].translation() - st_a.X_PL[other].translation()).norm() <= same &&
+                  (st_b.X_PL[link].translation() - st_b.X_PL[other].translation()).norm() <= same);
+        }
+      if (!copy)
         plane_tests.push_back(
             {static_cast<int>(ci), link, f.name + "/" + hand->links[link].name + " origin"});
     }
