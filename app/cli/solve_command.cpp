@@ -331,9 +331,7 @@ int runSolve(const std::vector<std::string>& args) {
     std::printf("\nno feasible grasp found. ");
     if (result.has_best_infeasible) {
       const GraspSolution& b = result.best_infeasible;
-      const bool budget =
-          b.stop_reason == StopReason::kIterationLimit || b.stop_reason == StopReason::kTimeLimit;
-      if (budget && !b.violations.empty()) {
+      if (stoppedByBudget(b.stop_reason) && !b.violations.empty()) {
         // A budget that ran out says nothing about which constraint blocks: say so first.
         const ConstraintViolation& v = b.violations.front();
         std::printf(

@@ -254,6 +254,16 @@ TEST_F(SolutionFileIo, HandSelfClearanceRoundTrips) {
   EXPECT_TRUE(std::isnan(back.result.solutions[0].clearance_finger_palm));
 }
 
+/// The message readSolutionFile refuses `file` with; "accepted" when it reads it.
+std::string readError(const fs::path& file) {
+  try {
+    readSolutionFile(file);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
 TEST_F(SolutionFileIo, StopReasonRoundTripsAndIsChecked) {
   const GraspProblem p = example1();
   SynthesisResult r = result(p);
@@ -269,14 +279,9 @@ TEST_F(SolutionFileIo, StopReasonRoundTripsAndIsChecked) {
   EXPECT_EQ(doc["solutions"][0]["stop_reason"], "converged");
   doc["solutions"][1]["stop_reason"] = "tired";
   std::ofstream(file) << doc.dump();
-  try {
-    readSolutionFile(file);
-    FAIL() << "accepted";
-  } catch (const std::runtime_error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("/solutions/1/stop_reason: "), std::string::npos) << msg;
-    EXPECT_NE(msg.find("\"iteration limit reached\""), std::string::npos) << msg;
-  }
+  const std::string msg = readError(file);
+  EXPECT_NE(msg.find("/solutions/1/stop_reason: "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("\"iteration limit reached\""), std::string::npos) << msg;
 }
 
 TEST_F(SolutionFileIo, ReadErrorsNameFileAndField) {
@@ -285,13 +290,8 @@ TEST_F(SolutionFileIo, ReadErrorsNameFileAndField) {
   doc["solutions"][1]["q_touching"] = {1, 2};
   const fs::path file = dir_ / "broken.json";
   std::ofstream(file) << doc.dump();
-  try {
-    readSolutionFile(file);
-    FAIL() << "accepted";
-  } catch (const std::runtime_error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(file.string() + ": /solutions/1/q_touching: "), std::string::npos) << msg;
-  }
+  const std::string msg = readError(file);
+  EXPECT_NE(msg.find(file.string() + ": /solutions/1/q_touching: "), std::string::npos) << msg;
 }
 
 }  // namespace

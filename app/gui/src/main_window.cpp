@@ -174,15 +174,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   buildMenus();
   statusBar()->showMessage(tr("Ready"));
   // The package paths of the last run, each checked again (a folder may have gone since).
-  QStringList kept;
-  for (const QString& entry : QSettings().value("packagePaths").toStringList()) {
-    QString error;
-    if (setPackagePaths(kept + QStringList{entry}, &error, false))
-      kept << entry;
+  for (const QString& saved : QSettings().value("packagePaths").toStringList()) {
+    const QString entry = saved.trimmed();
+    if (entry.isEmpty()) continue;
+    if (const QString problem = packagePathProblem(entry); problem.isEmpty())
+      package_paths_ << entry;
     else
-      log(tr("A saved package path is left out: %1").arg(error));
+      log(tr("A saved package path is left out ('%1'): %2").arg(entry, problem));
   }
-  package_paths_ = kept;
 
   connect(solve_button_, &QPushButton::clicked, this, &MainWindow::solve);
   connect(cancel_button_, &QPushButton::clicked, this, &MainWindow::cancelSolve);
@@ -510,21 +509,22 @@ ProblemSearchPaths MainWindow::searchPaths() const {
   return search;
 }
 
+QString MainWindow::packagePathProblem(const QString& entry) const {
+  PackagePaths check;
+  std::string why;
+  if (!addPackagePath(check, entry.toStdString(), why)) return QString::fromStdString(why);
+  const fs::path& dir = check.packages.begin()->second;
+  if (!fs::is_directory(dir))
+    return tr("the folder '%1' does not exist").arg(QString::fromStdString(dir.string()));
+  return {};
+}
+
 bool MainWindow::setPackagePaths(const QStringList& entries, QString* error, bool persist) {
   QStringList kept;
   for (int i = 0; i < entries.size(); ++i) {
     const QString entry = entries[i].trimmed();
     if (entry.isEmpty()) continue;
-    PackagePaths check;
-    std::string why;
-    QString problem;
-    if (!addPackagePath(check, entry.toStdString(), why)) {
-      problem = QString::fromStdString(why);
-    } else if (!fs::is_directory(check.packages.begin()->second)) {
-      problem = tr("the folder '%1' does not exist")
-                    .arg(QString::fromStdString(check.packages.begin()->second.string()));
-    }
-    if (!problem.isEmpty()) {
+    if (const QString problem = packagePathProblem(entry); !problem.isEmpty()) {
       if (error) *error = tr("package path %1 ('%2'): %3").arg(i + 1).arg(entry, problem);
       return false;
     }

@@ -143,6 +143,9 @@ class MainWindow : public QMainWindow {
   void rebuildRecentObjectsMenu();
   void showAbout();
   void editPackagePaths();
+  /// What is wrong with a "NAME=DIR" entry (not of that form, or no such folder); empty if
+  /// nothing.
+  QString packagePathProblem(const QString& entry) const;
   void scheduleAutosave();
   /// The session as it stands, with the running solve's best grasp as its results.
   Session sessionForAutosave() const;

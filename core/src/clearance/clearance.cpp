@@ -1173,15 +1173,13 @@ ClearanceChecker::ClearanceChecker(const HandModel& hand, const ParametricSurfac
     mesh.triangles = tessellation.triangles;
     impl_->mesh_field = std::make_shared<MeshDistanceField>(std::move(mesh));
   } else {
+    // A planar object's thin band stands for a prism (insideOutside ignores z): stretch it
+    // far beyond any link's radius, else a link thicker than the band pokes through its caps.
     TriangleMesh mesh = object.tessellate(kObjectResolution);
-    if (object.planar()) {
-      // The thin band stands for a prism (insideOutside ignores z): stretch it far beyond
-      // any link's radius, else a link thicker than the band pokes through its caps.
-      double h = 0.0;
-      for (const Eigen::Vector3d& v : mesh.vertices) h = std::max(h, std::abs(v.z()));
-      const double stretch = h > 0.0 ? kPlanarHalfHeight * object.boundingRadius() / h : 1.0;
-      for (Eigen::Vector3d& v : mesh.vertices) v.z() *= stretch;
-    }
+    double h = 0.0;
+    for (const Eigen::Vector3d& v : mesh.vertices) h = std::max(h, std::abs(v.z()));
+    const double stretch = h > 0.0 ? kPlanarHalfHeight * object.boundingRadius() / h : 1.0;
+    for (Eigen::Vector3d& v : mesh.vertices) v.z() *= stretch;
     impl_->object = makeMesh(mesh);
     impl_->mesh_object = makeParametricSurface(object.type(), object.parameters());
   }

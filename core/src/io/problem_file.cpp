@@ -122,16 +122,13 @@ class ProblemParser {
     }
     if (root.contains("passive_fingers")) {
       const Json& v = root["passive_fingers"];
-      if (v == "rest") {
-        p.passive_fingers = PassiveFingers::kRest;
-      } else if (v == "free") {
-        p.passive_fingers = PassiveFingers::kFree;
-      } else {
+      const auto passive = v.is_string() ? parsePassiveFingers(v.get<std::string>()) : std::nullopt;
+      if (!passive)
         r_.failValue(top / "passive_fingers",
                      "\"rest\" (held at the rest posture) or \"free\" (any posture clear of "
                      "everything)",
                      v);
-      }
+      p.passive_fingers = *passive;
     }
     if (root.contains("rest_posture")) {
       p.rest_posture =
@@ -536,7 +533,7 @@ std::string serializeProblem(const GraspProblem& p) {
   root["torque_limits"] = {{"min", internal::vectorJson(p.torque_min)},
                            {"max", internal::vectorJson(p.torque_max)}};
   root["external_wrench"] = internal::vectorJson(p.external_wrench);
-  root["passive_fingers"] = p.passive_fingers == PassiveFingers::kRest ? "rest" : "free";
+  root["passive_fingers"] = std::string(toString(p.passive_fingers));
   if (p.rest_posture.size()) root["rest_posture"] = internal::vectorJson(p.rest_posture);
   if (p.has_palm_bounds) {
     root["palm_bounds"] = {{"lower", internal::vectorJson(p.palm_bounds.lower)},

@@ -156,7 +156,7 @@ Json problemJson(const GraspProblem& p) {
   j["regions"] = regions;
   j["external_wrench"] = internal::vectorJson(p.external_wrench);
   // Where the fingers without a contact were held (or "free"), so that the file re-evaluates.
-  j["passive_fingers"] = p.passive_fingers == PassiveFingers::kRest ? "rest" : "free";
+  j["passive_fingers"] = std::string(toString(p.passive_fingers));
   j["rest_posture"] = internal::vectorJson(restPosture(p));
   return j;
 }
@@ -565,9 +565,9 @@ class SolutionReader {
     p.passive_fingers = PassiveFingers::kFree;
     if (j.contains("passive_fingers")) {
       const Json& v = j["passive_fingers"];
-      if (v != "rest" && v != "free")
-        r_.failValue(at / "passive_fingers", "\"rest\" or \"free\"", v);
-      p.passive_fingers = v == "rest" ? PassiveFingers::kRest : PassiveFingers::kFree;
+      const auto passive = v.is_string() ? parsePassiveFingers(v.get<std::string>()) : std::nullopt;
+      if (!passive) r_.failValue(at / "passive_fingers", "\"rest\" or \"free\"", v);
+      p.passive_fingers = *passive;
     }
     if (j.contains("rest_posture"))
       p.rest_posture = r_.vector(j["rest_posture"], at / "rest_posture", m);
@@ -667,9 +667,7 @@ class SolutionReader {
       const std::string text = r_.string(j["stop_reason"], at / "stop_reason");
       if (!parseStopReason(text, s.stop_reason))
         r_.failMessage(at / "stop_reason",
-                       "expected \"converged\", \"iteration limit reached\", \"time limit "
-                       "reached\", \"cancelled\" or \"optimiser failure\", found \"" +
-                           text + "\"");
+                       "expected " + stopReasonChoices() + ", found \"" + text + "\"");
     }
     if (j.contains("solve_time_ms")) {
       s.solve_time_ms = r_.number(j["solve_time_ms"], at / "solve_time_ms", true);

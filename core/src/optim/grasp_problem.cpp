@@ -208,6 +208,16 @@ void validate(const GraspProblem& p) {
   }
 }
 
+std::string_view toString(PassiveFingers passive) {
+  return passive == PassiveFingers::kRest ? "rest" : "free";
+}
+
+std::optional<PassiveFingers> parsePassiveFingers(std::string_view text) {
+  if (text == "rest") return PassiveFingers::kRest;
+  if (text == "free") return PassiveFingers::kFree;
+  return std::nullopt;
+}
+
 Eigen::VectorXd restPosture(const GraspProblem& p) {
   const HandModel& hand = *p.hand;
   const int m = hand.dofCount();

@@ -1,5 +1,8 @@
 #include "prehensile/core/optim/grasp_solution.hpp"
 
+#include <iterator>
+#include <string>
+
 namespace prehensile {
 
 namespace {
@@ -19,6 +22,14 @@ const char* toString(StopReason r) {
   for (const auto& e : kStopReasons)
     if (e.reason == r) return e.text;
   return "converged";
+}
+
+std::string stopReasonChoices() {
+  std::string out;
+  const std::size_t n = std::size(kStopReasons);
+  for (std::size_t i = 0; i < n; ++i)
+    out += std::string(i == 0 ? "" : i + 1 == n ? " or " : ", ") + '"' + kStopReasons[i].text + '"';
+  return out;
 }
 
 bool parseStopReason(const std::string& text, StopReason& out) {

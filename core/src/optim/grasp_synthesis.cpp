@@ -773,7 +773,7 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
     if (!have || v < best_violation) {
       // Decode now: the palm's base rotation belongs to this attempt.
       out.solution = formulation.decode(y);
-      out.solution.stop_reason = out.cancelled ? StopReason::kCancelled : stop;
+      out.solution.stop_reason = stop;
       best_violation = v;
       have = true;
     }
@@ -956,9 +956,7 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   result.stats.rejected_for_clearance = rejected_for_clearance;
   for (int i = 0; i < starts; ++i) {
     const GraspSolution& s = outcomes[i].solution;
-    if (done[i] && !s.feasible &&
-        (s.stop_reason == StopReason::kIterationLimit || s.stop_reason == StopReason::kTimeLimit))
-      ++result.stats.stopped_by_budget;
+    if (done[i] && !s.feasible && stoppedByBudget(s.stop_reason)) ++result.stats.stopped_by_budget;
   }
   result.stats.threads = threads;
   result.stats.seed = problem.solver.seed;

@@ -10,8 +10,10 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "prehensile/core/contact/contact_model.hpp"
@@ -92,6 +94,11 @@ enum class PassiveFingers {
   kRest,  ///< Held at the rest posture (GraspProblem::rest_posture, else the hand's).
   kFree,  ///< Any posture within its limits that the collision rows allow.
 };
+
+/// "rest" or "free", as problem and solution files write it.
+std::string_view toString(PassiveFingers passive);
+/// "rest" or "free"; nullopt for anything else.
+std::optional<PassiveFingers> parsePassiveFingers(std::string_view text);
 
 /// A complete grasp synthesis problem.
 struct GraspProblem {

@@ -52,6 +52,13 @@ enum class StopReason {
 const char* toString(StopReason r);
 /// Inverse of toString; false for any other text.
 bool parseStopReason(const std::string& text, StopReason& out);
+/// Every stop reason's text, quoted and listed ("\"converged\", ... or \"optimiser
+/// failure\""), for messages about a text that is none of them.
+std::string stopReasonChoices();
+/// Whether a budget (iteration or time limit) ended the run, rather than the optimiser.
+inline bool stoppedByBudget(StopReason r) {
+  return r == StopReason::kIterationLimit || r == StopReason::kTimeLimit;
+}
 
 struct GraspSolution {
   bool feasible = false;
