@@ -10,6 +10,7 @@
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "support/solution_checker.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile {
 namespace {
@@ -17,7 +18,8 @@ namespace {
 const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
 
 GraspProblem example(const std::string& file) {
-  return readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}});
+  return test_support::untimed(
+      readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}}));
 }
 
 GraspProblem withPads(GraspProblem p, double max_angle = -1) {
@@ -86,8 +88,6 @@ TEST(FingertipPad, ZeroExtentPadEqualsTheFixedPoint) {
     GraspProblem fixed = example(file);
     fixed.solver.starts = 4;
     fixed.solver.threads = 1;
-    // No time budget: a start cut short in one run and not the other would differ.
-    fixed.solver.max_seconds_per_start = 600;
     const SynthesisResult a = synthesizeGrasps(fixed);
     const SynthesisResult b = synthesizeGrasps(withPads(fixed, 0.0));
     ASSERT_EQ(a.solutions.size(), b.solutions.size()) << file;

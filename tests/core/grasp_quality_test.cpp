@@ -17,6 +17,7 @@
 #include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace {
 
@@ -138,7 +139,8 @@ const Solved& solvedExample(const char* file, int starts) {
   auto it = cache.find(file);
   if (it == cache.end()) {
     Solved s;
-    s.problem = readProblemFile(kRoot / "resources/problems" / file, {{kRoot}});
+    s.problem =
+        test_support::untimed(readProblemFile(kRoot / "resources/problems" / file, {{kRoot}}));
     s.problem.solver.starts = starts;
     s.problem.solver.seed = 3;
     SynthesisOptions options;

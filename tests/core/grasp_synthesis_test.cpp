@@ -13,6 +13,7 @@
 #include "prehensile/core/optim/kinestatic_problem.hpp"
 #include "support/geometry_checker.hpp"
 #include "support/solution_checker.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile {
 namespace {
@@ -20,7 +21,8 @@ namespace {
 const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
 
 GraspProblem example(const std::string& file) {
-  return readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}});
+  return test_support::untimed(
+      readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}}));
 }
 
 std::string readText(const std::filesystem::path& path) {
@@ -93,7 +95,8 @@ TEST(GraspSynthesis, Example1WithLineThinPhalangesReachesTheIndependentOptimum) 
   ASSERT_NE(at, std::string::npos);
   text.replace(at, rel.size(), (dir / "planar_two_finger.hand.json").string());
   std::ofstream(dir / "example1_thin.json") << text;
-  GraspProblem p = readProblemFile(dir / "example1_thin.json", ProblemSearchPaths{{kRoot}});
+  GraspProblem p = test_support::untimed(
+      readProblemFile(dir / "example1_thin.json", ProblemSearchPaths{{kRoot}}));
   p.solver.starts = 48;  // the 0.766 grasp and its mirror are each found by seeded starts
   p.solver.threads = 2;
   p.solver.seed = 1;

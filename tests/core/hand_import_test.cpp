@@ -16,6 +16,7 @@
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "support/geometry_checker.hpp"
 #include "support/solution_checker.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile {
 namespace {
@@ -72,10 +73,9 @@ TEST(HandImport, PackageMeshHandInMetresSolvesUnedited) {
   // sibling-folder rule, wherever the sidecar is.
   write(dir / "imported.hand.json", imported.sidecar_json);
   const fs::path problem_file = write(dir / "imported_sphere.json", imported.problem_json);
-  GraspProblem problem = readProblemFile(problem_file);
+  GraspProblem problem = test_support::untimed(readProblemFile(problem_file));
   EXPECT_EQ(problem.hand->length_unit, "m");
   problem.solver.starts = 4;
-  problem.solver.max_seconds_per_start = 600;
   SynthesisOptions o;
   o.diagnose_infeasible = false;
   const SynthesisResult r = synthesizeGrasps(problem, o);

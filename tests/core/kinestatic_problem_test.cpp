@@ -8,6 +8,7 @@
 #include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/optim/kinestatic_problem.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile {
 namespace {
@@ -113,7 +114,7 @@ TEST(KinestaticProblem, FourFingerPadGradientsMatchFiniteDifferences) {
   GraspProblem problem = *loadExample("allegro_sphere40_pads.json");
   problem.solver.starts = 2;
   problem.solver.threads = 1;
-  problem.solver.max_seconds_per_start = 600;
+  problem = test_support::untimed(problem);
   const SynthesisResult result = synthesizeGrasps(problem, SynthesisOptions{});
   std::vector<GraspSolution> grasps = result.solutions;
   if (result.has_best_infeasible) grasps.push_back(result.best_infeasible);
@@ -177,7 +178,7 @@ TEST(KinestaticProblem, SolutionsReEvaluateFromTheirVariables) {
     SCOPED_TRACE(file);
     GraspProblem problem = readProblemFile(kRoot / file, ProblemSearchPaths{{kRoot}, {}});
     problem.solver.starts = 4;
-    problem.solver.max_seconds_per_start = 600;
+    problem = test_support::untimed(problem);
     SynthesisOptions options;
     options.diagnose_infeasible = false;
     const SynthesisResult r = synthesizeGrasps(problem, options);

@@ -21,6 +21,7 @@
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "support/geometry_checker.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile {
 namespace {
@@ -35,10 +36,8 @@ struct Outcome {
 
 /// Solves `problem` with `starts` starts, writes core's solution file and checks it.
 Outcome solveAndCheck(const fs::path& problem, int starts) {
-  GraspProblem p = readProblemFile(problem, ProblemSearchPaths{{kRoot}});
+  GraspProblem p = test_support::untimed(readProblemFile(problem, ProblemSearchPaths{{kRoot}}));
   p.solver.starts = starts;
-  // No time budget: a start cut short by a slow (sanitizer) build would change the result.
-  p.solver.max_seconds_per_start = 600;
   SynthesisOptions options;
   options.diagnose_infeasible = false;  // its relaxed re-solves say nothing about geometry
   const SynthesisResult result = synthesizeGrasps(p, options);

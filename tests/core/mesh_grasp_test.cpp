@@ -23,6 +23,7 @@
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 #include "prehensile/core/object/mesh_surface.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile {
 namespace {
@@ -135,11 +136,9 @@ void expectGraspOnMesh(const GraspProblem& p, const GraspSolution& s, const std:
 }
 
 TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
-  GraspProblem param = readProblemFile(kRoot / "resources/problems/example2.json", {{kRoot}});
+  GraspProblem param =
+      test_support::untimed(readProblemFile(kRoot / "resources/problems/example2.json", {{kRoot}}));
   param.solver.starts = 8;
-  // The per-start time budget guards against hangs; sanitizer builds run many times slower
-  // than release, and a start cut short would change which grasps are found.
-  param.solver.max_seconds_per_start = 120;
   const auto t0 = std::chrono::steady_clock::now();
   const SynthesisResult rp = synthesizeGrasps(param);
   const double param_ms =
@@ -166,7 +165,7 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
                         "index_j1": 300, "index_j2": 200, "index_j3": 100,
                         "middle_j1": 300, "middle_j2": 200, "middle_j3": 100},
     "torque_limits": {"min": 10, "max": 1000},
-    "solver": {"starts": 8, "seed": 1, "max_seconds_per_start": 120}})";
+    "solver": {"starts": 8, "seed": 1, "max_seconds_per_start": 600}})";
   const GraspProblem mesh = parseProblem(text, dir / "example2_mesh.json", {{kRoot}});
   const auto t1 = std::chrono::steady_clock::now();
   const SynthesisResult rm = synthesizeGrasps(mesh);
@@ -190,9 +189,9 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
 }
 
 TEST(MeshGrasp, HandSelfClearanceOnlyWhenComputed) {
-  GraspProblem p = readProblemFile(kRoot / "objects/box/box.json", {{kRoot}});
+  GraspProblem p =
+      test_support::untimed(readProblemFile(kRoot / "objects/box/box.json", {{kRoot}}));
   p.solver.starts = 2;
-  p.solver.max_seconds_per_start = 600;  // whatever the build's speed
   SynthesisOptions off;
   off.compute_clearance = false;
   const SynthesisResult r = synthesizeGrasps(p, off);
@@ -212,9 +211,9 @@ class ShippedObject : public ::testing::TestWithParam<const char*> {};
 // The problem files ask for fingertip pads; they solve with the fixed fingertip points too.
 TEST_P(ShippedObject, SahFindsFeasibleGraspOnTheMesh) {
   const std::string name = GetParam();
-  GraspProblem p = readProblemFile(kRoot / "objects" / name / (name + ".json"), {{kRoot}});
-  p.solver.starts = 4;                   // the files ask for 32; each of these 4 was feasible
-  p.solver.max_seconds_per_start = 120;  // a hang guard only (see above)
+  GraspProblem p = test_support::untimed(
+      readProblemFile(kRoot / "objects" / name / (name + ".json"), {{kRoot}}));
+  p.solver.starts = 4;  // the files ask for 32; each of these 4 was feasible
   const SynthesisResult r = synthesizeGrasps(p);
   ASSERT_FALSE(r.solutions.empty()) << name << ": no feasible grasp";
   expectGraspOnMesh(p, r.solutions.front(), name);

@@ -12,6 +12,7 @@
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/optim/kinestatic_problem.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile {
 namespace {
@@ -19,10 +20,10 @@ namespace {
 const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
 
 std::shared_ptr<const GraspProblem> load(const std::filesystem::path& file) {
-  GraspProblem p = readProblemFile(kRoot / file, ProblemSearchPaths{{kRoot}});
+  GraspProblem p =
+      test_support::untimed(readProblemFile(kRoot / file, ProblemSearchPaths{{kRoot}}));
   p.solver.starts = 4;
   p.solver.threads = 2;
-  p.solver.max_seconds_per_start = 600;  // the same grasps whatever the build's speed
   return std::make_shared<const GraspProblem>(std::move(p));
 }
 

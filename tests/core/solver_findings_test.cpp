@@ -18,6 +18,7 @@
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "support/geometry_checker.hpp"
 #include "support/solution_checker.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile {
 namespace {
@@ -26,9 +27,8 @@ namespace fs = std::filesystem;
 const fs::path kRoot = PREHENSILE_DATA_DIR;
 
 GraspProblem problem(const std::string& json) {
-  GraspProblem p = parseProblem(json, kRoot / "finding.json", ProblemSearchPaths{{kRoot}, {}});
-  p.solver.max_seconds_per_start = 600;  // no time budget: a sanitizer build is slow
-  return p;
+  return test_support::untimed(
+      parseProblem(json, kRoot / "finding.json", ProblemSearchPaths{{kRoot}, {}}));
 }
 
 /// Solves, writes the solution file and runs both independent checkers on it.

@@ -20,6 +20,7 @@
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/optim/kinestatic_problem.hpp"
 #include "support/solution_checker.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile {
 namespace {
@@ -27,7 +28,8 @@ namespace {
 const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
 
 GraspProblem example(const std::string& file) {
-  return readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}});
+  return test_support::untimed(
+      readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}}));
 }
 
 bool finite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
@@ -208,7 +210,6 @@ TEST(SolverRobustness, CancelStopsAStartAtItsNextEvaluation) {
   // The printed Example 1 never lands, so an uncancelled start runs all its attempts; a start
   // whose flag is already set stops in its first optimiser run.
   GraspProblem p = example("example1_paper.json");
-  p.solver.max_seconds_per_start = 30;
   KinestaticProblem formulation(std::make_shared<const GraspProblem>(p));
   const StartOutcome full = runStart(formulation, 0);
   EXPECT_FALSE(full.cancelled);

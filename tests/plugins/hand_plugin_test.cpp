@@ -14,6 +14,7 @@
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
 #include "support/solution_checker.hpp"
+#include "support/untimed_problem.hpp"
 
 namespace prehensile::plugin {
 namespace {
@@ -44,8 +45,7 @@ void expectContains(const std::string& text, const std::string& part) {
 void expectSolves(GraspProblem problem, int starts, const std::string& name) {
   problem.solver.starts = starts;
   problem.solver.seed = 7;
-  // No time budget: a start cut short by a slow (sanitizer) build would change the result.
-  problem.solver.max_seconds_per_start = 600;
+  problem = test_support::untimed(problem);
   SynthesisOptions options;
   options.diagnose_infeasible = false;
   const SynthesisResult result = synthesizeGrasps(problem, options);
