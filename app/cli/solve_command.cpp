@@ -308,7 +308,13 @@ int runSolve(const std::vector<std::string>& args) {
   std::printf("starts         %d%s\n", s.starts, s.cancelled ? " (cancelled)" : "");
   std::printf("feasible       %d (%.0f %%)\n", s.feasible,
               s.starts ? 100.0 * s.feasible / s.starts : 0.0);
-  std::printf("distinct       %d\n", s.distinct);
+  if (s.symmetric_copies > 0)
+    std::printf(
+        "distinct       %d (%d of them symmetric copies: the object and load turned "
+        "onto themselves)\n",
+        s.distinct, s.symmetric_copies);
+  else
+    std::printf("distinct       %d\n", s.distinct);
   if (s.rejected_for_clearance > 0)
     std::printf(
         "rejected       %d (the exact clearance check found the hand inside the object "

@@ -1,5 +1,6 @@
 #include "property/property_checks.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -66,6 +67,62 @@ double vmax(const Json& a) {
 
 // ---- Counts ----
 
+Eigen::Matrix4d matrix4(const Json& m) {
+  Eigen::Matrix4d T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T(r, c) = m.at(r).at(c).get<double>();
+  return T;
+}
+
+Eigen::Vector3d vector3(const Json& v) {
+  return {v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>()};
+}
+
+// A grasp marked as another's symmetric copy must be that grasp turned about the object's
+// origin: the same energy, and the rotation between the two palms carries the palm position
+// and every contact point of the original onto the copy's.
+void checkSymmetricCopies(const Json& doc, std::vector<PropertyFailure>& out) {
+  const Json& sols = doc.at("solutions");
+  int copies = 0;
+  for (std::size_t i = 0; i < sols.size(); ++i) {
+    const Json& b = sols[i];
+    if (!b.contains("symmetric_copy_of")) continue;
+    ++copies;
+    const int k = b.at("symmetric_copy_of").get<int>();
+    const std::string who =
+        "solution " + std::to_string(i) + " (copy of " + std::to_string(k) + ")";
+    if (k < 0 || static_cast<std::size_t>(k) >= i || !b.at("feasible").get<bool>() ||
+        !sols[k].at("feasible").get<bool>() || sols[k].contains("symmetric_copy_of")) {
+      add(out, kStats, who + ": a copy must follow a feasible original that is no copy itself");
+      continue;
+    }
+    const Json& a = sols[k];
+    const double ea = a.at("energy").get<double>(), eb = b.at("energy").get<double>();
+    if (std::abs(ea - eb) > 1e-6 * std::max(1.0, std::abs(ea)))
+      add(out, kStats, who + ": energies " + num(ea) + " and " + num(eb) + " differ");
+    const Eigen::Matrix4d Ta = matrix4(a.at("palm_pose")), Tb = matrix4(b.at("palm_pose"));
+    const Eigen::Matrix3d S = Tb.topLeftCorner<3, 3>() * Ta.topLeftCorner<3, 3>().transpose();
+    const double size = std::max(1.0, Ta.topRightCorner<3, 1>().norm());
+    double off = (S * Ta.topRightCorner<3, 1>() - Tb.topRightCorner<3, 1>()).norm();
+    for (std::size_t c = 0; c < a.at("contacts").size(); ++c)
+      off = std::max(off, (S * vector3(a.at("contacts")[c].at("point")) -
+                           vector3(b.at("contacts")[c].at("point")))
+                              .norm());
+    if (off > 1e-2 * size)
+      add(out, kStats,
+          who + ": the palms' relative rotation does not carry the original onto it (off by " +
+              num(off) + ")");
+  }
+  // A capped list may leave copies out; it never holds more than the count.
+  const Json& st = doc.at("stats");
+  const int counted = st.value("symmetric_copies", 0);
+  const bool whole = st.at("distinct").get<int>() <= static_cast<int>(sols.size());
+  if (copies > counted || (whole && copies != counted))
+    add(out, kStats,
+        "stats.symmetric_copies is " + std::to_string(counted) + " but " + std::to_string(copies) +
+            " listed solutions are marked");
+}
+
 void checkStats(const Json& doc, std::vector<PropertyFailure>& out) {
   const Json& st = doc.at("stats");
   int feasible_in_file = 0, best = 0;
@@ -86,6 +143,7 @@ void checkStats(const Json& doc, std::vector<PropertyFailure>& out) {
             std::to_string(feasible) + " > starts " + std::to_string(starts));
   if (best > 1 || (best == 1 && feasible_in_file > 0))
     add(out, kStats, "a best infeasible attempt beside feasible grasps, or more than one");
+  checkSymmetricCopies(doc, out);
 }
 
 // ---- Infeasible results: the best attempt and the diagnosis ----

@@ -113,6 +113,7 @@ Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool 
   j["stop_reason"] = toString(s.stop_reason);
   j["solve_time_ms"] = internal::numberJson(s.solve_time_ms);
   j["start_index"] = s.start_index;
+  if (s.symmetric_copy_of >= 0) j["symmetric_copy_of"] = s.symmetric_copy_of;
   j["best_infeasible"] = best_infeasible;
   if (quality.quality) j["quality"] = analysis::qualityJson(*quality.quality);
   if (!quality.error.empty()) j["quality_error"] = quality.error;
@@ -221,6 +222,7 @@ std::string serializeDocument(const GraspProblem& problem, const SynthesisResult
   root["stats"] = {{"starts", st.starts},
                    {"feasible", st.feasible},
                    {"distinct", st.distinct},
+                   {"symmetric_copies", st.symmetric_copies},
                    {"wall_time_ms", internal::numberJson(st.wall_time_ms)},
                    {"threads", st.threads},
                    {"seed", st.seed},
@@ -676,6 +678,10 @@ class SolutionReader {
       s.start_index =
           static_cast<int>(r_.integer(j["start_index"], at / "start_index", -1, 1 << 30));
     }
+    if (j.contains("symmetric_copy_of")) {
+      s.symmetric_copy_of = static_cast<int>(
+          r_.integer(j["symmetric_copy_of"], at / "symmetric_copy_of", 0, 1 << 30));
+    }
     return s;
   }
 
@@ -687,6 +693,7 @@ class SolutionReader {
     count("starts", st.starts);
     count("feasible", st.feasible);
     count("distinct", st.distinct);
+    count("symmetric_copies", st.symmetric_copies);
     count("threads", st.threads);
     count("rejected_for_clearance", st.rejected_for_clearance);
     count("stopped_by_budget", st.stopped_by_budget);

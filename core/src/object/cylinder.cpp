@@ -86,6 +86,13 @@ InsideOutside Cylinder::insideOutside(const Eigen::Vector3d& x) const {
 
 double Cylinder::boundingRadius() const { return std::hypot(radius_, 0.5 * length_); }
 
+bool Cylinder::isSymmetry(const Eigen::Matrix3d& R, double tolerance) const {
+  // Centred on the origin with two equal caps: the axis may map onto itself either way.
+  const Eigen::Vector3d z = R.col(2);
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  return std::min((z - axis).norm(), (z + axis).norm()) <= tolerance;
+}
+
 TriangleMesh Cylinder::tessellate(int resolution) const {
   const int n = std::max(resolution, 8);
   const int nz = std::max(1, static_cast<int>(std::lround(n * length_ / (kTwoPi * radius_))));

@@ -125,6 +125,14 @@ InsideOutside Ellipse::signedDistance(const Eigen::Vector3d& x) const {
 
 double Ellipse::boundingRadius() const { return std::max(a_, b_); }
 
+bool Ellipse::isSymmetry(const Eigen::Matrix3d& R, double tolerance) const {
+  // A planar hand turns in the plane only; the ellipse's quadratic form must be kept.
+  if ((R.col(2) - Eigen::Vector3d::UnitZ()).norm() > tolerance) return false;
+  const Eigen::Matrix2d D = Eigen::Vector2d(1.0 / (a_ * a_), 1.0 / (b_ * b_)).asDiagonal();
+  const Eigen::Matrix2d R2 = R.topLeftCorner<2, 2>();
+  return (R2.transpose() * D * R2 - D).cwiseAbs().maxCoeff() <= tolerance * D.maxCoeff();
+}
+
 TriangleMesh Ellipse::tessellate(int resolution) const {
   const int n = std::max(resolution, 8);
   const double h = 0.025 * boundingRadius();  // half of the 5 % band thickness
@@ -230,6 +238,12 @@ InsideOutside Ellipsoid::signedDistance(const Eigen::Vector3d& x) const {
 }
 
 double Ellipsoid::boundingRadius() const { return semi_axes_.maxCoeff(); }
+
+bool Ellipsoid::isSymmetry(const Eigen::Matrix3d& R, double tolerance) const {
+  // x^T D x = 1 is mapped onto itself exactly when R^T D R = D.
+  const Eigen::Matrix3d D = inv_sq_.asDiagonal();
+  return (R.transpose() * D * R - D).cwiseAbs().maxCoeff() <= tolerance * inv_sq_.maxCoeff();
+}
 
 TriangleMesh Ellipsoid::tessellate(int resolution) const {
   return internal::tessellateSphereLike(*this, resolution);

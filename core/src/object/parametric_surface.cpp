@@ -23,6 +23,8 @@ std::string ParametricSurface::patchName(int patch) const {
   return "surface";
 }
 
+bool ParametricSurface::isSymmetry(const Eigen::Matrix3d&, double) const { return false; }
+
 namespace internal {
 
 void requirePositive(const std::string& type, const std::string& name, int index, double v) {

@@ -124,6 +124,14 @@ InsideOutside Superquadric::insideOutside(const Eigen::Vector3d& x) const {
 
 double Superquadric::boundingRadius() const { return semi_axes_.norm(); }
 
+bool Superquadric::isSymmetry(const Eigen::Matrix3d& R, double tolerance) const {
+  // F depends on |x|, |y|, |z| only: a diagonal of signs with determinant +1. (Equal
+  // semi-axes add quarter turns; they are not needed to mark copies and are left out.)
+  const Eigen::Vector3d signs = R.diagonal().array().sign();
+  if (signs.prod() < 0.5) return false;
+  return (R - Eigen::Matrix3d(signs.asDiagonal())).cwiseAbs().maxCoeff() <= tolerance;
+}
+
 double Superquadric::volume() const {
   return 2.0 * semi_axes_.prod() * e1_ * e2_ * betaFunction(0.5 * e1_ + 1.0, e1_) *
          betaFunction(0.5 * e2_, 0.5 * e2_);

@@ -15,6 +15,7 @@
 
 #include "prehensile/core/clearance/clearance.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
+#include "prehensile/core/optim/grasp_equivalence.hpp"
 #include "prehensile/core/optim/optimizer.hpp"
 
 namespace prehensile {
@@ -804,19 +805,6 @@ double clearanceTolerance(const HandModel& hand) {
   return 1e-3 * reach;
 }
 
-bool sameGrasp(const GraspSolution& a, const GraspSolution& b, double length_scale) {
-  const double angle_tol = 1e-3;
-  auto close = [&](const VectorXd& x, const VectorXd& y) {
-    return (x - y).cwiseAbs().maxCoeff() < angle_tol;
-  };
-  if (!close(a.q_touching, b.q_touching) || !close(a.q_grasping, b.q_grasping) ||
-      !close(a.q_reference, b.q_reference))
-    return false;
-  if ((a.X_WP.translation() - b.X_WP.translation()).norm() > 1e-3 * length_scale) return false;
-  const Eigen::AngleAxisd d(a.X_WP.linear().transpose() * b.X_WP.linear());
-  return std::abs(d.angle()) < angle_tol;
-}
-
 namespace {
 
 // The solution's clearances at the touching and grasping hands, each fingertip excluded around
@@ -981,15 +969,25 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   std::stable_sort(
       feasible_solutions.begin(), feasible_solutions.end(),
       [](const GraspSolution& a, const GraspSolution& b) { return a.energy < b.energy; });
-  const double length = problem.object->boundingRadius();
+  // De-duplication by where the hand is (grasp_equivalence.hpp); the lowest-energy grasp of
+  // each class is kept, and one that equals an earlier kept grasp turned by a symmetry of the
+  // object and load is kept too, marked as its copy.
+  std::vector<HandPlacement> kept;
   for (GraspSolution& s : feasible_solutions) {
+    const HandPlacement placement = handPlacement(problem, s);
     bool duplicate = false;
-    for (const GraspSolution& kept : result.solutions)
-      if (sameGrasp(s, kept, length)) {
+    for (const HandPlacement& k : kept)
+      if (sameGrasp(problem, placement, k)) {
         duplicate = true;
         break;
       }
-    if (!duplicate) result.solutions.push_back(std::move(s));
+    if (duplicate) continue;
+    for (std::size_t k = 0; k < kept.size() && s.symmetric_copy_of < 0; ++k)
+      if (result.solutions[k].symmetric_copy_of < 0 && symmetricCopy(problem, kept[k], placement))
+        s.symmetric_copy_of = static_cast<int>(k);
+    if (s.symmetric_copy_of >= 0) ++result.stats.symmetric_copies;
+    kept.push_back(placement);
+    result.solutions.push_back(std::move(s));
   }
   result.stats.distinct = static_cast<int>(result.solutions.size());
   if (static_cast<int>(result.solutions.size()) > problem.solver.max_solutions)

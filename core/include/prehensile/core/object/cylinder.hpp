@@ -40,6 +40,9 @@ class Cylinder final : public ParametricSurface {
   /// gradient is the unit bisector of the two face normals.
   InsideOutside insideOutside(const Eigen::Vector3d& x) const override;
   double boundingRadius() const override;
+  /// Rotations that map the axis z onto itself or onto -z (turns about the axis, half
+  /// turns about a diameter).
+  bool isSymmetry(const Eigen::Matrix3d& R, double tolerance) const override;
   /// Side grid plus two fan caps; rim vertices are duplicated per face (sharp normals), so
   /// the mesh is closed by position, not by index.
   TriangleMesh tessellate(int resolution) const override;

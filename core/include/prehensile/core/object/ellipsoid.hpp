@@ -26,6 +26,9 @@ class Ellipse final : public ParametricSurface {
   InsideOutside insideOutside(const Eigen::Vector3d& x) const override;
   InsideOutside signedDistance(const Eigen::Vector3d& x) const override;
   double boundingRadius() const override;
+  /// Rotations about z that keep R^T D R = D in the plane (D = diag(1/a^2, 1/b^2)): the
+  /// half turn, any turn for a circle.
+  bool isSymmetry(const Eigen::Matrix3d& R, double tolerance) const override;
   /// An elliptic band of thickness 0.05 * boundingRadius() centred on z = 0.
   TriangleMesh tessellate(int resolution) const override;
 
@@ -59,6 +62,9 @@ class Ellipsoid final : public ParametricSurface {
   InsideOutside insideOutside(const Eigen::Vector3d& x) const override;
   InsideOutside signedDistance(const Eigen::Vector3d& x) const override;
   double boundingRadius() const override;
+  /// R^T D R = D, D = diag(1/a^2, 1/b^2, 1/c^2): half turns about the axes, any rotation
+  /// about an axis of revolution (two equal semi-axes), any rotation for a sphere.
+  bool isSymmetry(const Eigen::Matrix3d& R, double tolerance) const override;
   TriangleMesh tessellate(int resolution) const override;
 
   const Eigen::Vector3d& semiAxes() const { return semi_axes_; }

@@ -70,6 +70,10 @@ class ParametricSurface {
   virtual InsideOutside signedDistance(const Eigen::Vector3d& x) const { return insideOutside(x); }
   /// Radius of a ball about the origin that contains the object.
   virtual double boundingRadius() const = 0;
+  /// Whether the rotation R about the origin maps the surface onto itself, to `tolerance`
+  /// (relative to the object's size). False where no symmetry is known (meshes, the default).
+  /// Grasp synthesis marks a grasp that another turned by such a rotation equals.
+  virtual bool isSymmetry(const Eigen::Matrix3d& R, double tolerance) const;
   /// A closed triangle mesh of the surface (a polyline fan for planar objects is not
   /// needed: planar objects give a thin extruded band of the given thickness).
   virtual TriangleMesh tessellate(int resolution) const = 0;

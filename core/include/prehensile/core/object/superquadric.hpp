@@ -45,6 +45,8 @@ class Superquadric final : public ParametricSurface {
   InsideOutside insideOutside(const Eigen::Vector3d& x) const override;
   /// sqrt(a^2 + b^2 + c^2): |x| <= a, |y| <= b, |z| <= c on every superquadric.
   double boundingRadius() const override;
+  /// Half turns about the axes (the shape is symmetric in each coordinate).
+  bool isSymmetry(const Eigen::Matrix3d& R, double tolerance) const override;
   TriangleMesh tessellate(int resolution) const override;
 
   const Eigen::Vector3d& semiAxes() const { return semi_axes_; }

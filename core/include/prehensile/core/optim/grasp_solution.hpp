@@ -82,6 +82,9 @@ struct GraspSolution {
   StopReason stop_reason = StopReason::kConverged;
   double solve_time_ms = 0.0;
   int start_index = -1;
+  /// Index (rank) in the same result of the grasp this one equals turned by a symmetry of the
+  /// object and the load (symmetricCopy in grasp_equivalence.hpp); -1 when it is none's copy.
+  int symmetric_copy_of = -1;
   /// The optimiser's variables, for re-evaluation: its palm rotation is relative to
   /// y_palm_base (KinestaticProblem::setPalmBaseRotation), which each attempt chooses.
   Eigen::VectorXd y;
@@ -103,6 +106,8 @@ struct SynthesisStats {
   /// Starts that ended infeasible because a budget ran out (iteration or time limit), not
   /// at a point the optimiser had settled on: a larger budget may make them feasible.
   int stopped_by_budget = 0;
+  /// Of the distinct grasps, those marked as symmetric copies of another (symmetric_copy_of).
+  int symmetric_copies = 0;
 };
 
 /// Why a problem found no feasible grasp: which constraint groups, relaxed alone, let a

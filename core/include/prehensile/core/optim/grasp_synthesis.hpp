@@ -69,7 +69,4 @@ std::uint64_t startSeed(std::uint64_t seed, int index);
 /// a fingertip contact point at the zero configuration), in the hand's length unit.
 double clearanceTolerance(const HandModel& hand);
 
-/// Whether two feasible solutions are the same grasp (configurations and palm pose close).
-bool sameGrasp(const GraspSolution& a, const GraspSolution& b, double length_scale);
-
 }  // namespace prehensile
