@@ -8,8 +8,9 @@
 //    two threads, cancelled at staggered moments), and how long the grasp quality measures
 //    of a solved grasp take (examples 1 and 2);
 //  - --example FILE.json: any problem file.
+// --json FILE also writes every printed figure, for tracking across runs.
 // usage: prehensile-bench [--example 1|2|all|objects|hands|clearance|FILE] [--starts N]
-//                         [--method slsqp|auglag] [--no-staged] [--threads T]
+//                         [--method slsqp|auglag] [--no-staged] [--threads T] [--json FILE]
 #include <time.h>
 #include <unistd.h>
 
@@ -24,6 +25,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 #include <thread>
@@ -40,6 +42,39 @@
 namespace {
 
 using namespace prehensile;
+
+/// One printed figure, as --json writes it.
+struct Figure {
+  std::string bench, name, unit;
+  double value;
+};
+
+std::vector<Figure>& figures() {
+  static std::vector<Figure> all;
+  return all;
+}
+
+void record(const std::string& bench, const std::string& name, double value,
+            const std::string& unit) {
+  figures().push_back({bench, name, unit, value});
+}
+
+/// {"format": "prehensile-bench/1", "hardware_threads", "figures": [{bench, name, value,
+/// unit}]}; a non-finite value is written as null.
+bool writeFigures(const std::filesystem::path& path) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Figure& f : figures())
+    list.push_back({{"bench", f.bench},
+                    {"name", f.name},
+                    {"value", std::isfinite(f.value) ? nlohmann::json(f.value) : nlohmann::json()},
+                    {"unit", f.unit}});
+  const nlohmann::json doc = {{"format", "prehensile-bench/1"},
+                              {"hardware_threads", std::thread::hardware_concurrency()},
+                              {"figures", list}};
+  std::ofstream out(path);
+  out << doc.dump(2) << "\n";
+  return static_cast<bool>(out);
+}
 
 /// CPU time of the calling thread: steadier than wall time on a shared machine.
 double threadCpuMs() {
@@ -92,6 +127,22 @@ void run(const std::filesystem::path& file, int starts, OptimizerMethod method, 
       r.stats.distinct, r.solutions.empty() ? 0.0 : r.solutions.front().energy, r.stats.threads,
       per_second, r.stats.wall_time_ms);
   std::fflush(stdout);
+  const std::string bench = problem.name + " " +
+                            (method == OptimizerMethod::kSlsqp ? "slsqp" : "auglag") + " " +
+                            (staged ? "staged" : "plain");
+  record(bench, "starts", problem.solver.starts, "");
+  record(bench, "per start median (1 thread)", percentile(times, 0.5), "ms");
+  record(bench, "per start p90 (1 thread)", percentile(times, 0.9), "ms");
+  record(bench, "per start CPU median (1 thread)", percentile(cpu_times, 0.5), "ms");
+  record(bench, "feasible fraction", static_cast<double>(feasible) / problem.solver.starts, "");
+  record(bench, "distinct", r.stats.distinct, "");
+  record(bench, "symmetric copies", r.stats.symmetric_copies, "");
+  record(
+      bench, "best energy",
+      r.solutions.empty() ? std::numeric_limits<double>::quiet_NaN() : r.solutions.front().energy,
+      "N " + problem.hand->length_unit);
+  record(bench, "feasible per second", per_second, "1/s");
+  record(bench, "threads", r.stats.threads, "");
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -125,6 +176,9 @@ void responsivenessBench() {
   }
   std::printf("cancel latency (example 2, 2 threads, 10 cancels): median %.1f ms, max %.1f ms\n",
               percentile(latency, 0.5), *std::max_element(latency.begin(), latency.end()));
+  record("responsiveness", "cancel latency median", percentile(latency, 0.5), "ms");
+  record("responsiveness", "cancel latency max", *std::max_element(latency.begin(), latency.end()),
+         "ms");
   for (const char* file : {"example1.json", "example2.json"}) {
     GraspProblem q =
         readProblemFile(root / "resources/problems" / file, ProblemSearchPaths{{root}});
@@ -139,6 +193,8 @@ void responsivenessBench() {
     }
     std::printf("grasp quality measures (%s, best grasp, 20 runs): median %.2f ms, max %.2f ms\n",
                 file, percentile(ms, 0.5), *std::max_element(ms.begin(), ms.end()));
+    record("responsiveness", std::string("grasp quality median, ") + file, percentile(ms, 0.5),
+           "ms");
   }
 }
 
@@ -251,6 +307,9 @@ void clearanceBench(int starts) {
         "neighbours) %.0f ms | ClearanceChecker build (its own FCL geometry) %.0f ms\n",
         triangles, load_ms, field_ms, checker_ms);
     std::fflush(stdout);
+    record("clearance", "problem load", load_ms, "ms");
+    record("clearance", "distance field", field_ms, "ms");
+    record("clearance", "checker build", checker_ms, "ms");
 
     // Configurations from the solver's own starts, feasible or not (all end near the mesh).
     auto shared = std::make_shared<const GraspProblem>(problem);
@@ -296,11 +355,14 @@ void clearanceBench(int starts) {
         "smallest clearance %.3g mm\n",
         configs.size(), kRepeats, percentile(full_ms, 0.5), percentile(full_ms, 0.9),
         percentile(object_ms, 0.5), percentile(object_ms, 0.9), min_clearance);
+    record("clearance", "query median (object + hand pairs)", percentile(full_ms, 0.5), "ms");
+    record("clearance", "query median (object only)", percentile(object_ms, 0.5), "ms");
     std::printf(
         "clearance: per start on this mesh (1 thread): median %.1f ms, p90 %.1f ms, feasible "
         "%d of %zu\n",
         percentile(start_ms, 0.5), percentile(start_ms, 0.9), feasible, start_ms.size());
     std::fflush(stdout);
+    record("clearance", "per start median on the 100k mesh", percentile(start_ms, 0.5), "ms");
   }
   {
     // 1M triangles through the import path: loadMesh (assimp, weld, repair), then the
@@ -333,6 +395,10 @@ void clearanceBench(int starts) {
         report.input_triangles, field.mesh().vertices.size(), field.mesh().triangles.size(), load_s,
         peak_load, kept_load, mesh_mb, field_s, peak_field, kept_field);
     std::fflush(stdout);
+    record("import 1M triangles", "loadMesh", load_s, "s");
+    record("import 1M triangles", "loadMesh peak memory", peak_load, "MB");
+    record("import 1M triangles", "distance field", field_s, "s");
+    record("import 1M triangles", "distance field peak memory", peak_field, "MB");
   }
   fs::remove_all(dir);
 }
@@ -345,6 +411,7 @@ int main(int argc, char** argv) {
   int threads = 0;
   std::vector<OptimizerMethod> methods{OptimizerMethod::kSlsqp};
   std::vector<bool> staged{true};
+  std::filesystem::path json_out;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--example" && i + 1 < argc) {
@@ -369,24 +436,34 @@ int main(int argc, char** argv) {
       staged = {false};
     } else if (a == "--compare-staging") {
       staged = {true, false};
+    } else if (a == "--json" && i + 1 < argc) {
+      json_out = argv[++i];
     } else {
       std::fprintf(
           stderr,
           "usage: prehensile-bench [--example 1|2|all|objects|hands|clearance|responsiveness|\n"
           "                         FILE.json]\n"
           "       [--starts N]\n"
-          "       [--threads T] [--method slsqp|auglag|both] [--no-staged | --compare-staging]\n");
+          "       [--threads T] [--method slsqp|auglag|both] [--no-staged | --compare-staging]\n"
+          "       [--json FILE]\n");
       return 2;
     }
   }
   std::printf("machine: %u hardware threads\n", std::thread::hardware_concurrency());
+  // The figures file is written however the run ends below.
+  const auto finish = [&]() -> int {
+    if (json_out.empty()) return 0;
+    if (writeFigures(json_out)) return 0;
+    std::fprintf(stderr, "prehensile-bench: cannot write %s\n", json_out.string().c_str());
+    return 1;
+  };
   if (example == "clearance") {
     clearanceBench(starts);
-    return 0;
+    return finish();
   }
   if (example == "responsiveness") {
     responsivenessBench();
-    return 0;
+    return finish();
   }
   for (OptimizerMethod m : methods)
     for (bool s : staged) {
@@ -412,5 +489,5 @@ int main(int argc, char** argv) {
         for (const auto& f : files) run(f, starts, m, s, threads);
       }
     }
-  return 0;
+  return finish();
 }
