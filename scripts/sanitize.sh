@@ -31,14 +31,23 @@ case "$kind" in
     # here (the geometry check over every shipped problem, the mesh-versus-ellipsoid energies,
     # the thin-phalanx optimum, the 100k-triangle query cost, the second batch-sharding run,
     # the 16-dof hand's feasible fraction,
-    # the full diagnosis of the printed Example 1, two of the three shipped-mesh solves), and
-    # the solver property runs (label "property", the corpus replay included): here a few
-    # random problems, each in its own process.
+    # the full diagnosis of the printed Example 1, the shipped-mesh solves but the box's, the
+    # second and third pad solves, the CLI and import solves of the package-mesh hand, the
+    # clearance-versus-exact-check sweeps, which the gradient tests on the same objects cover
+    # here), and the solver property runs (label "property", the corpus replay included): here
+    # a few random problems, each in its own process.
     slow='^Shipped/ShippedProblemsGeometry|^MeshGrasp.EllipsoidMeshMatchesParametricEnergies$'
     slow+='|^GraspSynthesis.Example1WithLineThinPhalanges'
     slow+='|^BatchCommand.TwoShardsCoverTheBatchExactlyOnce$|^SixteenDofHand\.'
     slow+='|^GraspSynthesis.PaperExample1IsDiagnosedAsBlockedByTheMinimumTorque$'
-    slow+='|^Objects/ShippedObject.SahFindsFeasibleGraspOnTheMesh/"(tool_handle|mug)"$'
+    slow+='|^Objects/ShippedObject.SahFindsFeasibleGraspOnTheMesh/"(tool_handle|mug|blob)"$'
+    slow+='|^FingertipPad\.(ZeroExtentPadEqualsTheFixedPoint|SahWithPadsGraspsSpheres)$'
+    slow+='|^FingertipPad\.FixedPointsCannotGraspTheSphere$'
+    slow+='|^HandImport\.PackageMeshHandInMetresSolvesUnedited$|^Cli\.PackagePathResolvesTheHandsMeshes$'
+    slow+='|^PenetrationConstraints\.RowsNeverClaimMoreClearanceThanTheExactCheck'
+    slow+='|^MeshClearance\.AgreesWithParametricEllipsoid$'
+    slow+='|^GeometryChecker\.MeshDepthAgreesWithTheExactOneOnAnEllipsoid$'
+    slow+='|^GraspEquivalence\.ARunListsNoGraspTwice$'
     slow+='|^BatchCommand.KilledAndResumedGivesTheSameFilesAsOneRun$'
     slow+='|^KinestaticProblem.FourFingerPadGradientsMatchFiniteDifferences$'
     slow+='|^property_'
