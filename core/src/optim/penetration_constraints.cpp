@@ -374,12 +374,17 @@ void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseCont
           i0 = i1;
           continue;
         }
+        // The piece's bounding sphere first (a mesh hull has tens of planes), tested in the
+        // link's frame: one transform per link instead of two per sphere, since most of a
+        // neighbouring finger's spheres fail it. Squared distances, as no root is needed.
+        const Eigen::Isometry3d& X_PLk = st.X_PL[link];
+        const Vector3d c_L = X_PLk.linear().transpose() * (c - X_PLk.translation());
         for (std::size_t i = i0; i < i1; ++i) {
           const HandSphere& s = spheres[i];
-          const Vector3d p_P = st.X_PL[link] * s.p_L;
+          const double reach = B + piece->bound_radius + s.radius;
+          if ((s.p_L - c_L).squaredNorm() > reach * reach) continue;
+          const Vector3d p_P = X_PLk * s.p_L;
           const Vector3d p_S = X_SP * p_P;
-          // The piece's bounding sphere first: a mesh hull has tens of planes.
-          if ((p_S - piece->center_S).norm() - piece->bound_radius - s.radius > B) continue;
           Vector3d g_S;
           const double d = piece->signedDistance(p_S, g_S) - s.radius;
           if (d > B) continue;
