@@ -48,13 +48,32 @@ find_package(assimp 5.2 REQUIRED)
 find_package(Qhull REQUIRED)
 find_package(Threads REQUIRED)
 
-# Where the shipped data (hands, objects, problems) lives; the CLI falls back to it.
+# Where the shipped data (hands, objects, problems) lives in this checkout. Programs look for
+# their data relative to the core library first (the installed layout below) and fall back to
+# this folder only when that is absent, so a build runs from build/ and an install anywhere.
 set(PREHENSILE_DATA_DIR "${CMAKE_SOURCE_DIR}")
+
+# The installed layout: <prefix>/lib/libprehensile_core.so, <prefix>/lib/prehensile/plugins,
+# <prefix>/share/prehensile/{hands,objects,resources}. The build mirrors the library part
+# (build/lib), so the core finds plugins the same way in both.
+include(GNUInstallDirs)
+set(PREHENSILE_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/prehensile")
+set(PREHENSILE_INSTALL_PLUGINDIR "${CMAKE_INSTALL_LIBDIR}/prehensile/plugins")
+set(PREHENSILE_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/Prehensile")
+file(RELATIVE_PATH PREHENSILE_LIB_TO_DATA "/prefix/${CMAKE_INSTALL_LIBDIR}"
+     "/prefix/${PREHENSILE_INSTALL_DATADIR}")
+file(RELATIVE_PATH PREHENSILE_BIN_TO_LIB "/prefix/${CMAKE_INSTALL_BINDIR}"
+     "/prefix/${CMAKE_INSTALL_LIBDIR}")
+set(PREHENSILE_LIBRARY_BUILD_DIR "${CMAKE_BINARY_DIR}/lib")
+# Installed executables find the shared core beside them, wherever the prefix is moved.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${PREHENSILE_BIN_TO_LIB}")
 
 add_subdirectory(core)
 add_subdirectory(render)
 add_subdirectory(plugins)
 add_subdirectory(app)
+
+include(cmake/install.cmake)
 
 if(PREHENSILE_BUILD_TESTS)
   find_package(GTest REQUIRED)

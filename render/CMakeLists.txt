@@ -20,7 +20,7 @@ add_custom_command(
   COMMENT "Embedding GLSL shaders"
   VERBATIM)
 
-add_library(prehensile_render STATIC
+add_library(prehensile_render SHARED
   src/camera.cpp
   src/gl/gl_functions.cpp
   src/gl_scene_renderer.cpp
@@ -35,8 +35,15 @@ add_library(prehensile_render STATIC
 add_library(Prehensile::render ALIAS prehensile_render)
 target_include_directories(prehensile_render
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(prehensile_render
   PUBLIC prehensile_core
   PRIVATE PkgConfig::OSMESA PNG::PNG)
-set_target_properties(prehensile_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(prehensile_render PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  EXPORT_NAME render
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  DEFINE_SYMBOL ""
+  LIBRARY_OUTPUT_DIRECTORY "${PREHENSILE_LIBRARY_BUILD_DIR}")

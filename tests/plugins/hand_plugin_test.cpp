@@ -198,6 +198,17 @@ TEST(HandRegistry, KeepsWorkingBesideBrokenPlugins) {
   EXPECT_EQ(r.find("throws"), nullptr);
 }
 
+TEST(HandRegistry, DefaultFoldersAreFoundFromTheCoreLibrary) {
+  // No folder compiled in: the build's plugins are lib/prehensile/plugins beside the core
+  // library, as installed (scripts/check-install.sh checks the installed layout).
+  const std::vector<fs::path> plugins = defaultPluginDirs({"/first"});
+  ASSERT_GE(plugins.size(), 2u);
+  EXPECT_EQ(plugins.front(), fs::path("/first"));
+  EXPECT_EQ(fs::weakly_canonical(plugins.back()), fs::weakly_canonical(kBuildPlugins));
+  // A build has no share/prehensile beside it, so its data is the checkout's.
+  EXPECT_EQ(fs::weakly_canonical(defaultDataDirs().back()), fs::weakly_canonical(kRoot));
+}
+
 TEST(HandRegistry, FirstHandOfAnIdWins) {
   // The build folder twice under two spellings: scanned once, no duplicate errors.
   const HandRegistry r = HandRegistry::scan({{kBuildPlugins, kBuildPlugins / "."}, {kRoot}});

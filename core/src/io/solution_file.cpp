@@ -20,6 +20,7 @@
 #include "internal/json_helpers.hpp"
 #include "internal/object_json.hpp"
 #include "prehensile/core/analysis/quality_file.hpp"
+#include "prehensile/core/plugin/hand_registry.hpp"
 
 namespace prehensile {
 namespace {
@@ -333,9 +334,7 @@ namespace {
 std::vector<fs::path> rootCandidates(const fs::path& solution_file) {
   std::vector<fs::path> roots;
   if (const char* env = std::getenv("PREHENSILE_DATA_DIR"); env && *env) roots.emplace_back(env);
-#ifdef PREHENSILE_DATA_DIR
-  roots.emplace_back(PREHENSILE_DATA_DIR);
-#endif
+  for (fs::path& d : plugin::defaultDataDirs()) roots.push_back(std::move(d));
   roots.push_back(solution_file.parent_path());
   return roots;
 }

@@ -2,6 +2,8 @@
 // problem files resolve their "hand" against.
 #include "prehensile/core/plugin/hand_registry.hpp"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <mutex>
@@ -64,6 +66,17 @@ std::string sidecarId(const fs::path& sidecar) {
   return name.substr(0, name.size() - std::string(".hand.json").size());
 }
 
+// The folder of the core library itself (build/lib, or <prefix>/lib once installed): the
+// anchor for the plugin and data folders, so that a moved or installed tree finds its own.
+fs::path coreLibraryDir() {
+  static const char anchor = 0;  // any object of this library: dladdr names its file
+  Dl_info info{};
+  if (::dladdr(&anchor, &info) == 0 || !info.dli_fname) return {};
+  std::error_code ec;
+  const fs::path lib = fs::weakly_canonical(fs::absolute(info.dli_fname), ec);
+  return ec ? fs::path() : lib.parent_path();
+}
+
 struct ProcessRegistry {
   std::mutex mutex;
   std::vector<fs::path> extra_dirs;
@@ -80,18 +93,22 @@ ProcessRegistry& processState() {
 std::vector<fs::path> defaultPluginDirs(const std::vector<fs::path>& extra) {
   std::vector<fs::path> dirs = extra;
   for (const fs::path& d : splitPathList(std::getenv("PREHENSILE_PLUGIN_PATH"))) dirs.push_back(d);
-#ifdef PREHENSILE_PLUGIN_BUILD_DIR
-  dirs.emplace_back(PREHENSILE_PLUGIN_BUILD_DIR);
-#endif
-#ifdef PREHENSILE_PLUGIN_INSTALL_DIR
-  dirs.emplace_back(PREHENSILE_PLUGIN_INSTALL_DIR);
-#endif
+  if (const fs::path lib = coreLibraryDir(); !lib.empty())
+    dirs.push_back(lib / "prehensile" / "plugins");
   return dirs;
 }
 
 std::vector<fs::path> defaultDataDirs() {
   std::vector<fs::path> dirs = splitPathList(std::getenv("PREHENSILE_DATA"));
-  dirs.emplace_back(PREHENSILE_DATA_DIR);
+  // The installed data beside the library; the checkout's only for a build that has none.
+  std::error_code ec;
+  const fs::path lib = coreLibraryDir();
+  const fs::path installed =
+      lib.empty() ? fs::path() : (lib / PREHENSILE_LIB_TO_DATA).lexically_normal();
+  if (!installed.empty() && fs::is_directory(installed / "hands", ec))
+    dirs.push_back(installed);
+  else
+    dirs.emplace_back(PREHENSILE_DATA_DIR);
   return dirs;
 }
 

@@ -62,12 +62,14 @@ struct HandSearchPaths {
 };
 
 /// The plugin folders in priority order: `extra` (the --plugin-path options), the folders of
-/// PREHENSILE_PLUGIN_PATH (':'-separated), the build's plugin folder, and the installed
-/// `<prefix>/lib/prehensile/plugins`. Folders that do not exist are kept (a scan skips them).
+/// PREHENSILE_PLUGIN_PATH (':'-separated), and `prehensile/plugins` beside the core library
+/// (build/lib/prehensile/plugins in a build, `<prefix>/lib/prehensile/plugins` installed).
+/// Folders that do not exist are kept (a scan skips them).
 std::vector<std::filesystem::path> defaultPluginDirs(
     const std::vector<std::filesystem::path>& extra = {});
 
-/// The data folders: PREHENSILE_DATA (':'-separated), then the build's data folder.
+/// The data folders: PREHENSILE_DATA (':'-separated), then the installed data beside the core
+/// library (`<prefix>/share/prehensile`), or, in a build that has none, the checkout.
 std::vector<std::filesystem::path> defaultDataDirs();
 
 /// Result of loading one plugin file: the hand, or why not.
