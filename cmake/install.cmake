@@ -11,16 +11,17 @@ if(TARGET prehensile_render)
           DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
   list(APPEND prehensile_export_targets prehensile_render)
 endif()
+# The CLI is exported too (Prehensile::cli): a plugin's build runs its plugin-info command.
+set_target_properties(prehensile-cli PROPERTIES EXPORT_NAME cli)
+list(APPEND prehensile_export_targets prehensile-cli)
 install(TARGETS ${prehensile_export_targets} EXPORT PrehensileTargets
   LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
   RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}"
   INCLUDES DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
-foreach(program prehensile-cli prehensile)
-  if(TARGET ${program})
-    install(TARGETS ${program} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
-  endif()
-endforeach()
+if(TARGET prehensile)
+  install(TARGETS prehensile RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+endif()
 
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/hands" "${PROJECT_SOURCE_DIR}/objects"
         DESTINATION "${PREHENSILE_INSTALL_DATADIR}")

@@ -6,6 +6,8 @@
 # Where the build puts plugins: lib/prehensile/plugins beside the core library, as installed,
 # which is where the core looks. Cached (internal) so that the tests see it from any folder.
 set(PREHENSILE_PLUGIN_BUILD_DIR "${PREHENSILE_LIBRARY_BUILD_DIR}/prehensile/plugins" CACHE INTERNAL "")
+# Inside this build, plugins take their metadata from the CLI built here (app/).
+set(PREHENSILE_PLUGIN_IN_TREE ON CACHE INTERNAL "")
 include("${PROJECT_SOURCE_DIR}/cmake/PrehensilePlugin.cmake")
 
 add_subdirectory(planar_two_finger)

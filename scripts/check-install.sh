@@ -42,6 +42,8 @@ cmake -S "$work/my_hand" -B "$work/my_hand/build" "${generator[@]}" -DCMAKE_BUIL
 cmake --build "$work/my_hand/build" >> "$work/plugin.log" || { cat "$work/plugin.log"; exit 1; }
 plugin="$work/my_hand/build/libmy_hand_plugin.so"
 [[ -f "$plugin" ]] || fail "the template built no $plugin"
+[[ -f "$work/my_hand/build/libmy_hand_plugin.plugin.json" ]] ||
+  fail "the template's build wrote no metadata file"
 # One core in the process: the plugin needs the installed shared core, not a copy of its own.
 readelf -d "$plugin" | grep -q 'NEEDED.*libprehensile_core\.so' ||
   fail "the plugin does not link the shared core"
@@ -66,6 +68,13 @@ grep -Eq "^schunk_sah +plugin .*$prefix/lib/prehensile/plugins/" "$work/hands.tx
 if grep -q "$root" "$work/hands.txt" "$work/hands.err"; then
   cat "$work/hands.txt" "$work/hands.err"; fail "hands found in the checkout"
 fi
+
+"$cli" hands --no-load --plugin-path "$work/my_hand/build" > "$work/hands-no-load.txt" ||
+  fail "prehensile-cli hands --no-load"
+grep -Eq '^my_hand +plugin +0\.1\.0 ' "$work/hands-no-load.txt" ||
+  { cat "$work/hands-no-load.txt"; fail "my_hand not listed from its metadata"; }
+grep -Eq '^schunk_sah +plugin ' "$work/hands-no-load.txt" ||
+  { cat "$work/hands-no-load.txt"; fail "the installed plugins' metadata is missing"; }
 
 say "solving with the out-of-tree plugin"
 cat > "$work/my_hand_problem.json" << 'JSON'

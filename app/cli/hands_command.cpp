@@ -6,12 +6,13 @@
 
 #include "commands.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
+#include "prehensile/core/plugin/plugin_metadata.hpp"
 
 namespace prehensile::cli {
 namespace {
 
 const char* kHandsHelp =
-    "usage: prehensile-cli hands [--plugin-path DIR]... [--verbose]\n"
+    "usage: prehensile-cli hands [--plugin-path DIR]... [--verbose | --no-load]\n"
     "\n"
     "Lists the hands a problem file can name in its \"hand\" field: compiled plugins (from\n"
     "--plugin-path, PREHENSILE_PLUGIN_PATH, the build's and the installed plugin folder) and\n"
@@ -19,19 +20,26 @@ const char* kHandsHelp =
     "\n"
     "  --plugin-path DIR    also load plugins from DIR (first; may be repeated)\n"
     "  --verbose            also print each hand's name, version, description and postures\n"
+    "  --no-load            list the plugins from their metadata files (lib*.plugin.json),\n"
+    "                       without loading any library or hand\n"
     "\n"
     "exit status: 0 at least one hand, 1 none; plugins that fail to load are reported on\n"
     "stderr and do not change the status.\n";
 
 int runHands(const std::vector<std::string>& args) {
   bool verbose = false;
+  bool no_load = false;
+  std::vector<std::filesystem::path> extra;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--help" || args[i] == "-h") {
       std::fputs(kHandsHelp, stdout);
       return 0;
     } else if (args[i] == "--verbose" || args[i] == "-v") {
       verbose = true;
+    } else if (args[i] == "--no-load") {
+      no_load = true;
     } else if (args[i] == "--plugin-path" && i + 1 < args.size()) {
+      extra.emplace_back(args[i + 1]);
       plugin::addPluginDir(args[++i]);
     } else {
       std::fprintf(stderr,
@@ -39,6 +47,18 @@ int runHands(const std::vector<std::string>& args) {
                    args[i].c_str());
       return 2;
     }
+  }
+  if (no_load) {
+    std::vector<std::string> errors;
+    const std::vector<plugin::PluginMetadata> found =
+        plugin::scanPluginMetadata(plugin::defaultPluginDirs(extra), errors);
+    std::printf("%-20s %-7s %-8s %-5s %s\n", "id", "source", "version", "api", "file");
+    for (const plugin::PluginMetadata& m : found)
+      std::printf("%-20s %-7s %-8s %-5u %s\n", m.id.c_str(), "plugin", m.version.c_str(),
+                  m.api_version, m.library.string().c_str());
+    for (const std::string& e : errors)
+      std::fprintf(stderr, "skipped (bad-metadata): %s\n", e.c_str());
+    return found.empty() ? 1 : 0;
   }
   const plugin::HandRegistry& registry = plugin::processHandRegistry();
   std::printf("%-20s %-7s %-8s %-5s %s\n", "id", "source", "fingers", "dofs", "file");

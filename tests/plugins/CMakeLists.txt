@@ -5,8 +5,13 @@ set(PLUGIN_TEST_OOT_DIR "${CMAKE_CURRENT_BINARY_DIR}/out_of_tree")
 set(PREHENSILE_PLUGIN_NO_INSTALL ON)
 
 foreach(broken wrong_api abi_mismatch throws ghost_link invalid_hand)
+  # The other API version has no metadata to read; the rest do (their entries are whole).
+  set(no_metadata)
+  if(broken STREQUAL "wrong_api")
+    set(no_metadata NO_METADATA)
+  endif()
   prehensile_add_hand_plugin(test_plugin_${broken} SOURCES broken/${broken}.cpp
-    OUTPUT_DIRECTORY "${PLUGIN_TEST_BROKEN_DIR}")
+    OUTPUT_DIRECTORY "${PLUGIN_TEST_BROKEN_DIR}" ${no_metadata})
 endforeach()
 target_compile_definitions(test_plugin_ghost_link PRIVATE
   GHOST_SIDECAR="${CMAKE_CURRENT_SOURCE_DIR}/data/hands/ghost_link/ghost_link.hand.json")

@@ -13,6 +13,7 @@
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
+#include "prehensile/core/plugin/plugin_metadata.hpp"
 #include "support/solution_checker.hpp"
 #include "support/untimed_problem.hpp"
 
@@ -240,6 +241,87 @@ TEST(ProblemFile, UnknownHandIdListsTheKnownOnes) {
     expectContains(e.what(), "schunk_sah");
     expectContains(e.what(), "no_such_hand");
   }
+}
+
+std::string runCli(const std::string& arguments, int& status) {
+  const std::string command = std::string(PREHENSILE_CLI) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) {
+    status = -1;
+    return {};
+  }
+  std::string out;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  status = pclose(pipe);
+  return out;
+}
+
+TEST(PluginMetadata, TheBuildWritesItBesideEveryPluginAndItMatchesTheEntry) {
+  const HandRegistry r = shippedRegistry();
+  for (const char* id : {"planar_two_finger", "schunk_sah", "barrett_bh"}) {
+    const HandEntry* e = r.find(id);
+    ASSERT_NE(e, nullptr) << id;
+    const PluginMetadata m = readPluginMetadata(pluginMetadataFile(e->file));
+    EXPECT_EQ(m.id, e->id);
+    EXPECT_EQ(m.display_name, e->display_name);
+    EXPECT_EQ(m.version, e->version);
+    EXPECT_EQ(m.description, e->description);
+    EXPECT_EQ(m.api_version, kHandPluginApiVersion);
+    EXPECT_EQ(fs::weakly_canonical(m.library), fs::weakly_canonical(e->file));
+  }
+  std::vector<std::string> errors;
+  const std::vector<PluginMetadata> all = scanPluginMetadata({kBuildPlugins}, errors);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  EXPECT_EQ(all.size(), 3u);
+}
+
+TEST(PluginMetadata, ReadingTheEntryDoesNotRunTheFactory) {
+  // The factory of this plugin throws; its entry is still read.
+  const PluginMetadata m = readPluginEntry(pluginFile(kBroken, "test_plugin_throws"));
+  EXPECT_EQ(m.id, "throws");
+  EXPECT_EQ(m.display_name, "Throws");
+}
+
+TEST(PluginMetadata, ABrokenEntryOrFileIsNamed) {
+  try {
+    readPluginEntry(pluginFile(kBroken, "test_plugin_wrong_api"));
+    ADD_FAILURE() << "read the entry of another API version";
+  } catch (const std::runtime_error& e) {
+    expectContains(e.what(), "libtest_plugin_wrong_api.so");
+    expectContains(e.what(), "API version");
+  }
+  EXPECT_THROW(readPluginEntry(pluginFile(kBroken, "not_a_plugin")), std::runtime_error);
+  const fs::path dir = fs::path(testing::TempDir()) / "plugin-metadata";
+  fs::create_directories(dir);
+  writeFileAtomically(dir / "libx.plugin.json",
+                      R"({"format": "prehensile-plugin/1", "id": "x", "api_version": "one",
+                          "library": "libx.so"})");
+  try {
+    readPluginMetadata(dir / "libx.plugin.json");
+    ADD_FAILURE() << "accepted a text api_version";
+  } catch (const std::runtime_error& e) {
+    expectContains(e.what(), "libx.plugin.json");
+    expectContains(e.what(), "/api_version");
+  }
+  writeFileAtomically(dir / "liby.plugin.json",
+                      R"({"format": "prehensile-plugin/1", "id": "y", "api_version": 1,
+                          "library": "../elsewhere/liby.so"})");
+  EXPECT_THROW(readPluginMetadata(dir / "liby.plugin.json"), std::runtime_error);
+  std::vector<std::string> errors;
+  EXPECT_TRUE(scanPluginMetadata({dir}, errors).empty());
+  EXPECT_EQ(errors.size(), 2u);
+}
+
+TEST(Cli, HandsNoLoadListsPluginsFromTheirMetadataWithoutLoadingThem) {
+  int status = 0;
+  const std::string out = runCli("hands --no-load --plugin-path " + kBroken.string(), status);
+  EXPECT_EQ(status, 0) << out;
+  for (const char* row : {"schunk_sah           plugin  1.0.0    1", "throws               plugin"})
+    expectContains(out, row);
+  // Loading would run the throwing factory and say so; listing from metadata does not.
+  EXPECT_EQ(out.find("factory-threw"), std::string::npos) << out;
+  EXPECT_EQ(out.find("wrong_api"), std::string::npos) << out;
 }
 
 TEST(Cli, HandsListsPluginsAndDataHands) {
