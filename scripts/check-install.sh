@@ -2,7 +2,7 @@
 # Uses an installed Prehensile as a user would: installs the build to a temporary prefix,
 # builds the plugin template out of tree against it with find_package(Prehensile), moves the
 # prefix (nothing may point at where it was installed), then the installed CLI lists and
-# solves with that plugin and solves example 2.
+# solves with that plugin and solves example 2, and the installed Python module imports.
 # --hide-checkout also renames the checkout for those steps (CI), so that nothing can fall
 # back to it; it is renamed back on exit.
 # Usage: scripts/check-install.sh [--hide-checkout]   (build folder: $PREHENSILE_BUILD_DIR or
@@ -99,4 +99,16 @@ grep -Eq '^starts +2' "$work/solve2.txt" || { cat "$work/solve2.txt"; fail "exam
 "$cli" render "$work/example2.json" --out "$work/example2.png" --size 160x120 ||
   fail "render of example 2"
 
+python_dir="$prefix/lib/python3/dist-packages"
+if compgen -G "$python_dir/prehensile*.so" > /dev/null; then
+  say "importing the installed Python module"
+  PYTHONPATH="$python_dir" /usr/bin/python3 -c "
+import prehensile
+p = prehensile.load_problem('$prefix/share/prehensile/resources/problems/example1.json')
+r = prehensile.solve(p, starts=2, threads=2, seed=1)
+assert r.stats['starts'] == 2, r.stats
+assert all(str(d).startswith('$prefix') for d in prehensile.data_dirs()), prehensile.data_dirs()
+print('check-install: python', prehensile.__version__, len(r.solutions), 'solutions')
+"
+fi
 say "ok"

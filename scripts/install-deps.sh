@@ -10,6 +10,7 @@ packages=(
   libosmesa6-dev libpng-dev
   qt6-base-dev libqt6opengl6-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy
   xvfb xauth
 )
 if [[ "${PREHENSILE_WITH_FUZZ:-0}" == 1 ]]; then
