@@ -1,6 +1,6 @@
 #pragma once
 // Where the command finds the shipped hands, objects and problems: the same folders as the
-// hand registry (PREHENSILE_DATA, ':'-separated, then the build's data folder).
+// hand registry (PREHENSILE_DATA, ':'-separated, then the installed data or the checkout's).
 
 #include <filesystem>
 #include <vector>

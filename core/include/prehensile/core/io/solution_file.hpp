@@ -32,9 +32,9 @@ struct SolutionDocument {
 
 /// Parses a solution document from JSON text; `origin` names it in error messages, and
 /// relative hand and mesh paths are looked up below $PREHENSILE_DATA_DIR, the data folders
-/// (plugin::defaultDataDirs()) and `origin`'s folder. What it returns is consistent: the problem passes
-/// validate(), every solution's vectors have one entry per dof, its contacts name fingers and
-/// links of the hand and its palm pose is a rigid transform.
+/// (plugin::defaultDataDirs()) and `origin`'s folder. What it returns is consistent: the problem
+/// passes validate(), every solution's vectors have one entry per dof, its contacts name fingers
+/// and links of the hand and its palm pose is a rigid transform.
 /// @throws std::runtime_error naming `origin`, the field (a JSON pointer) and what was
 /// expected.
 SolutionDocument parseSolution(const std::string& text, const std::filesystem::path& origin);
