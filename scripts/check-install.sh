@@ -23,6 +23,9 @@ trap cleanup EXIT
 say() { echo "check-install: $*"; }
 fail() { echo "check-install: FAILED: $*" >&2; exit 1; }
 
+python="$(sed -n 's/^_\{0,1\}Python_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt" 2> /dev/null | head -n 1)"
+python="${python:-/usr/bin/python3}"
+
 say "installing $build to a temporary prefix"
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 for f in bin/prehensile-cli lib/libprehensile_core.so lib/libprehensile_render.so \
@@ -102,7 +105,8 @@ grep -Eq '^starts +2' "$work/solve2.txt" || { cat "$work/solve2.txt"; fail "exam
 python_dir="$prefix/lib/python3/dist-packages"
 if compgen -G "$python_dir/prehensile*.so" > /dev/null; then
   say "importing the installed Python module"
-  PYTHONPATH="$python_dir" /usr/bin/python3 -c "
+  # The interpreter the module was built for (the build's cache was read before the move).
+  PYTHONPATH="$python_dir" "$python" -c "
 import prehensile
 p = prehensile.load_problem('$prefix/share/prehensile/resources/problems/example1.json')
 r = prehensile.solve(p, starts=2, threads=2, seed=1)
