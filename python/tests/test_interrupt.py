@@ -1,5 +1,4 @@
 """Ctrl-C during prehensile.solve cancels the search and raises KeyboardInterrupt promptly."""
-import os
 import signal
 import subprocess
 import sys
@@ -34,8 +33,9 @@ class InterruptTest(unittest.TestCase):
             self.fail("solve did not stop within 60 s of SIGINT")
         self.assertEqual(child.returncode, 3, out)
         self.assertIn("interrupted", out)
-        # One start in flight finishes its current step: well under the 100000 asked for.
-        self.assertLess(time.monotonic() - sent, 60)
+        # The search stops within a start's step (example 2's starts take tens of ms), not
+        # after the 100000 starts asked for (about an hour).
+        self.assertLess(time.monotonic() - sent, 10)
 
 
 if __name__ == "__main__":
