@@ -69,17 +69,26 @@ bool readCount(std::string_view& s, std::uint64_t& out) {
 void checkBinaryStl(std::string_view head, std::uintmax_t size, const std::string& name) {
   if (skipSpace(head).substr(0, 5) == "solid") return;  // ASCII
   if (size < 84)
-    throw MeshError(name + ": too short for a binary STL (" + std::to_string(size) +
-                    " bytes, the header alone is 84)");
+    throw MeshError(name +
+                    ": not an STL file (it does not begin with 'solid', and it is too "
+                    "short for a binary STL: " +
+                    std::to_string(size) + " bytes, the header alone is 84)");
   std::uint32_t count = 0;
   for (int i = 3; i >= 0; --i) {
     count = (count << 8) | static_cast<unsigned char>(head[80 + static_cast<std::size_t>(i)]);
   }
-  if (count > kMaxMeshTriangles) refuseCount(name, count, "triangles", kMaxMeshTriangles);
+  // Neither ASCII nor a binary STL whose size matches its count: most likely not an STL at all,
+  // which is what the reader of the message needs first.
+  const std::string not_stl = name + ": not an STL file (it does not begin with 'solid', and ";
+  if (count > kMaxMeshTriangles) {
+    throw MeshError(not_stl + "read as a binary STL its header declares " + std::to_string(count) +
+                    " triangles; more than " + std::to_string(kMaxMeshTriangles) + " are refused)");
+  }
   const std::uintmax_t needed = 84 + std::uintmax_t{50} * count;
   if (needed != size) {
-    throw MeshError(name + ": a binary STL declaring " + std::to_string(count) + " triangles has " +
-                    std::to_string(needed) + " bytes, this one has " + std::to_string(size));
+    throw MeshError(not_stl + "a binary STL declaring " + std::to_string(count) +
+                    " triangles has " + std::to_string(needed) + " bytes, this one has " +
+                    std::to_string(size) + ")");
   }
 }
 
