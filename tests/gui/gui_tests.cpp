@@ -1,5 +1,6 @@
 // Qt Test cases for the workbench: they drive MainWindow through its own widgets and public
 // operations, under Xvfb (see CMakeLists.txt).
+#include <QAction>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
@@ -7,10 +8,14 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
+#include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QProcess>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QRandomGenerator>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QStandardPaths>
@@ -19,6 +24,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextBrowser>
+#include <QToolButton>
 #include <QUndoStack>
 #include <QWheelEvent>
 #include <cmath>
@@ -112,6 +118,23 @@ QString problemText(const Session& s) {
   return QString::fromStdString(serializeSession(s, "/tmp/compare/session.json"));
 }
 
+// Mesh instances of the three hand configurations in the view's scene.
+int handInstances(const GraspView& view) {
+  int n = 0;
+  for (const auto& instance : view.scene().instances) {
+    n += instance.group == "touching" || instance.group == "grasping" ||
+         instance.group == "reference";
+  }
+  return n;
+}
+
+QAction* menuAction(QWidget& window, const QString& text) {
+  for (QAction* action : window.findChildren<QAction*>()) {
+    if (action->text().remove('&') == text) return action;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 class GuiTests : public QObject {
@@ -138,6 +161,11 @@ class GuiTests : public QObject {
     const QImage frame = window.view()->grabFramebuffer();
     QVERIFY(!frame.isNull());
     QVERIFY2(!window.view()->scene().meshes.empty(), "the object of the default problem is drawn");
+    // And the hand, at rest beside it.
+    int rest = 0;
+    for (const auto& instance : window.view()->scene().instances) rest += instance.group == "rest";
+    QVERIFY(rest > 0);
+    window.grab().toImage().save(QString(GUI_OUTPUT_DIR) + "/first-window.png");  // to look at
   }
 
   void loadingExample2FillsTheTables() {
@@ -226,6 +254,14 @@ class GuiTests : public QObject {
                             .arg(done_at_cancel)));
     QVERIFY(!window->solving());
     QVERIFY(window->solveButton()->isEnabled());
+    // The bar, the line below and the result agree on what was done.
+    const SynthesisStats& st = window->session().result.stats;
+    QCOMPARE(window->progressBar()->format(), QString("cancelled at %1 / 400").arg(st.starts));
+    QCOMPARE(window->progressBar()->value(), st.starts);
+    QCOMPARE(window->progressBar()->maximum(), 400);
+    QVERIFY2(window->progressLabel()->text().contains(
+                 QString("%1 of %2 starts feasible").arg(st.feasible).arg(st.starts)),
+             qPrintable(window->progressLabel()->text()));
   }
 
   void fullRunListsGraspsAndSelectionChangesTheView() {
@@ -250,6 +286,17 @@ class GuiTests : public QObject {
     results->toggle(2)->setChecked(false);
     const QImage touching_only = window->view()->grabFramebuffer();
     QVERIFY(differingFraction(second, touching_only) > 0.002);
+    // Solo: one click shows the grasping hand alone.
+    QSignalSpy redraws(results, &ResultsPanel::sceneOptionsChanged);
+    QTest::mouseClick(results->soloButton(1), Qt::LeftButton);
+    QCOMPARE(redraws.count(), 1);
+    QVERIFY(!results->toggle(0)->isChecked() && results->toggle(1)->isChecked() &&
+            !results->toggle(2)->isChecked());
+    for (const auto& instance : window->view()->scene().instances)
+      QVERIFY(instance.group != "touching" && instance.group != "reference");
+    QVERIFY(handInstances(*window->view()) > 0);
+    results->toggle(0)->setChecked(true);
+    results->toggle(1)->setChecked(false);
     // Sorting by energy descending keeps the selection on the same grasp.
     results->table()->sortItems(1, Qt::DescendingOrder);
     QCOMPARE(results->selectedIndex(), 1);
@@ -730,6 +777,371 @@ class GuiTests : public QObject {
     QVERIFY(after["selected"] == before["selected"]);
     qInfo("autosave kill and restore: %lld ms", static_cast<long long>(clock.elapsed()));
 #endif
+  }
+
+  void resultsGoStaleOnAnEditAndUndoBringsThemBack() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QVERIFY(solveAndWait(*window));
+    GraspView* view = window->view();
+    ResultsPanel* results = window->resultsPanel();
+    const int drawn = handInstances(*view);
+    QVERIFY(drawn > 0);
+    QVERIFY(!window->resultsStale());
+    QVERIFY(window->isWindowModified());  // the results are in no file yet
+    QTemporaryDir dir;
+    QVERIFY(window->saveSession(dir.filePath("fresh.json")));
+    QVERIFY(!window->isWindowModified());
+
+    // A friction coefficient changes what a grasp is: the list is greyed, no hand is drawn.
+    QTableWidget* contacts = window->problemPanel()->contactTable();
+    contacts->item(0, ProblemPanel::kFriction)->setText("0.3");
+    QVERIFY(window->resultsStale());
+    QVERIFY(window->staleBanner()->isVisibleTo(window.get()));
+    QVERIFY(!results->table()->isEnabled());
+    QCOMPARE(handInstances(*view), 0);
+    QVERIFY(window->progressLabel()->text().contains("earlier problem"));
+    window->grab().toImage().save(QString(GUI_OUTPUT_DIR) + "/stale-results.png");  // to look at
+    QVERIFY(!window->exportSolution(dir.filePath("stale-solution.json")));
+    // Saved now, the session holds the edited problem and no results of the other one.
+    QVERIFY(window->saveSession(dir.filePath("stale.json")));
+    const Session saved = parseSession(readTextFile(dir.filePath("stale.json").toStdString()),
+                                       dir.filePath("stale.json").toStdString(), {dataDirs()});
+    QVERIFY(!saved.has_result);
+    QCOMPARE(saved.problem.contacts[0].friction, 0.3);
+    QVERIFY(results->count() >= 1);  // still listed in the window, for undo
+
+    // Undo restores the problem the grasps solve: drawn and current again.
+    window->undo();
+    QVERIFY(!window->resultsStale());
+    QVERIFY(!window->staleBanner()->isVisibleTo(window.get()));
+    QVERIFY(results->table()->isEnabled());
+    QCOMPARE(handInstances(*view), drawn);
+    QVERIFY(window->exportSolution(dir.filePath("solution.json")));
+
+    // Search settings alone do not make them stale.
+    window->problemPanel()->seedSpin()->setValue(99);
+    QVERIFY(!window->resultsStale());
+
+    // Another object: stale, and the problem is named after it.
+    const QString ball = writeSphereStl(dir.filePath("ball.stl"), 0.03, 32);
+    QSignalSpy loaded(window.get(), &MainWindow::objectLoaded);
+    QVERIFY(window->openObject(ball, "m"));
+    QVERIFY(loaded.wait(30000));
+    QVERIFY(window->resultsStale());
+    QCOMPARE(handInstances(*view), 0);
+    QVERIFY2(!window->windowTitle().contains("example2"), qPrintable(window->windowTitle()));
+    QVERIFY2(window->windowTitle().contains("ball"), qPrintable(window->windowTitle()));
+    QVERIFY(window->suggestedFileName("session").contains("ball"));
+    window->undo();  // the ellipsoid again, and its name
+    QCOMPARE(window->session().problem.name, std::string("example2"));
+    QVERIFY(window->windowTitle().startsWith("example2"));
+    QVERIFY(!window->resultsStale());
+  }
+
+  void closingWithUnsavedChangesAsksAndKeepsTheAutosave() {
+    QTemporaryDir dir;
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QVERIFY(window->saveSession(dir.filePath("s.json")));
+    QVERIFY(!window->unsavedChanges());
+    QVERIFY(!window->isWindowModified());
+    window->problemPanel()->jointTable()->item(0, ProblemPanel::kJointStiffness)->setText("450");
+    QVERIFY(window->unsavedChanges());
+    QVERIFY(window->isWindowModified());
+    int asked = 0;
+    QMessageBox::StandardButton answer = QMessageBox::Cancel;
+    window->setUnsavedChangesAnswer([&] {
+      ++asked;
+      return answer;
+    });
+    QVERIFY(!window->close());  // Cancel: the window stays
+    QCOMPARE(asked, 1);
+    QVERIFY(window->isVisible());
+    // Save: written to the session's file, then closed.
+    window->problemPanel()->jointTable()->item(0, ProblemPanel::kJointStiffness)->setText("460");
+    answer = QMessageBox::Save;
+    QVERIFY(window->close());
+    QCOMPARE(asked, 2);
+    const Session saved = parseSession(readTextFile(dir.filePath("s.json").toStdString()),
+                                       dir.filePath("s.json").toStdString(), {dataDirs()});
+    QCOMPARE(saved.problem.joint_stiffness[0], 460.0);
+
+    // Nobody to ask (no dialogs, no answer): it closes, and the autosave stays for the next
+    // start; after Discard it goes.
+    QString kept;
+    {
+      auto quiet = example2Window(4);
+      QVERIFY(quiet);
+      quiet->problemPanel()->jointTable()->item(0, ProblemPanel::kJointStiffness)->setText("470");
+      kept = quiet->autosavePath();
+      QVERIFY(!kept.isEmpty());
+      QVERIFY(quiet->close());
+    }
+    QVERIFY(QFile::exists(kept));
+    QFile::remove(kept);
+    QFile::remove(QString(kept).replace(".json", ".lock"));
+    QString discarded;
+    {
+      auto discarding = example2Window(4);
+      QVERIFY(discarding);
+      discarding->problemPanel()
+          ->jointTable()
+          ->item(0, ProblemPanel::kJointStiffness)
+          ->setText("480");
+      discarding->autosaveNow();
+      discarded = discarding->autosavePath();
+      QVERIFY(QFile::exists(discarded));
+      discarding->setUnsavedChangesAnswer([] { return QMessageBox::Discard; });
+      QVERIFY(discarding->close());
+    }
+    QVERIFY(!QFile::exists(discarded));
+  }
+
+  void pickingIsOneShotAndEscOrOpeningAFileEndsIt() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    ProblemPanel* panel = window->problemPanel();
+    GraspView* view = window->view();
+    QTest::qWait(50);
+    const Eigen::Vector3d target = window->session().problem.object->evaluate(0, {4.9, 1.2}).p;
+    const auto pixel =
+        render::projectToPixel(view->camera(), view->width(), view->height(), target);
+    QVERIFY(pixel);
+    const QPoint at(int(std::lround(pixel->x())), int(std::lround(pixel->y())));
+    panel->setPickFinger(1);
+    QCOMPARE(window->pickingFinger(), 1);
+    QCOMPARE(view->cursor().shape(), Qt::CrossCursor);
+    const int edits = window->undoStack()->count();
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, at);
+    QCOMPARE(window->undoStack()->count(), edits + 1);
+    QCOMPARE(window->pickingFinger(), -1);  // one click, one region
+    QVERIFY(view->cursor().shape() != Qt::CrossCursor);
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, at);
+    QCOMPARE(window->undoStack()->count(), edits + 1);  // a click is the view's again
+    // Esc ends picking.
+    panel->setPickFinger(2);
+    QAction* stop = menuAction(*window, "Stop picking");
+    QVERIFY(stop);
+    QCOMPARE(stop->shortcut(), QKeySequence(Qt::Key_Escape));
+    QVERIFY(stop->isEnabled());
+    stop->trigger();
+    QCOMPARE(window->pickingFinger(), -1);
+    QVERIFY(!stop->isEnabled());
+    // So does opening a file.
+    panel->setPickFinger(2);
+    QVERIFY(window->openProblem(kExample2));
+    QCOMPARE(window->pickingFinger(), -1);
+    QVERIFY(view->cursor().shape() != Qt::CrossCursor);
+  }
+
+  void spinBoxesTakeTheWheelOnlyWithFocus() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    ProblemPanel* panel = window->problemPanel();
+    window->view()->setFocus();
+    const int edits = window->undoStack()->count();
+    for (QAbstractSpinBox* spin : std::initializer_list<QAbstractSpinBox*>{
+             panel->pickRadiusSpin(), panel->startsSpin(), panel->seedSpin()}) {
+      QVERIFY(!spin->hasFocus());
+      const QString before = spin->text();
+      const QPointF centre(spin->width() / 2.0, spin->height() / 2.0);
+      QWheelEvent wheel(centre, spin->mapToGlobal(centre), QPoint(), QPoint(0, 120), Qt::NoButton,
+                        Qt::NoModifier, Qt::NoScrollPhase, false);
+      QCoreApplication::sendEvent(spin, &wheel);
+      QCOMPARE(spin->text(), before);
+    }
+    QCOMPARE(window->undoStack()->count(), edits);
+  }
+
+  void undoAfterARefusedCellTakesBackTheRefusedTextFirst() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    ProblemPanel* panel = window->problemPanel();
+    QTableWidget* contacts = panel->contactTable();
+    contacts->item(0, ProblemPanel::kFriction)->setText("0.3");
+    QCOMPARE(window->session().problem.contacts[0].friction, 0.3);
+    contacts->item(1, ProblemPanel::kFriction)->setText("abc");
+    QVERIFY(panel->hasErrors());
+    QVERIFY(window->undoAction()->isEnabled());
+    window->undoAction()->trigger();
+    QVERIFY(!panel->hasErrors());
+    QCOMPARE(contacts->item(1, ProblemPanel::kFriction)->text(), QString("0.25"));
+    QCOMPARE(contacts->item(0, ProblemPanel::kFriction)->text(), QString("0.3"));
+    QCOMPARE(window->session().problem.contacts[0].friction, 0.3);
+    window->undoAction()->trigger();  // now the valid edit
+    QCOMPARE(contacts->item(0, ProblemPanel::kFriction)->text(), QString("0.25"));
+    QCOMPARE(window->session().problem.contacts[0].friction, 0.25);
+  }
+
+  void countersComeFromOneSourceAndSayWhyTheListIsShort() {
+    {
+      MainWindow fresh;
+      fresh.setDialogsEnabled(false);
+      const int starts = fresh.problemPanel()->startsSpin()->value();
+      QCOMPARE(fresh.progressBar()->maximum(), starts);
+      QCOMPARE(fresh.progressBar()->format(), QString("0 / %1 starts").arg(starts));
+      QCOMPARE(fresh.progressLabel()->text(), QString("Not solved yet"));
+    }
+    // A result keeps at most max_solutions grasps: the line says so.
+    GraspProblem capped = readProblemFile(kExample2.toStdString(), {dataDirs()});
+    capped.solver.max_solutions = 1;
+    capped.solver.starts = 6;
+    capped.solver.threads = 2;
+    capped.source_path.clear();
+    QTemporaryDir dir;
+    const QString path = dir.filePath("capped.json");
+    writeTextFileAtomically(path, serializeProblem(capped));
+    MainWindow window;
+    window.setDialogsEnabled(false);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY2(window.openProblem(path), qPrintable(window.statusBar()->currentMessage()));
+    QCOMPARE(window.progressBar()->format(), QString("0 / 6 starts"));
+    QVERIFY(solveAndWait(window));
+    const SynthesisStats& st = window.session().result.stats;
+    QVERIFY2(st.distinct > 1, "6 starts of example 2 find several distinct grasps");
+    QCOMPARE(window.resultsPanel()->count(), 1);
+    QCOMPARE(window.progressBar()->format(), QString("6 / 6 starts"));
+    QCOMPARE(window.progressBar()->value(), 6);
+    const QString line = window.progressLabel()->text();
+    QVERIFY2(line.contains(QString("%1 of 6 starts feasible, %2 distinct, 1 listed")
+                               .arg(st.feasible)
+                               .arg(st.distinct)),
+             qPrintable(line));
+    QVERIFY2(line.contains("at most 1"), qPrintable(line));
+    // Saved and reopened: the same counts, and where they came from.
+    QVERIFY(window.saveSession(dir.filePath("capped.session.json")));
+    QVERIFY(window.openSession(dir.filePath("capped.session.json")));
+    QCOMPARE(window.progressBar()->format(), QString("6 / 6 starts"));
+    QVERIFY(window.progressLabel()->text().contains("loaded from file"));
+    QVERIFY(window.progressLabel()->text().contains(QString("%1 distinct").arg(st.distinct)));
+  }
+
+  void errorMessagesSayWhatKindOfFileAndWhere() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QTemporaryDir dir;
+    QFile example(kExample2);
+    QVERIFY(example.open(QIODevice::ReadOnly));
+    const QByteArray text = example.readAll();
+    QSignalSpy errors(window.get(), &MainWindow::errorReported);
+    {
+      QFile cut(dir.filePath("cut.json"));
+      QVERIFY(cut.open(QIODevice::WriteOnly));
+      cut.write(text.left(text.size() / 2));
+    }
+    QVERIFY(!window->openFile(dir.filePath("cut.json")));
+    QCOMPARE(errors.count(), 1);
+    const QString message = errors.at(0).at(0).toString();
+    QVERIFY2(!message.contains("[json.exception"), qPrintable(message));
+    QVERIFY2(
+        message.contains("the problem file cut.json") && message.contains("not valid JSON at line"),
+        qPrintable(message));
+    QVERIFY2(message.size() < 300, qPrintable(message));
+    qInfo("%s", qPrintable(message));
+    // Random bytes named .stl.
+    {
+      QFile noise(dir.filePath("noise.stl"));
+      QVERIFY(noise.open(QIODevice::WriteOnly));
+      QByteArray bytes(4000, '\0');
+      QRandomGenerator random(7);
+      for (char& c : bytes) c = char(random.bounded(256));
+      bytes[0] = 'x';  // never "solid"
+      noise.write(bytes);
+    }
+    QVERIFY(window->openObject(dir.filePath("noise.stl"), "mm"));
+    QVERIFY(errors.wait(30000));
+    QVERIFY2(errors.last().at(0).toString().contains("not an STL file"),
+             qPrintable(errors.last().at(0).toString()));
+  }
+
+  void exportPictureAtAChosenSizeWithASuggestedName() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QVERIFY(solveAndWait(*window));
+    QCOMPARE(window->suggestedFileName("session"), QString("example2.session.json"));
+    QCOMPARE(window->suggestedFileName("problem"), QString("example2.json"));
+    QCOMPARE(window->suggestedFileName("solution"), QString("example2.solution.json"));
+    QCOMPARE(window->suggestedFileName("picture"), QString("example2-grasp1.png"));
+    QCOMPARE(parseImageSize("1920x1080"), std::optional<QSize>(QSize(1920, 1080)));
+    QCOMPARE(parseImageSize(" 640 x 480 "), std::optional<QSize>(QSize(640, 480)));
+    QVERIFY(!parseImageSize("abc"));
+    QVERIFY(!parseImageSize("0x5"));
+    QVERIFY(!parseImageSize("100000x100"));
+    const QString out = QString(GUI_OUTPUT_DIR) + "/export-1000x500.png";
+    QVERIFY(window->exportPng(out, QSize(1000, 500)));
+    const QImage image(out);
+    QCOMPARE(image.size(), QSize(1000, 500));
+    // The hand is in it: green (grasping) pixels, not only the white background.
+    int green = 0;
+    for (int y = 0; y < image.height(); y += 2) {
+      for (int x = 0; x < image.width(); x += 2) {
+        const QColor c = image.pixelColor(x, y);
+        green += c.green() > c.red() + 40 && c.green() > c.blue() + 40;
+      }
+    }
+    QVERIFY2(green > 50, qPrintable(QString("%1 green samples").arg(green)));
+    QVERIFY(window->exportPng(QString(GUI_OUTPUT_DIR) + "/export-view.png"));
+    QCOMPARE(QImage(QString(GUI_OUTPUT_DIR) + "/export-view.png").size(),
+             window->view()->size() * window->view()->devicePixelRatioF());
+  }
+
+  void fileNewAndGettingStarted() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    window->problemPanel()->jointTable()->item(0, ProblemPanel::kJointStiffness)->setText("450");
+    window->setUnsavedChangesAnswer([] { return QMessageBox::Discard; });
+    QVERIFY(window->newSession());
+    QVERIFY(!window->unsavedChanges());
+    QCOMPARE(window->undoStack()->count(), 0);
+    QVERIFY(!window->windowTitle().contains("example2"));
+    QVERIFY(window->sessionPath().isEmpty());
+    QAction* help = menuAction(*window, "Getting started");
+    QVERIFY(help);
+    help->trigger();
+    QMessageBox* box = window->findChild<QMessageBox*>("gettingStartedBox");
+    QVERIFY(box);
+    QVERIFY(box->text().contains("Solve"));
+    QVERIFY(box->text().contains("workbench.md"));
+    box->close();
+  }
+
+  void fieldsShowFourDigitsAndKeepTheExactValue() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QTableWidget* contacts = window->problemPanel()->contactTable();
+    contacts->item(0, ProblemPanel::kWhole)->setCheckState(Qt::Unchecked);
+    const double upper1 = window->session().problem.contacts[0].region.upper[1];
+    contacts->item(0, ProblemPanel::kLower)->setText("0.123456789 0.5");
+    QCOMPARE(window->session().problem.contacts[0].region.lower[0], 0.123456789);
+    window->undoStack()->undo();
+    window->undoStack()->redo();  // the table is filled again from the problem
+    QCOMPARE(contacts->item(0, ProblemPanel::kLower)->text(), QString("0.1235 0.5"));
+    QCOMPARE(contacts->item(0, ProblemPanel::kLower)->toolTip(), QString("0.123456789 0.5"));
+    // Another cell's edit re-reads this one: the exact value stays, not the rounded text.
+    contacts->item(1, ProblemPanel::kFriction)->setText("0.3");
+    QCOMPARE(window->session().problem.contacts[1].friction, 0.3);
+    QCOMPARE(window->session().problem.contacts[0].region.lower[0], 0.123456789);
+    QCOMPARE(window->session().problem.contacts[0].region.upper[1], upper1);
+  }
+
+  void layoutFitsSmallScreensWithoutSidewaysScrolling() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    auto* scroll = window->findChild<QScrollArea*>("problemScroll");
+    QVERIFY(scroll);
+    for (const QSize size : {QSize(1280, 800), QSize(1024, 700)}) {
+      window->resize(size);
+      QTest::qWait(100);
+      QVERIFY2(!scroll->horizontalScrollBar()->isVisible(),
+               qPrintable(QString("sideways scrolling at %1x%2: panel needs %3 px, has %4")
+                              .arg(size.width())
+                              .arg(size.height())
+                              .arg(window->problemPanel()->minimumSizeHint().width())
+                              .arg(scroll->viewport()->width())));
+      QVERIFY(window->view()->width() >= 320);
+    }
   }
 
   void screenshotAfterASolveMatchesTheGolden() {

@@ -29,6 +29,8 @@ QString processStartTime(qint64 pid) {
   const int close = text.lastIndexOf(')');
   if (close < 0) return {};
   const QStringList fields = text.mid(close + 2).split(' ', Qt::SkipEmptyParts);
+  // A zombie (state Z: dead, not yet reaped by its parent) is gone for our purposes.
+  if (!fields.isEmpty() && fields[0] == "Z") return {};
   return fields.size() > 19 ? fields[19] : QString();  // field 22 is the 20th after ')'
 }
 
@@ -71,7 +73,7 @@ Autosave::Autosave(const QString& directory) : dir_(directory) {
 }
 
 Autosave::~Autosave() {
-  if (!enabled_) return;
+  if (!enabled_ || keep_) return;
   QFile::remove(session_path_);
   QFile::remove(lock_path_);
 }

@@ -20,8 +20,12 @@ class Autosave {
   /// Claims a new slot in `directory` (created if needed) and writes its lock file. A folder
   /// that cannot be written leaves the autosave disabled (error() says why).
   explicit Autosave(const QString& directory = defaultDirectory());
-  /// Removes this slot's files: a destructor runs only on a clean exit.
+  /// Removes this slot's files (a destructor runs only on a clean exit), unless keep() was called.
   ~Autosave();
+  /// Leaves this slot's files behind at exit, so that the next start offers the session back
+  /// (the window closed with unsaved changes the user neither saved nor discarded).
+  void keep() { keep_ = true; }
+  bool kept() const { return keep_; }
   Autosave(const Autosave&) = delete;
   Autosave& operator=(const Autosave&) = delete;
 
@@ -48,6 +52,7 @@ class Autosave {
  private:
   QString dir_, session_path_, lock_path_;
   bool enabled_ = false;
+  bool keep_ = false;
   QString error_;
 };
 

@@ -5,6 +5,7 @@
 #include <QFontMetrics>
 #include <QMouseEvent>
 #include <QOpenGLContext>
+#include <QOpenGLFramebufferObject>
 #include <QOpenGLVersionFunctionsFactory>
 #include <QPainter>
 #include <QSurfaceFormat>
@@ -234,13 +235,58 @@ void GraspView::paintGL() {
 
 void GraspView::updateLegend() { static_cast<LegendOverlay*>(legend_)->setLegend(scene_.legend); }
 
-QImage GraspView::grabImage() {
-  QImage image = grabFramebuffer();
+QImage GraspView::grabImage(QSize size) {
+  QImage image;
+  double legend_scale = 1.0;
+  if (size.isEmpty()) {
+    image = grabFramebuffer();
+  } else {
+    if (size.width() > kMaxExportSide || size.height() > kMaxExportSide || !renderer_) return {};
+    image = renderOffscreen(size);
+    // The legend grows with the picture, so it reads the same on a large export.
+    legend_scale = std::max(1.0, std::min(double(size.width()) / std::max(1, width()),
+                                          double(size.height()) / std::max(1, height())));
+  }
   if (image.isNull()) return image;
   QPainter painter(&image);
-  painter.translate(8, 8);
+  painter.translate(8 * legend_scale, 8 * legend_scale);
+  painter.scale(legend_scale, legend_scale);
   paintLegend(&painter, scene_.legend);
   return image;
+}
+
+QImage GraspView::renderOffscreen(QSize size) {
+  makeCurrent();
+  QImage image;
+  try {
+    QOpenGLFramebufferObjectFormat format;
+    format.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
+    format.setSamples(4);
+    QOpenGLFramebufferObject fbo(size, format);
+    if (!fbo.isValid()) throw std::runtime_error("no framebuffer of that size");
+    if (!scene_uploaded_) {
+      renderer_->setScene(scene_);
+      scene_uploaded_ = true;
+    }
+    render::Camera c = camera();
+    // Keep what the view shows across: a narrower picture sees more vertically instead.
+    const double view_aspect = double(std::max(1, width())) / std::max(1, height());
+    const double aspect = double(size.width()) / size.height();
+    if (aspect < view_aspect) {
+      c.fov_y_deg =
+          2.0 * std::atan(std::tan(0.5 * c.fov_y_deg * kDeg) * view_aspect / aspect) / kDeg;
+    }
+    const bool was_interactive = renderer_->interactive();
+    renderer_->setInteractive(false);  // the full meshes, never the coarse copies
+    renderer_->draw(c, size.width(), size.height(), fbo.handle());
+    renderer_->setInteractive(was_interactive);
+    image = fbo.toImage(false);
+  } catch (const std::exception& e) {
+    emit rendererFailed(tr("Cannot draw the picture: %1").arg(QString::fromStdString(e.what())));
+    image = {};
+  }
+  doneCurrent();
+  return image.convertToFormat(QImage::Format_RGB32);
 }
 
 void GraspView::mousePressEvent(QMouseEvent* event) {

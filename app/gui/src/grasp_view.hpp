@@ -39,8 +39,12 @@ class GraspView : public QOpenGLWidget {
   bool followsGrasp() const { return follow_grasp_; }
   /// The camera that draws the next frame.
   render::Camera camera() const;
-  /// The view as a picture, legend included (for PNG export).
-  QImage grabImage();
+  /// Largest side of an exported picture, in pixels.
+  static constexpr int kMaxExportSide = 8192;
+  /// The view as a picture, legend included (for PNG export). `size` empty: the view's own
+  /// size; else drawn offscreen at that size, seeing at least what the view shows (a
+  /// narrower picture widens the field of view). Null when it cannot be drawn.
+  QImage grabImage(QSize size = {});
   /// GL_RENDERER and version, or the error when the renderer could not start.
   QString rendererDescription() const { return description_; }
   /// Milliseconds the last paintGL spent drawing (GPU work not waited for).
@@ -62,6 +66,7 @@ class GraspView : public QOpenGLWidget {
 
  private:
   void updateLegend();
+  QImage renderOffscreen(QSize size);
   /// The camera is moving: draw big meshes coarse until it rests for a moment.
   void interacting();
   Eigen::Vector3d forward() const;

@@ -3,17 +3,24 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QComboBox>
+#include <QCursor>
 #include <QDateTime>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFormLayout>
 #include <QHBoxLayout>
 #include <QImage>
 #include <QInputDialog>
 #include <QLabel>
+#include <QLineEdit>
 #include <QLocale>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -21,6 +28,7 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
@@ -28,6 +36,7 @@
 #include <QTabWidget>
 #include <QTimer>
 #include <QUndoStack>
+#include <QUrl>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 #include <cmath>
@@ -101,6 +110,63 @@ class ProblemEdit : public QUndoCommand {
 
 QString energyText(double e) { return std::isfinite(e) ? QString::number(e, 'g', 5) : "—"; }
 
+// What the results depend on: the problem file without its name and search settings (starts,
+// threads and seed change how the search runs, not what a grasp of the problem is). Empty
+// when the problem cannot be written, which never matches.
+std::string problemFingerprint(const GraspProblem& problem) {
+  GraspProblem p = problem;
+  p.name.clear();
+  p.solver = decltype(p.solver){};
+  p.source_path = "/";
+  try {
+    return serializeProblem(p);
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+// The object as a word for names: a mesh's file name without suffix, else the surface type.
+std::string objectLabel(const GraspProblem& problem) {
+  if (!problem.object) return "object";
+  if (const auto* mesh = dynamic_cast<const MeshSurface*>(problem.object.get()))
+    return mesh->spec().file.stem().string();
+  return problem.object->type();
+}
+
+// Before a solve (or while the results are stale) the hand is drawn at rest beside the
+// object, not touching it, so that the window shows both halves of the problem.
+void addRestHand(render::Scene& scene, const GraspProblem& problem) {
+  const HandModel& hand = *problem.hand;
+  Eigen::VectorXd q =
+      problem.rest_posture.size() == hand.dofCount() ? problem.rest_posture : hand.rest_posture;
+  if (q.size() != hand.dofCount())
+    q = Eigen::VectorXd::Zero(hand.dofCount()).cwiseMax(hand.dof_lower).cwiseMin(hand.dof_upper);
+  render::Bounds object_box, hand_box;
+  for (const Eigen::Vector3d& p : render::framingPoints(scene)) object_box.extend(p);
+  render::Scene probe;
+  render::addHand(probe, hand, Eigen::Isometry3d::Identity(), q, {}, "rest");
+  for (const Eigen::Vector3d& p : render::framingPoints(probe)) hand_box.extend(p);
+  if (hand_box.empty()) return;
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  if (!object_box.empty()) {
+    const Eigen::Vector3d object_centre = 0.5 * (object_box.lower + object_box.upper);
+    const Eigen::Vector3d hand_centre = 0.5 * (hand_box.lower + hand_box.upper);
+    const double gap = 0.25 * (object_box.upper - object_box.lower).maxCoeff();
+    X_WP.translation() = object_centre - hand_centre;
+    X_WP.translation().x() = object_box.upper.x() + gap - hand_box.lower.x();
+  }
+  const render::Color grey{0.45f, 0.47f, 0.52f, 1.0f};
+  render::addHand(scene, hand, X_WP, q, grey, "rest");
+  scene.legend.push_back({"hand at rest", grey});
+}
+
+// A problem name as a file name: letters, digits, '.', '_' and '-' only.
+QString fileStem(const std::string& name) {
+  QString stem = QString::fromStdString(name);
+  stem.replace(QRegularExpression("[^A-Za-z0-9._-]+"), "-");
+  return stem.isEmpty() ? QString("grasp") : stem;
+}
+
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -126,6 +192,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* left_layout = new QVBoxLayout(left);
   left_layout->setContentsMargins(0, 0, 0, 0);
   auto* scroll = new QScrollArea;
+  scroll->setObjectName("problemScroll");
   scroll->setWidget(problem_panel_);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
@@ -163,9 +230,23 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* tabs = new QTabWidget;
   tabs->addTab(results_panel_, tr("Grasps"));
   tabs->addTab(log_, tr("Log"));
+  stale_banner_ = new QLabel(
+      tr("These grasps were found for the problem before your last edits: they are not drawn. "
+         "Solve again (F5), or undo the edits to see them."));
+  stale_banner_->setObjectName("staleBanner");
+  stale_banner_->setWordWrap(true);
+  stale_banner_->setStyleSheet(
+      "background: #fff3cd; color: #5c4400; border: 1px solid #e0c36c; padding: 4px;");
+  stale_banner_->hide();
+  auto* bottom = new QWidget;
+  auto* bottom_layout = new QVBoxLayout(bottom);
+  bottom_layout->setContentsMargins(0, 0, 0, 0);
+  bottom_layout->setSpacing(2);
+  bottom_layout->addWidget(stale_banner_);
+  bottom_layout->addWidget(tabs, 1);
   auto* bottom_dock = new QDockWidget(tr("Results"), this);
   bottom_dock->setObjectName("resultsDock");
-  bottom_dock->setWidget(tabs);
+  bottom_dock->setWidget(bottom);
   bottom_dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   addDockWidget(Qt::BottomDockWidgetArea, bottom_dock);
   resizeDocks({left_dock}, {470}, Qt::Horizontal);
@@ -190,21 +271,35 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(problem_panel_, &ProblemPanel::meshRequested, this, &MainWindow::askObject);
   connect(problem_panel_, &ProblemPanel::meshRescaleRequested, this, &MainWindow::rescaleMesh);
   connect(problem_panel_, &ProblemPanel::pickingChanged, this, [this](int finger) {
-    if (finger < 0) {
-      statusBar()->showMessage(tr("Picking off"));
+    const bool on =
+        finger >= 0 && session_.problem.hand && finger < session_.problem.hand->fingerCount();
+    if (on) {
+      view_->setCursor(Qt::CrossCursor);
     } else {
+      view_->unsetCursor();
+    }
+    if (stop_picking_action_) stop_picking_action_->setEnabled(on);
+    if (on) {
       statusBar()->showMessage(
-          tr("Click on the object to place the region of %1")
+          tr("Click on the object to place the region of %1 (Esc: stop picking)")
               .arg(QString::fromStdString(session_.problem.hand->fingers[finger].name)));
+    } else {
+      statusBar()->showMessage(tr("Picking off"));
     }
   });
   connect(view_, &GraspView::clicked, this, [this](const QPointF& pixel) {
     const int finger = problem_panel_->pickFinger();
-    if (finger >= 0 && !solver_->running()) pickAt(finger, pixel);
+    // One click places one region; the next click is the view's again.
+    if (finger >= 0 && !solver_->running() && pickAt(finger, pixel)) {
+      const QString placed = statusBar()->currentMessage();
+      stopPicking();
+      statusBar()->showMessage(placed);
+    }
   });
   connect(results_panel_, &ResultsPanel::selectionChanged, this, [this](int index) {
     session_.selected = index;
-    results_panel_->showDetails(session_.problem, results_panel_->solution(index));
+    results_panel_->showDetails(result_problem_ ? *result_problem_ : session_.problem,
+                                stale_ ? nullptr : results_panel_->solution(index));
     updateScene(false);
     scheduleAutosave();
   });
@@ -213,22 +308,20 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(undo_, &QUndoStack::cleanChanged, this, [this] { updateTitle(); });
 
   connect(solver_, &SolveController::started, this, [this](int total) {
-    progress_->setRange(0, total);
-    progress_->setValue(0);
-    progress_label_->setText(tr("Solving: 0 feasible so far"));
     live_done_ = live_feasible_ = 0;
+    live_total_ = total;
+    live_best_energy_ = NAN;
+    updateCounters();
     solve_autosave_timer_->start();
   });
-  connect(
-      solver_, &SolveController::progressed, this,
-      [this](int done, int total, int feasible, double best) {
-        progress_->setRange(0, total);
-        progress_->setValue(done);
-        live_done_ = done;
-        live_feasible_ = feasible;
-        progress_label_->setText(
-            tr("Solving: %1 feasible so far, best energy %2").arg(feasible).arg(energyText(best)));
-      });
+  connect(solver_, &SolveController::progressed, this,
+          [this](int done, int total, int feasible, double best) {
+            live_done_ = done;
+            live_total_ = total;
+            live_feasible_ = feasible;
+            live_best_energy_ = best;
+            updateCounters();
+          });
   connect(solver_, &SolveController::bestFound, this, [this](const GraspSolution& best) {
     const bool first = !live_best_;
     live_best_ = best;
@@ -248,8 +341,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     session_.result = result;
     session_.has_result = true;
     session_.selected = -1;
+    result_problem_ = solving_problem_;
+    result_fingerprint_ = problemFingerprint(solving_problem_);
+    results_from_file_ = false;
+    dirty_ = true;
+    stale_ = false;
     updateActions();  // the controls come back before the (slower) redraw
-    results_panel_->setResult(session_.problem, result);
+    results_panel_->setResult(solving_problem_, result);
+    results_panel_->setStale(false);
+    stale_banner_->hide();
     const auto& st = result.stats;
     QString message = tr("%1 of %2 starts feasible, %3 distinct grasps, %4 s on %5 threads")
                           .arg(st.feasible)
@@ -276,11 +376,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     if (result.solutions.empty() && !result.diagnosis.summary.empty()) {
       message += ". " + QString::fromStdString(result.diagnosis.summary);
     }
-    progress_->setValue(progress_->maximum());
-    progress_label_->setText(
-        tr("%1 feasible, best energy %2")
-            .arg(result.solutions.size())
-            .arg(energyText(result.solutions.empty() ? NAN : result.solutions.front().energy)));
+    updateCounters();
+    updateTitle();
     log(message);
     statusBar()->showMessage(message);
     if (results_panel_->count() > 0) {
@@ -294,6 +391,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(solver_, &SolveController::failed, this, [this](const QString& message) {
     live_best_.reset();
     solve_autosave_timer_->stop();
+    updateCounters();
     progress_label_->setText(tr("Solve failed"));
     reportError(tr("Solve failed: %1").arg(message));
     updateActions();
@@ -331,7 +429,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   rebuildRecentObjectsMenu();
   updateActions();
   updateTitle();
-  resize(1280, 860);
+  resize(1280, 800);  // fits a 1280 x 800 screen
 }
 
 // A clean exit: the autosave's destructor removes its files, so the next start offers
@@ -344,24 +442,28 @@ MainWindow::~MainWindow() {
 }
 
 void MainWindow::pushProblemEdit(const QString& what, const GraspProblem& before,
-                                 const GraspProblem& after) {
-  const bool new_hand = before.hand != after.hand;
-  session_.problem = after;
-  if (new_hand) {
-    // Results of another hand cannot be drawn or compared with this one.
-    session_.result = {};
-    session_.has_result = false;
-    session_.selected = -1;
-    results_panel_->clear();
+                                 const GraspProblem& edited) {
+  const bool new_hand = before.hand != edited.hand;
+  GraspProblem after = edited;
+  // Another hand or object is another problem: its name (title, log, suggested file names)
+  // must not be the old one's.
+  if (new_hand || objectLabel(before) != objectLabel(after)) {
+    after.name = after.hand->name + "-" + objectLabel(after);
+    problem_panel_->setProblemName(after.name);
   }
+  session_.problem = after;
   undo_->push(new ProblemEdit(this, what, before, after));
-  updateScene(new_hand || !sameShape(before, after));
+  // A grasp appearing or going (the hand at rest instead) is framed anew.
+  const bool drawn_changed = updateStaleness();
+  updateScene(new_hand || !sameShape(before, after) || drawn_changed);
   updateActions();
+  updateTitle();
   scheduleAutosave();
 }
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&New"), QKeySequence::New, this, [this] { newSession(); });
   file->addAction(tr("&Open session or problem..."), QKeySequence::Open, this, [this] {
     const QString path = askPath(false, tr("Open"), tr("Sessions and problems (*.json)"));
     if (!path.isEmpty()) openFile(path);
@@ -381,34 +483,43 @@ void MainWindow::buildMenus() {
   file->addSeparator();
   file->addAction(tr("&Save session"), QKeySequence::Save, this, [this] {
     const QString path = session_path_.isEmpty()
-                             ? askPath(true, tr("Save session"), tr("Sessions (*.json)"))
+                             ? askPath(true, tr("Save session"), tr("Sessions (*.json)"),
+                                       suggestedFileName("session"))
                              : session_path_;
     if (!path.isEmpty()) saveSession(path);
   });
   file->addAction(tr("Save session &as..."), QKeySequence::SaveAs, this, [this] {
-    const QString path = askPath(true, tr("Save session"), tr("Sessions (*.json)"));
+    const QString path =
+        askPath(true, tr("Save session"), tr("Sessions (*.json)"), suggestedFileName("session"));
     if (!path.isEmpty()) saveSession(path);
   });
   file->addAction(tr("Save &problem as..."), QKeySequence(tr("Ctrl+Shift+P")), this, [this] {
-    const QString path = askPath(true, tr("Save problem"), tr("Problem files (*.json)"));
+    const QString path = askPath(true, tr("Save problem"), tr("Problem files (*.json)"),
+                                 suggestedFileName("problem"));
     if (!path.isEmpty()) saveProblem(path);
   });
   file->addSeparator();
   export_solution_action_ =
       file->addAction(tr("Export so&lution file..."), QKeySequence(tr("Ctrl+E")), this, [this] {
-        const QString path = askPath(true, tr("Export solution"), tr("Solution files (*.json)"));
+        const QString path = askPath(true, tr("Export solution"), tr("Solution files (*.json)"),
+                                     suggestedFileName("solution"));
         if (!path.isEmpty()) exportSolution(path);
       });
-  file->addAction(tr("Export &picture..."), QKeySequence(tr("Ctrl+Shift+E")), this, [this] {
-    const QString path = askPath(true, tr("Export picture"), tr("PNG pictures (*.png)"));
-    if (!path.isEmpty()) exportPng(path);
-  });
+  file->addAction(tr("Export &picture..."), QKeySequence(tr("Ctrl+Shift+E")), this,
+                  &MainWindow::askExportPicture);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-  undo_action_ = undo_->createUndoAction(this, tr("&Undo"));
+  // Not QUndoStack's own action: undo first takes back text the panel refused.
+  undo_action_ = new QAction(tr("&Undo"), this);
+  undo_action_->setObjectName("undoAction");
   undo_action_->setShortcut(QKeySequence::Undo);
+  connect(undo_action_, &QAction::triggered, this, &MainWindow::undo);
+  connect(undo_, &QUndoStack::undoTextChanged, this, [this](const QString& text) {
+    undo_action_->setText(text.isEmpty() ? tr("&Undo") : tr("&Undo %1").arg(text));
+  });
+  connect(undo_, &QUndoStack::canUndoChanged, this, [this] { updateActions(); });
   redo_action_ = undo_->createRedoAction(this, tr("&Redo"));
   redo_action_->setShortcut(QKeySequence::Redo);
   edit->addAction(undo_action_);
@@ -431,8 +542,15 @@ void MainWindow::buildMenus() {
   solve_action_ = solve->addAction(tr("&Solve"), QKeySequence(tr("F5")), this, &MainWindow::solve);
   cancel_action_ =
       solve->addAction(tr("&Cancel"), QKeySequence(tr("Esc")), this, &MainWindow::cancelSolve);
+  // Esc also ends picking; never enabled together with Cancel (a solve ends picking), so the
+  // shortcut is never ambiguous.
+  stop_picking_action_ =
+      edit->addAction(tr("S&top picking"), QKeySequence(tr("Esc")), this, &MainWindow::stopPicking);
+  stop_picking_action_->setEnabled(false);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&Getting started"), QKeySequence::HelpContents, this,
+                  &MainWindow::showGettingStarted);
   help->addAction(tr("&About Prehensile"), this, &MainWindow::showAbout);
 }
 
@@ -494,11 +612,48 @@ void MainWindow::showAbout() {
   box->open();
 }
 
-QString MainWindow::askPath(bool save, const QString& title, const QString& filter) {
-  const QString dir =
-      session_path_.isEmpty() ? QDir::currentPath() : QFileInfo(session_path_).path();
+QString MainWindow::askPath(bool save, const QString& title, const QString& filter,
+                            const QString& suggested) {
+  QString dir = session_path_.isEmpty() ? QDir::currentPath() : QFileInfo(session_path_).path();
+  if (!suggested.isEmpty()) dir = QDir(dir).filePath(suggested);
   return save ? QFileDialog::getSaveFileName(this, title, dir, filter)
               : QFileDialog::getOpenFileName(this, title, dir, filter);
+}
+
+QString MainWindow::suggestedFileName(const QString& kind) const {
+  const QString stem = fileStem(session_.problem.name);
+  if (kind == "session") return stem + ".session.json";
+  if (kind == "solution") return stem + ".solution.json";
+  if (kind == "picture") {
+    const int rank = results_panel_->selectedIndex();
+    return stem + (rank >= 0 && !stale_ ? QString("-grasp%1").arg(rank + 1) : QString()) + ".png";
+  }
+  return stem + ".json";
+}
+
+QString MainWindow::humanError(const QString& path, const std::exception& e) const {
+  QString text = QString::fromStdString(e.what());
+  // The heading names the file: its path again at the front of each line says nothing.
+  const QString absolute = QFileInfo(path).absoluteFilePath();
+  for (const QString& p : {path, absolute}) {
+    if (!p.isEmpty()) text.replace(p + ": ", QString());
+  }
+  // nlohmann/json: "[json.exception.parse_error.101] parse error at line 3, column 1: syntax
+  // error while parsing object - unexpected end of input; expected '}'".
+  text.replace(QRegularExpression("\\[json\\.exception\\.[a-z_]+\\.\\d+\\]\\s*"), QString());
+  text.replace(QRegularExpression("parse error at (line \\d+, column \\d+): syntax error while "
+                                  "parsing [a-z ]+ - "),
+               tr("not valid JSON at \\1: "));
+  text.replace(QRegularExpression("parse error at (line \\d+, column \\d+): "),
+               tr("not valid JSON at \\1: "));
+  text.replace(QRegularExpression("invalid JSON: not valid JSON"), tr("not valid JSON"));
+  // A long "last read: '...'" dump of the file's text: its start says where well enough.
+  static const QRegularExpression dump("; last read: '([^\\n]*)'");
+  if (const auto m = dump.match(text); m.hasMatch() && m.captured(1).size() > 40) {
+    text.replace(m.capturedStart(0), m.capturedLength(0),
+                 "; last read: '" + m.captured(1).left(20) + "…'");
+  }
+  return text;
 }
 
 ProblemSearchPaths MainWindow::searchPaths() const {
@@ -575,11 +730,22 @@ void MainWindow::reportError(const QString& message) {
 void MainWindow::setSession(Session session, bool refit) {
   session_ = std::move(session);
   live_best_.reset();
+  stopPicking();
   problem_panel_->setProblem(session_.problem);
+  result_problem_.reset();
+  result_fingerprint_.clear();
+  results_from_file_ = session_.has_result;
+  dirty_ = false;
+  stale_ = false;
+  results_panel_->setStale(false);
+  stale_banner_->hide();
   if (session_.has_result) {
+    result_problem_ = session_.problem;
+    result_fingerprint_ = problemFingerprint(session_.problem);
     results_panel_->setResult(session_.problem, session_.result);
   } else {
     results_panel_->clear();
+    results_panel_->setUnit(QString::fromStdString(session_.problem.hand->length_unit));
   }
   const int selected = session_.selected;
   results_panel_->select(selected);  // emits selectionChanged, which updates the scene
@@ -588,6 +754,7 @@ void MainWindow::setSession(Session session, bool refit) {
   undo_->clear();
   updateScene(refit);
   updateActions();
+  updateCounters();
   updateTitle();
   scheduleAutosave();
   emit sessionChanged();
@@ -598,20 +765,184 @@ void MainWindow::applyProblem(const GraspProblem& problem) {
   const bool new_object = !sameShape(problem, session_.problem);
   session_.problem = problem;
   problem_panel_->setProblem(problem);
-  if (new_hand) {
-    session_.result = {};
-    session_.has_result = false;
-    session_.selected = -1;
-    results_panel_->clear();
-  }
-  updateScene(new_hand || new_object);
+  const bool drawn_changed = updateStaleness();
+  updateScene(new_hand || new_object || drawn_changed);
   updateActions();
+  updateTitle();
   scheduleAutosave();
+}
+
+bool MainWindow::resultsStale() const { return stale_; }
+
+bool MainWindow::updateStaleness() {
+  const bool stale =
+      session_.has_result && problemFingerprint(session_.problem) != result_fingerprint_;
+  const bool changed = stale != stale_;
+  stale_ = stale;
+  stale_banner_->setVisible(stale);
+  results_panel_->setStale(stale);
+  if (!session_.has_result)
+    results_panel_->setUnit(QString::fromStdString(session_.problem.hand->length_unit));
+  if (changed && !stale && result_problem_) {
+    // Back to the problem the grasps solve (undo): the selected one is shown again.
+    results_panel_->showDetails(*result_problem_, results_panel_->solution(session_.selected));
+  }
+  updateCounters();
+  return changed;
+}
+
+void MainWindow::updateCounters() {
+  // Every count the window shows comes from here, so the bar, the line below it and the
+  // status bar cannot disagree.
+  if (solver_->running()) {
+    progress_->setRange(0, std::max(1, live_total_));
+    progress_->setValue(live_done_);
+    progress_->setFormat(tr("%1 / %2 starts").arg(live_done_).arg(live_total_));
+    progress_label_->setText(live_feasible_ > 0 ? tr("Solving: %1 feasible so far, best energy %2")
+                                                      .arg(live_feasible_)
+                                                      .arg(energyText(live_best_energy_))
+                                                : tr("Solving: none feasible so far"));
+    return;
+  }
+  const int requested_now = session_.problem.solver.starts;
+  if (!session_.has_result) {
+    progress_->setRange(0, std::max(1, requested_now));
+    progress_->setValue(0);
+    progress_->setFormat(tr("0 / %1 starts").arg(requested_now));
+    progress_label_->setText(tr("Not solved yet"));
+    return;
+  }
+  const SynthesisStats& st = session_.result.stats;
+  const GraspProblem& solved = result_problem_ ? *result_problem_ : session_.problem;
+  // A run's own request; an interrupted run's autosave counts only what was done.
+  const int requested = std::max(st.starts, solved.solver.starts);
+  progress_->setRange(0, std::max(1, requested));
+  progress_->setValue(std::min(st.starts, requested));
+  progress_->setFormat(st.cancelled ? tr("cancelled at %1 / %2").arg(st.starts).arg(requested)
+                                    : tr("%1 / %2 starts").arg(st.starts).arg(requested));
+  const int listed = results_panel_->count();
+  QString line;
+  if (session_.result.solutions.empty()) {
+    line = tr("None of %1 starts feasible").arg(st.starts);
+    if (listed > 0) line += tr("; listed: the closest attempt");
+  } else {
+    line = tr("%1 of %2 starts feasible, %3 distinct, %4 listed")
+               .arg(st.feasible)
+               .arg(st.starts)
+               .arg(st.distinct)
+               .arg(listed);
+    if (listed < st.distinct)
+      line += tr(" (the %1 of lowest energy: a result keeps at most %2)")
+                  .arg(listed)
+                  .arg(solved.solver.max_solutions);
+  }
+  if (results_from_file_) line += tr("; loaded from file");
+  if (stale_) line += tr("; for an earlier problem");
+  progress_label_->setText(line);
+  progress_label_->setToolTip(line);
+}
+
+int MainWindow::pickingFinger() const { return problem_panel_->pickFinger(); }
+
+void MainWindow::stopPicking() {
+  if (problem_panel_->pickFinger() >= 0) problem_panel_->setPickFinger(-1);
+  view_->unsetCursor();
+  if (stop_picking_action_) stop_picking_action_->setEnabled(false);
+}
+
+void MainWindow::undo() {
+  if (solver_->running()) return;
+  if (problem_panel_->hasErrors()) {
+    // The refused text is the newest change the user sees: it goes first.
+    problem_panel_->revertRefused();
+    statusBar()->showMessage(tr("Refused text taken back"));
+    updateActions();
+    return;
+  }
+  undo_->undo();
+}
+
+void MainWindow::showGettingStarted() {
+  const QString docs = QString(PREHENSILE_DATA_DIR) + "/docs";
+  const auto link = [&](const QString& file, const QString& text) {
+    return QString("<a href='%1'>%2</a>")
+        .arg(QUrl::fromLocalFile(docs + "/" + file).toString(), text.toHtmlEscaped());
+  };
+  const QString html =
+      tr("<h3>Getting started</h3><ol>"
+         "<li><b>Choose a hand and an object</b> in the <i>Problem</i> panel, or open one of "
+         "the shipped problems with <i>File &gt; Open example</i> (example2 is the paper's "
+         "hand pinching an ellipsoid).</li>"
+         "<li><b>Set the contacts</b>: tick the fingers that touch, their friction and "
+         "springs; to place a finger's region, choose it under <i>Pick region for</i> and "
+         "click on the object.</li>"
+         "<li><b>Solve</b> (F5) and compare the grasps listed under <i>Grasps</i>; select one "
+         "to draw it. Save the session with Ctrl+S.</li></ol>"
+         "<p>More: %1, %2, %3.</p>")
+          .arg(link("workbench.md", tr("the workbench")),
+               link("problem-format.md", tr("the problem file")),
+               link("analysis.md", tr("the quality measures")));
+  auto* box =
+      new QMessageBox(QMessageBox::Information, tr("Getting started"), html, QMessageBox::Ok, this);
+  box->setObjectName("gettingStartedBox");
+  box->setTextFormat(Qt::RichText);
+  box->setTextInteractionFlags(Qt::TextBrowserInteraction);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();
+}
+
+void MainWindow::askExportPicture() {
+  QDialog dialog(this);
+  dialog.setWindowTitle(tr("Export picture"));
+  auto* form = new QFormLayout(&dialog);
+  auto* preset = new QComboBox;
+  const QSize view_size = view_->size() * view_->devicePixelRatioF();
+  const QList<QSize> sizes = {view_size,         QSize(1280, 960),  QSize(1920, 1080),
+                              QSize(2560, 1440), QSize(3840, 2160), QSize(1200, 1200)};
+  preset->addItem(tr("as the view (%1 x %2)").arg(view_size.width()).arg(view_size.height()));
+  for (int i = 1; i < sizes.size(); ++i)
+    preset->addItem(tr("%1 x %2").arg(sizes[i].width()).arg(sizes[i].height()));
+  preset->addItem(tr("other (type W x H)"));
+  auto* custom = new QLineEdit(QString("%1x%2").arg(view_size.width()).arg(view_size.height()));
+  custom->setEnabled(false);
+  form->addRow(tr("Size"), preset);
+  form->addRow(tr("W x H"), custom);
+  connect(preset, &QComboBox::currentIndexChanged, custom, [custom, preset, sizes](int i) {
+    custom->setEnabled(i == preset->count() - 1);
+    if (i < sizes.size())
+      custom->setText(QString("%1x%2").arg(sizes[i].width()).arg(sizes[i].height()));
+  });
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  form->addRow(buttons);
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  if (dialog.exec() != QDialog::Accepted) return;
+  const auto size = parseImageSize(custom->text());
+  if (!size) {
+    reportError(tr("Picture size '%1': expected W x H, e.g. 1920x1080, each 16 to %2")
+                    .arg(custom->text())
+                    .arg(GraspView::kMaxExportSide));
+    return;
+  }
+  const QString path =
+      askPath(true, tr("Export picture"), tr("PNG pictures (*.png)"), suggestedFileName("picture"));
+  if (!path.isEmpty()) exportPng(path, *size);
+}
+
+std::optional<QSize> parseImageSize(const QString& text) {
+  static const QRegularExpression re("^\\s*(\\d+)\\s*[xX×*]\\s*(\\d+)\\s*$");
+  const auto m = re.match(text);
+  if (!m.hasMatch()) return std::nullopt;
+  const int w = m.captured(1).toInt(), h = m.captured(2).toInt();
+  if (w < 16 || h < 16 || w > GraspView::kMaxExportSide || h > GraspView::kMaxExportSide)
+    return std::nullopt;
+  return QSize(w, h);
 }
 
 void MainWindow::updateScene(bool refit) {
   if (!session_.problem.hand) return;
-  const GraspSolution* shown = results_panel_->solution(session_.selected);
+  // A grasp of another problem (stale results) would draw a hand through the new object.
+  const GraspSolution* shown = stale_ ? nullptr : results_panel_->solution(session_.selected);
   if (!shown && live_best_) shown = &*live_best_;
   try {
     render::GraspSceneOptions options = results_panel_->sceneOptions();
@@ -619,12 +950,13 @@ void MainWindow::updateScene(bool refit) {
     if (shown) {
       scene = render::buildGraspScene(session_.problem, *shown, options);
     } else {
-      // No grasp yet: the object alone (a solution with no contacts and no hand drawn).
+      // No grasp yet: the object, and the hand at rest beside it.
       GraspSolution none;
       const Eigen::VectorXd zero = Eigen::VectorXd::Zero(session_.problem.hand->dofCount());
       none.q_touching = none.q_grasping = none.q_reference = none.torques = zero;
       options.configurations.clear();
       scene = render::buildGraspScene(session_.problem, none, options);
+      addRestHand(scene, session_.problem);
     }
     if (options.show_regions) addMeshPatchRegions(scene, session_.problem, options.region_alpha);
     view_->setScene(std::move(scene), refit);
@@ -641,17 +973,20 @@ void MainWindow::updateActions() {
   cancel_button_->setEnabled(running);
   cancel_action_->setEnabled(running);
   problem_panel_->setEnabled(!running && session_.problem.hand && !loadingObject());
-  export_solution_action_->setEnabled(session_.has_result);
+  export_solution_action_->setEnabled(session_.has_result && !stale_);
   // The running solve owns a copy of the problem; undoing under it would orphan its results.
-  undo_action_->setEnabled(!running && undo_->canUndo());
+  undo_action_->setEnabled(!running && (undo_->canUndo() || problem_panel_->hasErrors()));
   redo_action_->setEnabled(!running && undo_->canRedo());
 }
 
 void MainWindow::updateTitle() {
-  const QString name = session_path_.isEmpty() ? QString::fromStdString(session_.problem.name)
-                                               : QFileInfo(session_path_).fileName();
-  setWindowTitle(tr("%1[*] — Prehensile").arg(name));
-  setWindowModified(!undo_->isClean());
+  // The problem's name first: it follows the hand and object; the file is where it is kept.
+  const QString name = QString::fromStdString(session_.problem.name);
+  setWindowTitle(
+      session_path_.isEmpty()
+          ? tr("%1[*] — Prehensile").arg(name)
+          : tr("%1 (%2)[*] — Prehensile").arg(name, QFileInfo(session_path_).fileName()));
+  setWindowModified(unsavedChanges());
 }
 
 bool MainWindow::solving() const { return solver_->running(); }
@@ -670,8 +1005,19 @@ void MainWindow::solve() {
     reportError(QString::fromStdString(e.what()));
     return;
   }
+  stopPicking();
   live_best_.reset();
+  solving_problem_ = session_.problem;
+  live_done_ = live_feasible_ = 0;
+  live_total_ = session_.problem.solver.starts;
+  live_best_energy_ = NAN;
+  // The old results go: the list will hold the new run's.
+  session_.result = {};
+  session_.has_result = false;
   session_.selected = -1;
+  stale_ = false;
+  stale_banner_->hide();
+  results_panel_->setStale(false);
   results_panel_->clear();
   log(tr("Solving %1: %2 starts, seed %3")
           .arg(QString::fromStdString(session_.problem.name))
@@ -680,6 +1026,7 @@ void MainWindow::solve() {
   statusBar()->showMessage(tr("Solving..."));
   solver_->start(session_.problem);
   updateActions();
+  updateCounters();
 }
 
 void MainWindow::cancelSolve() {
@@ -703,7 +1050,16 @@ bool MainWindow::openSession(const QString& path) {
   try {
     loaded = parseSession(readTextFile(path.toStdString()), path.toStdString(), searchPaths());
   } catch (const std::exception& e) {
-    reportError(tr("Cannot open the session:\n%1").arg(e.what()));
+    // Which kind of file it is, even when it is too broken to parse: its "format" line.
+    QString kind = tr("the file %1 (a session or problem file was expected)");
+    QFile file(path);
+    if (file.open(QIODevice::ReadOnly)) {
+      const QByteArray head = file.read(4096);
+      if (head.contains("prehensile-session/")) kind = tr("the session file %1");
+      if (head.contains("prehensile-problem/")) kind = tr("the problem file %1");
+    }
+    reportError(
+        tr("Cannot open %1:\n%2").arg(kind.arg(QFileInfo(path).fileName()), humanError(path, e)));
     return false;
   }
   session_path_ = QFileInfo(path).absoluteFilePath();
@@ -716,14 +1072,22 @@ bool MainWindow::openSession(const QString& path) {
 
 bool MainWindow::saveSession(const QString& path) {
   try {
+    Session saved = session_;
+    if (stale_) {
+      // Results of another problem would be read back as this one's: they stay out.
+      saved.result = {};
+      saved.has_result = false;
+      saved.selected = -1;
+    }
     const std::string text =
-        serializeSession(session_, QFileInfo(path).absoluteFilePath().toStdString());
+        serializeSession(saved, QFileInfo(path).absoluteFilePath().toStdString());
     writeTextFileAtomically(path, text);
   } catch (const std::exception& e) {
     reportError(tr("Cannot save the session:\n%1").arg(e.what()));
     return false;
   }
   session_path_ = QFileInfo(path).absoluteFilePath();
+  dirty_ = false;
   undo_->setClean();
   addRecent(session_path_);
   updateTitle();
@@ -741,7 +1105,8 @@ bool MainWindow::openProblem(const QString& path) {
   try {
     loaded.problem = readProblemFile(path.toStdString(), searchPaths());
   } catch (const std::exception& e) {
-    reportError(tr("Cannot open the problem:\n%1").arg(e.what()));
+    reportError(tr("Cannot open the problem file %1:\n%2")
+                    .arg(QFileInfo(path).fileName(), humanError(path, e)));
     return false;
   }
   session_path_.clear();
@@ -771,6 +1136,12 @@ bool MainWindow::exportSolution(const QString& path) {
     reportError(tr("Nothing to export: solve first"));
     return false;
   }
+  if (stale_) {
+    reportError(
+        tr("The grasps were found for the problem before the last edits: solve again, or undo "
+           "the edits, before exporting them"));
+    return false;
+  }
   try {
     writeTextFileAtomically(
         path, serializeSolution(session_.problem, session_.result, PREHENSILE_DATA_DIR));
@@ -783,13 +1154,20 @@ bool MainWindow::exportSolution(const QString& path) {
   return true;
 }
 
-bool MainWindow::exportPng(const QString& path) {
-  const QImage image = view_->grabImage();
-  if (image.isNull() || !image.save(path, "PNG")) {
+bool MainWindow::exportPng(const QString& path, QSize size) {
+  const QImage image = view_->grabImage(size);
+  if (image.isNull()) {
+    reportError(tr("Cannot draw a %1 x %2 picture (at most %3 pixels a side)")
+                    .arg(size.width())
+                    .arg(size.height())
+                    .arg(GraspView::kMaxExportSide));
+    return false;
+  }
+  if (!image.save(path, "PNG")) {
     reportError(tr("Cannot write the picture %1").arg(path));
     return false;
   }
-  log(tr("Exported picture %1").arg(path));
+  log(tr("Exported picture %1 (%2 x %3)").arg(path).arg(image.width()).arg(image.height()));
   statusBar()->showMessage(tr("Exported %1").arg(path));
   return true;
 }
@@ -845,8 +1223,72 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!maybeSave(true)) {
+    event->ignore();
+    return;
+  }
   solver_->cancel();  // the controller's destructor waits for the thread
   event->accept();
+}
+
+bool MainWindow::unsavedChanges() const { return dirty_ || !undo_->isClean(); }
+
+bool MainWindow::maybeSave(bool closing) {
+  if (!unsavedChanges()) return true;
+  QMessageBox::StandardButton answer = QMessageBox::NoButton;
+  if (unsaved_answer_) {
+    answer = unsaved_answer_();
+  } else if (dialogs_) {
+    QMessageBox box(QMessageBox::Warning, tr("Unsaved changes"),
+                    tr("%1 has changes that are not saved. Save them?")
+                        .arg(QString::fromStdString(session_.problem.name)),
+                    QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+    box.setObjectName("unsavedChangesBox");
+    box.setDefaultButton(QMessageBox::Save);
+    answer = static_cast<QMessageBox::StandardButton>(box.exec());
+  } else {
+    // Nobody to ask: nothing is lost, the next start offers the autosave back.
+    if (closing && autosave_ && autosave_->enabled()) {
+      autosaveNow();
+      autosave_->keep();
+    }
+    return true;
+  }
+  if (answer == QMessageBox::Save) {
+    QString path = session_path_;
+    if (path.isEmpty() && dialogs_)
+      path =
+          askPath(true, tr("Save session"), tr("Sessions (*.json)"), suggestedFileName("session"));
+    return !path.isEmpty() && saveSession(path);
+  }
+  if (answer == QMessageBox::Discard) {
+    log(tr("Changes discarded"));
+    return true;  // a clean exit removes the autosave
+  }
+  return false;
+}
+
+bool MainWindow::newSession() {
+  if (solver_->running()) {
+    reportError(tr("Cancel the running solve before starting a new session"));
+    return false;
+  }
+  if (catalog_.entries().empty() || !maybeSave(false)) return false;
+  try {
+    int index = session_.problem.hand ? catalog_.find(session_.problem.hand->sidecar_path) : 0;
+    if (index < 0) index = 0;
+    Session s;
+    s.problem =
+        ProblemPanel::defaultProblem(catalog_.load(index), catalog_.entries()[index].initial_guess);
+    session_path_.clear();
+    setSession(std::move(s), true);
+  } catch (const std::exception& e) {
+    reportError(QString::fromStdString(e.what()));
+    return false;
+  }
+  log(tr("New session: %1").arg(QString::fromStdString(session_.problem.name)));
+  statusBar()->showMessage(tr("New session"));
+  return true;
 }
 
 // Mesh objects.
@@ -944,6 +1386,7 @@ void MainWindow::meshLoaded(const MeshLoadResult& result, const QString& path, b
     if (rescale) problem_panel_->setProblem(session_.problem);
     return;
   }
+  if (!rescale) stopPicking();  // a click now would place a region on the new object unasked
   problem_panel_->setProblem(after);
   pushProblemEdit(
       rescale ? tr("Rescale object") : tr("Open object %1").arg(QFileInfo(path).fileName()), before,
@@ -1016,6 +1459,11 @@ void MainWindow::scheduleAutosave() {
 
 Session MainWindow::sessionForAutosave() const {
   Session s = session_;
+  if (stale_) {
+    s.result = {};
+    s.has_result = false;
+    s.selected = -1;
+  }
   if (solver_->running() && live_best_) {
     // The search so far: its best grasp, flagged as an interrupted run.
     s.result = {};
@@ -1057,6 +1505,8 @@ bool MainWindow::restoreAutosave(const QString& path) {
   }
   session_path_.clear();
   setSession(std::move(loaded), true);
+  dirty_ = true;  // it is in no file but the autosave
+  updateTitle();
   log(tr("Restored the session of a workbench that did not exit cleanly (%1)").arg(path));
   statusBar()->showMessage(tr("Restored the autosaved session"));
   autosaveNow();  // this window owns it now
@@ -1064,13 +1514,18 @@ bool MainWindow::restoreAutosave(const QString& path) {
 }
 
 bool MainWindow::checkAutosave(AutosaveChoice choice) {
-  if (!autosave_ || !autosave_->enabled()) return false;
+  if (!autosave_ || !autosave_->enabled()) {
+    if (choice == AutosaveChoice::kRestore) log(tr("Nothing to restore: autosave is off"));
+    return false;
+  }
   bool restored = false;
+  bool found = false;
   for (const Autosave::Orphan& orphan : autosave_->orphans()) {
     if (!QFileInfo::exists(orphan.session_path)) {
       Autosave::discard(orphan);  // killed before its first autosave
       continue;
     }
+    found = true;
     if (restored) {
       log(tr("Older autosave kept: %1").arg(orphan.session_path));
       continue;
@@ -1103,6 +1558,12 @@ bool MainWindow::checkAutosave(AutosaveChoice choice) {
       log(tr("Discarded the autosaved session %1").arg(orphan.session_path));
     }
     Autosave::discard(orphan);
+  }
+  if (!found && choice == AutosaveChoice::kRestore) {
+    log(tr("Nothing to restore: no autosaved session of a workbench that exited without "
+           "saving is in %1")
+            .arg(autosave_->directory()));
+    statusBar()->showMessage(tr("No autosaved session to restore"));
   }
   return restored;
 }

@@ -6,7 +6,10 @@
 
 #include <QFutureWatcher>
 #include <QMainWindow>
+#include <QMessageBox>
+#include <QSize>
 #include <QStringList>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -35,6 +38,9 @@ class SolveController;
 /// data-only hands, what failed to load, the library versions and the 3D view's renderer.
 QString aboutHtml(const HandCatalog& catalog, const QString& renderer);
 
+/// A picture size typed as "W x H" (or WxH), each side 16 to GraspView::kMaxExportSide.
+std::optional<QSize> parseImageSize(const QString& text);
+
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
@@ -49,7 +55,13 @@ class MainWindow : public QMainWindow {
   bool openProblem(const QString& path);
   bool saveProblem(const QString& path);
   bool exportSolution(const QString& path);
-  bool exportPng(const QString& path);
+  /// The 3D view as a PNG of `size` pixels (empty: the view's own size), legend included.
+  bool exportPng(const QString& path, QSize size = {});
+  /// The file name a save dialog suggests, from the problem's name: kind is "session",
+  /// "problem", "solution" or "picture".
+  QString suggestedFileName(const QString& kind) const;
+  /// File > New: the default problem of the current hand (after asking to save changes).
+  bool newSession();
   /// Starts loading a mesh file as the object, in the background. `unit`: the file's length
   /// unit, "auto" (guessed from its size) or empty with `scale`. objectLoaded() or
   /// errorReported() follows; on an error the session stays as it was. False when it cannot
@@ -76,6 +88,24 @@ class MainWindow : public QMainWindow {
 
   void solve();
   void cancelSolve();
+
+  /// The listed results were found for another problem than the one now edited (an edit
+  /// since the solve); they are greyed and not drawn until the problem matches again
+  /// (undo) or a new solve replaces them.
+  bool resultsStale() const;
+  /// The session has edits or results not saved to a file.
+  bool unsavedChanges() const;
+  /// How closing the window with unsaved changes is answered when dialogs are off (tests);
+  /// without it such a close keeps the autosave for the next start.
+  void setUnsavedChangesAnswer(std::function<QMessageBox::StandardButton()> answer) {
+    unsaved_answer_ = std::move(answer);
+  }
+  /// The finger being picked (one click places its region), or -1.
+  int pickingFinger() const;
+  /// Ends picking (Esc).
+  void stopPicking();
+  /// Undo: first takes back refused text in the problem panel, else the last edit.
+  void undo();
   bool solving() const;
   /// Milliseconds from Cancel to the search returning, for the last cancelled solve.
   double lastCancelLatencyMs() const;
@@ -101,6 +131,8 @@ class MainWindow : public QMainWindow {
   QLabel* progressLabel() const { return progress_label_; }
   QPushButton* solveButton() const { return solve_button_; }
   QPushButton* cancelButton() const { return cancel_button_; }
+  QLabel* staleBanner() const { return stale_banner_; }
+  QAction* undoAction() const { return undo_action_; }
   QPlainTextEdit* logPanel() const { return log_; }
   QUndoStack* undoStack() const { return undo_; }
   /// Re-applies a problem state (undo and redo).
@@ -129,10 +161,23 @@ class MainWindow : public QMainWindow {
   void updateScene(bool refit);
   void updateActions();
   void updateTitle();
+  /// Progress bar, the line below it and the status bar, from one place: the running
+  /// solve's counts, else the results' own statistics.
+  void updateCounters();
+  /// Marks the results stale or current after the problem changed; true when that changed.
+  bool updateStaleness();
+  /// Asks whether to save unsaved changes; false when the user cancels (or the save fails).
+  bool maybeSave(bool closing);
+  void showGettingStarted();
+  void askExportPicture();
+  /// A message for people from a reader's exception: library prefixes gone, the file's own
+  /// path (named in the heading) left out, long dumps cut.
+  QString humanError(const QString& path, const std::exception& e) const;
   void addRecent(const QString& path);
   void rebuildRecentMenu();
   ProblemSearchPaths searchPaths() const;
-  QString askPath(bool save, const QString& title, const QString& filter);
+  QString askPath(bool save, const QString& title, const QString& filter,
+                  const QString& suggested = {});
   void askObject();
   /// Asks for the unit of a mesh file (the hand's unit, metres, millimetres...); empty when
   /// cancelled; "auto" when dialogs are off.
@@ -157,6 +202,18 @@ class MainWindow : public QMainWindow {
   Session session_;
   QString session_path_;
   std::optional<GraspSolution> live_best_;  // best grasp of the running solve
+  // The problem the results were found for (its fingerprint: the problem file without the
+  // name and the search settings), and where they came from.
+  std::string result_fingerprint_;
+  std::optional<GraspProblem> result_problem_;
+  bool results_from_file_ = false;
+  bool stale_ = false;  // the results were found for another problem than the one edited
+  // Unsaved things the undo stack does not know of: a solve's results, a restored session.
+  bool dirty_ = false;
+  GraspProblem solving_problem_;  // what the running solve solves
+  double live_best_energy_ = 0.0;
+  std::function<QMessageBox::StandardButton()> unsaved_answer_;
+  int live_total_ = 0;
   bool dialogs_ = true;
   bool redraw_pending_ = false;
 
@@ -182,6 +239,8 @@ class MainWindow : public QMainWindow {
   QAction* cancel_action_ = nullptr;
   QAction* export_solution_action_ = nullptr;
   QAction* undo_action_ = nullptr;
+  QAction* stop_picking_action_ = nullptr;
+  QLabel* stale_banner_ = nullptr;
   QAction* redo_action_ = nullptr;
 };
 

@@ -1,9 +1,12 @@
 #include "problem_panel.hpp"
 
+#include <QAbstractSpinBox>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QEvent>
 #include <QFormLayout>
+#include <QGridLayout>
 #include <QGroupBox>
 #include <QHeaderView>
 #include <QLabel>
@@ -43,6 +46,49 @@ QString formatList(const double* v, int n) {
   return parts.join(' ');
 }
 
+// Fields show 4 significant digits; the exact value is kept behind them (and in the tooltip),
+// so a field read back untouched gives the exact value, not the rounded one.
+constexpr int kExactRole = Qt::UserRole + 7;
+constexpr int kShownRole = Qt::UserRole + 8;
+
+QString shortNumber(double v) {
+  QString text = QString::number(v, 'g', 4);
+  // 12345 reads better than 1.234e+04; tiny and huge numbers keep the exponent.
+  if (text.contains('e') && std::abs(v) >= 1.0 && std::abs(v) < 1e9)
+    text = QString::number(v, 'f', 0);
+  return text;
+}
+
+QString shortList(const double* v, int n) {
+  QStringList parts;
+  for (int i = 0; i < n; ++i) parts << shortNumber(v[i]);
+  return parts.join(' ');
+}
+
+void setNumbers(QTableWidgetItem* item, const double* v, int n) {
+  const QString shown = shortList(v, n), exact = formatList(v, n);
+  item->setData(kExactRole, exact);
+  item->setData(kShownRole, shown);
+  item->setText(shown);
+  item->setToolTip(shown == exact ? QString() : exact);
+}
+
+void setNumbers(QLineEdit* edit, const double* v, int n) {
+  const QString shown = shortList(v, n), exact = formatList(v, n);
+  edit->setProperty("exactText", exact);
+  edit->setProperty("shownText", shown);
+  edit->setText(shown);
+  edit->setToolTip(shown == exact ? QString() : exact);
+}
+
+// The text a field stands for: its exact value while the rounded text is untouched.
+QString fieldText(const QLineEdit* edit) {
+  const QVariant shown = edit->property("shownText");
+  return shown.isValid() && shown.toString() == edit->text()
+             ? edit->property("exactText").toString()
+             : edit->text();
+}
+
 std::optional<std::vector<double>> parseList(const QString& text) {
   std::vector<double> values;
   for (const QString& part : text.split(QRegularExpression("[\\s,;]+"), Qt::SkipEmptyParts)) {
@@ -56,7 +102,10 @@ std::optional<std::vector<double>> parseList(const QString& text) {
 
 QString text(const QTableWidget* table, int row, int column) {
   const QTableWidgetItem* item = table->item(row, column);
-  return item ? item->text() : QString();
+  if (!item) return {};
+  const QVariant shown = item->data(kShownRole);
+  return shown.isValid() && shown.toString() == item->text() ? item->data(kExactRole).toString()
+                                                             : item->text();
 }
 
 bool checked(const QTableWidget* table, int row, int column) {
@@ -67,6 +116,12 @@ bool checked(const QTableWidget* table, int row, int column) {
 QTableWidgetItem* textItem(const QString& text, bool editable = true) {
   auto* item = new QTableWidgetItem(text);
   if (!editable) item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+  return item;
+}
+
+QTableWidgetItem* numberItem(const double* v, int n, bool editable = true) {
+  auto* item = textItem({}, editable);
+  setNumbers(item, v, n);
   return item;
 }
 
@@ -82,7 +137,10 @@ void markCell(QTableWidget* table, int row, int column, const QString& message) 
   QTableWidgetItem* item = table->item(row, column);
   if (!item) return;
   item->setBackground(message.isEmpty() ? QBrush() : QBrush(QColor(255, 205, 205)));
-  item->setToolTip(message);
+  const QString exact = item->data(kExactRole).toString();
+  item->setToolTip(!message.isEmpty()                           ? message
+                   : exact != item->data(kShownRole).toString() ? exact
+                                                                : QString());
 }
 
 double unitsPerMetre(const std::string& unit) {
@@ -105,7 +163,7 @@ GraspProblem ProblemPanel::defaultProblem(std::shared_ptr<const HandModel> hand,
                                           InitialGuessFunction initial_guess) {
   GraspProblem p;
   p.initial_guess = std::move(initial_guess);
-  p.name = hand->name;
+  p.name = hand->name + (hand->planar ? "-ellipse" : "-ellipsoid");
   const double k = unitsPerMetre(hand->length_unit);
   // The paper's objects, scaled to the hand's unit: a planar hand gets Example 1's ellipse
   // (0.8 x 0.7 cm), a spatial one Example 2's ellipsoid (60 x 40 x 20 mm).
@@ -186,13 +244,16 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   pick_slider_->setToolTip(pick_radius_->toolTip());
   pick_slider_->setMinimumWidth(40);
   pick_unit_ = new QLabel;
+  // Two short rows rather than one long one: the panel must fit a narrow dock.
   pick_row->addWidget(new QLabel(tr("Pick region for")));
-  pick_row->addWidget(pick_finger_);
-  pick_row->addWidget(new QLabel(tr("size")));
-  pick_row->addWidget(pick_radius_);
-  pick_row->addWidget(pick_unit_);
-  pick_row->addWidget(pick_slider_, 1);
+  pick_row->addWidget(pick_finger_, 1);
+  auto* size_row = new QHBoxLayout;
+  size_row->addWidget(new QLabel(tr("size")));
+  size_row->addWidget(pick_radius_);
+  size_row->addWidget(pick_unit_);
+  size_row->addWidget(pick_slider_, 1);
   contact_layout->addLayout(pick_row);
+  contact_layout->addLayout(size_row);
   contact_layout->addWidget(contact_error_);
   layout->addWidget(contact_box, 1);
 
@@ -209,7 +270,7 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   layout->addWidget(joint_box, 2);
 
   auto* search_box = new QGroupBox(tr("Search"));
-  auto* search_layout = new QHBoxLayout(search_box);
+  auto* search_layout = new QGridLayout(search_box);
   starts_ = new QSpinBox;
   starts_->setRange(1, 100000);
   threads_ = new QSpinBox;
@@ -217,17 +278,23 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   threads_->setSpecialValueText(tr("all cores"));
   seed_ = new QSpinBox;
   seed_->setRange(0, std::numeric_limits<int>::max());
-  search_layout->addWidget(new QLabel(tr("Starts")));
-  search_layout->addWidget(starts_);
-  search_layout->addWidget(new QLabel(tr("Threads")));
-  search_layout->addWidget(threads_);
-  search_layout->addWidget(new QLabel(tr("Seed")));
-  search_layout->addWidget(seed_);
+  search_layout->addWidget(new QLabel(tr("Starts")), 0, 0);
+  search_layout->addWidget(starts_, 0, 1);
+  search_layout->addWidget(new QLabel(tr("Threads")), 0, 2);
+  search_layout->addWidget(threads_, 0, 3);
+  search_layout->addWidget(new QLabel(tr("Seed")), 1, 0);
+  search_layout->addWidget(seed_, 1, 1);
+  search_layout->setColumnStretch(1, 1);
+  search_layout->setColumnStretch(3, 1);
   layout->addWidget(search_box);
 
   problem_error_ = errorLabel();
   layout->addWidget(problem_error_);
 
+  for (QWidget* w :
+       std::initializer_list<QWidget*>{hand_combo_, object_type_, pick_finger_, pick_radius_,
+                                       pick_slider_, starts_, threads_, seed_})
+    guardWheel(w);
   fillHandCombo();
   connect(pick_finger_, &QComboBox::currentIndexChanged, this, [this] {
     if (!filling_) emit pickingChanged(pickFinger());
@@ -247,6 +314,24 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   for (QSpinBox* spin : {starts_, threads_, seed_}) {
     connect(spin, &QSpinBox::valueChanged, this, [this] { rebuild(tr("Edit search settings")); });
   }
+}
+
+void ProblemPanel::guardWheel(QWidget* widget) {
+  widget->setFocusPolicy(Qt::StrongFocus);
+  widget->installEventFilter(this);
+}
+
+bool ProblemPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() == QEvent::Wheel) {
+    auto* widget = qobject_cast<QWidget*>(watched);
+    if (widget && !widget->hasFocus()) {
+      // Ignored and filtered: QApplication passes an ignored wheel event on to the parents,
+      // so the scroll area under the field scrolls.
+      event->ignore();
+      return true;
+    }
+  }
+  return QWidget::eventFilter(watched, event);
 }
 
 void ProblemPanel::fillHandCombo() {
@@ -316,9 +401,9 @@ void ProblemPanel::fillObject() {
     dims_form_->addRow(tr("file"), file);
     dims_form_->addRow(tr("size"), new QLabel(tr("%1 triangles, %2 x %3 x %4 %5")
                                                   .arg(st.triangles)
-                                                  .arg(formatNumber(st.bounds.sizes().x()))
-                                                  .arg(formatNumber(st.bounds.sizes().y()))
-                                                  .arg(formatNumber(st.bounds.sizes().z()))
+                                                  .arg(shortNumber(st.bounds.sizes().x()))
+                                                  .arg(shortNumber(st.bounds.sizes().y()))
+                                                  .arg(shortNumber(st.bounds.sizes().z()))
                                                   .arg(unit)));
     mesh_unit_ = new QComboBox;
     mesh_unit_->setObjectName("meshUnit");
@@ -341,8 +426,8 @@ void ProblemPanel::fillObject() {
     for (const MeshRegion& r : spec.regions) {
       regions << tr("%1: centre (%2, %3, %4), radius %5")
                      .arg(QString::fromStdString(r.name))
-                     .arg(formatNumber(r.center.x()), formatNumber(r.center.y()),
-                          formatNumber(r.center.z()), formatNumber(r.radius));
+                     .arg(shortNumber(r.center.x()), shortNumber(r.center.y()),
+                          shortNumber(r.center.z()), shortNumber(r.radius));
     }
     auto* region_label = new QLabel(regions.join('\n'));
     region_label->setObjectName("meshRegions");
@@ -366,7 +451,8 @@ void ProblemPanel::fillObject() {
     return;
   }
   for (const auto& [name, values] : problem_.object->parameters()) {
-    auto* edit = new QLineEdit(formatList(values.data(), int(values.size())));
+    auto* edit = new QLineEdit;
+    setNumbers(edit, values.data(), int(values.size()));
     edit->setObjectName(QString::fromStdString("dim_" + name));
     const bool lengths = name != "exponents";
     dims_form_->addRow(QString::fromStdString(name) + (lengths ? " [" + unit + "]" : QString()),
@@ -423,15 +509,16 @@ void ProblemPanel::fillContacts() {
     model->setCurrentText(QString::fromStdString(std::string(toString(spec.model))));
     connect(model, &QComboBox::currentIndexChanged, this,
             [this] { rebuild(tr("Change contact model")); });
+    guardWheel(model);
     contacts_->setCellWidget(f, kModel, model);
-    contacts_->setItem(f, kFriction, textItem(formatNumber(spec.friction)));
+    contacts_->setItem(f, kFriction, numberItem(&spec.friction, 1));
     contacts_->setItem(f, kAlign, checkItem(spec.align_normal));
     contacts_->setItem(f, kWhole, checkItem(whole));
     contacts_->setItem(f, kPatch, textItem(QString::number(spec.patch)));
-    contacts_->setItem(f, kLower, textItem(formatList(spec.region.lower.data(), dims), !whole));
-    contacts_->setItem(f, kUpper, textItem(formatList(spec.region.upper.data(), dims), !whole));
+    contacts_->setItem(f, kLower, numberItem(spec.region.lower.data(), dims, !whole));
+    contacts_->setItem(f, kUpper, numberItem(spec.region.upper.data(), dims, !whole));
     contacts_->setItem(f, kStiffness,
-                       textItem(formatList(spec.stiffness.data(), int(spec.stiffness.size()))));
+                       numberItem(spec.stiffness.data(), int(spec.stiffness.size())));
   }
 }
 
@@ -444,9 +531,9 @@ void ProblemPanel::fillJoints() {
                                       tr("τ min [N·%1]").arg(unit), tr("τ max [N·%1]").arg(unit)});
   for (int d = 0; d < hand.dofCount(); ++d) {
     joints_->setItem(d, 0, textItem(QString::fromStdString(hand.dof_names[d]), false));
-    joints_->setItem(d, kJointStiffness, textItem(formatNumber(problem_.joint_stiffness[d])));
-    joints_->setItem(d, kTorqueMin, textItem(formatNumber(problem_.torque_min[d])));
-    joints_->setItem(d, kTorqueMax, textItem(formatNumber(problem_.torque_max[d])));
+    joints_->setItem(d, kJointStiffness, numberItem(&problem_.joint_stiffness[d], 1));
+    joints_->setItem(d, kTorqueMin, numberItem(&problem_.torque_min[d], 1));
+    joints_->setItem(d, kTorqueMax, numberItem(&problem_.torque_max[d], 1));
   }
 }
 
@@ -537,6 +624,7 @@ void ProblemPanel::fillPickFingers() {
   pick_slider_->setValue(int(
       std::lround(std::log(pick_radius_->value() / (0.002 * r)) / std::log(500.0) * kSliderSteps)));
   last_pick_.clear();
+  last_picked_ = -1;
 }
 
 int ProblemPanel::pickFinger() const { return pick_finger_->currentIndex() - 1; }
@@ -554,7 +642,8 @@ void ProblemPanel::radiusChanged() {
   pick_slider_->setValue(int(
       std::lround(std::log(pick_radius_->value() / (0.002 * r)) / std::log(500.0) * kSliderSteps)));
   filling_ = false;
-  const int finger = pickFinger();
+  // After a one-shot pick, picking is off and the size resizes the region just picked.
+  const int finger = pickFinger() >= 0 ? pickFinger() : last_picked_;
   const auto it = last_pick_.find(finger);
   if (it == last_pick_.end()) return;
   resizing_ = true;
@@ -612,6 +701,7 @@ bool ProblemPanel::applyPick(int finger, const SurfaceHit& hit) {
   setProblem(after);
   last_pick_ = picks;
   last_pick_[finger] = hit;
+  last_picked_ = finger;
   emit edited((resizing_ ? tr("Resize region for %1") : tr("Pick region for %1")).arg(name), before,
               problem_);
   return true;
@@ -632,7 +722,7 @@ void ProblemPanel::rebuild(const QString& what) {
   // Object.
   std::vector<std::pair<std::string, std::vector<double>>> dims;
   for (const auto& [name, edit] : dims_) {
-    const auto values = parseList(edit->text());
+    const auto values = parseList(fieldText(edit));
     if (!values || values->empty()) {
       object_errors << tr("%1: expected numbers").arg(QString::fromStdString(name));
     } else {
@@ -678,8 +768,8 @@ void ProblemPanel::rebuild(const QString& what) {
     }
     if (whole) {
       c.region = domain;
-      contacts_->item(f, kLower)->setText(formatList(domain.lower.data(), pdims));
-      contacts_->item(f, kUpper)->setText(formatList(domain.upper.data(), pdims));
+      setNumbers(contacts_->item(f, kLower), domain.lower.data(), pdims);
+      setNumbers(contacts_->item(f, kUpper), domain.upper.data(), pdims);
     } else {
       const auto lower = parseList(text(contacts_, f, kLower));
       const auto upper = parseList(text(contacts_, f, kUpper));
@@ -708,7 +798,7 @@ void ProblemPanel::rebuild(const QString& what) {
       std::vector<double> k = *stiffness;
       if (int(k.size()) != springs) {
         k.resize(springs, k.front());
-        contacts_->item(f, kStiffness)->setText(formatList(k.data(), springs));
+        setNumbers(contacts_->item(f, kStiffness), k.data(), springs);
       }
       c.stiffness = Eigen::Map<const Eigen::VectorXd>(k.data(), springs);
       if (!(c.stiffness.minCoeff() > 0.0)) refuse(kStiffness, tr("stiffness must be > 0"));

@@ -52,6 +52,10 @@ class ProblemPanel : public QWidget {
   /// Sets finger `finger`'s region around `hit` (see picking.hpp) with pickRadius(), ticks the
   /// finger and emits edited(); false (with the message shown) when the region is refused.
   bool applyPick(int finger, const SurfaceHit& hit);
+  /// Shows problem() again, taking back text that was refused (undo of a refused edit).
+  void revertRefused() { setProblem(problem_); }
+  /// Renames the current problem (the window names it after its hand and object).
+  void setProblemName(const std::string& name) { problem_.name = name; }
   /// Message of the last refused pick.
   QString pickError() const { return pick_error_; }
 
@@ -80,6 +84,11 @@ class ProblemPanel : public QWidget {
   };
   enum JointColumn { kJointStiffness = 1, kTorqueMin, kTorqueMax };
 
+ protected:
+  /// Spin boxes, combo boxes and sliders take the wheel only when focused, so that the wheel
+  /// scrolls the panel instead of changing the field under the cursor.
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  signals:
   /// The problem changed through the widgets; `what` names the edit (for undo).
   void edited(const QString& what, const prehensile::GraspProblem& before,
@@ -104,6 +113,7 @@ class ProblemPanel : public QWidget {
   void setFieldErrors(QLabel* label, const QStringList& messages);
   void fillPickFingers();
   void radiusChanged();
+  void guardWheel(QWidget* widget);
 
   const HandCatalog& catalog_;
   GraspProblem problem_;
@@ -134,6 +144,7 @@ class ProblemPanel : public QWidget {
   QString pick_error_;
   bool resizing_ = false;                // applyPick from a radius change
   std::map<int, SurfaceHit> last_pick_;  // per finger, so a new radius re-centres on it
+  int last_picked_ = -1;                 // the finger a new size resizes once picking has ended
 };
 
 /// Shortest text that reads back to exactly `v` (so re-reading untouched fields changes nothing).

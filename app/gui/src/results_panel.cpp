@@ -14,6 +14,7 @@
 #include <QTableWidget>
 #include <QTextBrowser>
 #include <QTimer>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <cmath>
 
@@ -186,7 +187,19 @@ ResultsPanel::ResultsPanel(QWidget* parent) : QWidget(parent) {
     toggles_[i] = new QCheckBox(tr(names[i]));
     toggles_[i]->setChecked(true);
     toggles->addWidget(toggles_[i]);
-    connect(toggles_[i], &QCheckBox::toggled, this, &ResultsPanel::sceneOptionsChanged);
+    connect(toggles_[i], &QCheckBox::toggled, this, [this] {
+      if (!soloing_) emit sceneOptionsChanged();
+    });
+    if (i < 3) {
+      // Solo: this configuration alone, one click (the three hands often overlap).
+      solo_[i] = new QToolButton;
+      solo_[i]->setText(tr("only"));
+      solo_[i]->setObjectName(QString("solo_%1").arg(names[i]));
+      solo_[i]->setToolTip(tr("Show the %1 hand alone").arg(tr(names[i])));
+      solo_[i]->setAutoRaise(true);
+      toggles->addWidget(solo_[i]);
+      connect(solo_[i], &QToolButton::clicked, this, [this, i] { solo(i); });
+    }
   }
   toggles->addStretch();
   toggles->addWidget(new QLabel(tr("Rank by")));
@@ -221,6 +234,7 @@ ResultsPanel::ResultsPanel(QWidget* parent) : QWidget(parent) {
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->setSortingEnabled(true);
+  setUnit(tr("unit"));
   details_ = new QTextBrowser;
   details_->setObjectName("graspDetails");
   splitter->addWidget(table_);
@@ -236,6 +250,13 @@ ResultsPanel::ResultsPanel(QWidget* parent) : QWidget(parent) {
 }
 
 ResultsPanel::~ResultsPanel() { stopQualities(); }
+
+void ResultsPanel::solo(int configuration) {
+  soloing_ = true;  // one redraw for the three changes
+  for (int i = 0; i < 3; ++i) toggles_[i]->setChecked(i == configuration);
+  soloing_ = false;
+  emit sceneOptionsChanged();
+}
 
 void ResultsPanel::stopQualities() {
   if (quality_cancel_) quality_cancel_->store(true);
@@ -404,11 +425,7 @@ void ResultsPanel::setResult(const GraspProblem& problem, const SynthesisResult&
   updateRanks();
   table_->setSortingEnabled(true);
   table_->sortByColumn(kRank, Qt::AscendingOrder);  // best first, whatever was sorted before
-  const QString unit = QString::fromStdString(problem.hand->length_unit);
-  const int labels[] = {kEnergy, kClearance, kTorque, kStiffness};
-  const QString texts[] = {tr("Energy [N·%1]").arg(unit), tr("Clearance [%1]").arg(unit),
-                           tr("max |τ| [N·%1]").arg(unit), tr("Stiffness [N/%1]").arg(unit)};
-  for (int k = 0; k < 4; ++k) table_->horizontalHeaderItem(labels[k])->setText(texts[k]);
+  setUnit(QString::fromStdString(problem.hand->length_unit));
   filling_ = false;
   // Started once the caller's handler has returned (selection, drawing), so that the list
   // shows before the worker takes a core.
@@ -417,6 +434,20 @@ void ResultsPanel::setResult(const GraspProblem& problem, const SynthesisResult&
   QTimer::singleShot(0, this, [this, generation, problem] {
     if (generation == generation_) startQualities(problem);
   });
+}
+
+void ResultsPanel::setUnit(const QString& unit) {
+  const int labels[] = {kEnergy, kClearance, kTorque, kStiffness};
+  const QString texts[] = {tr("Energy [N·%1]").arg(unit), tr("Clearance [%1]").arg(unit),
+                           tr("max |τ| [N·%1]").arg(unit), tr("Stiffness [N/%1]").arg(unit)};
+  for (int k = 0; k < 4; ++k) table_->horizontalHeaderItem(labels[k])->setText(texts[k]);
+}
+
+void ResultsPanel::setStale(bool stale) {
+  stale_ = stale;
+  // Disabled: greyed, and no row can be chosen to draw a grasp of another problem.
+  table_->setEnabled(!stale);
+  if (stale) details_->clear();
 }
 
 int ResultsPanel::selectedIndex() const {

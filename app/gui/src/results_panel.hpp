@@ -20,6 +20,7 @@ class QCheckBox;
 class QComboBox;
 class QTableWidget;
 class QTextBrowser;
+class QToolButton;
 
 namespace prehensile::gui {
 
@@ -49,6 +50,11 @@ class ResultsPanel : public QWidget {
   /// Lists listedSolutions(result) for `problem`; nothing is selected afterwards.
   void setResult(const GraspProblem& problem, const SynthesisResult& result);
   void clear();
+  /// The units in the column headers: the length unit of the hand the grasps are for.
+  void setUnit(const QString& length_unit);
+  /// Greys the list (the grasps were found for another problem than the one now edited).
+  void setStale(bool stale);
+  bool stale() const { return stale_; }
   /// Index into the listed solutions (the list's own order, not the sorted rows), or -1.
   int selectedIndex() const;
   void select(int index);
@@ -72,6 +78,9 @@ class ResultsPanel : public QWidget {
   QTableWidget* table() const { return table_; }
   QComboBox* rankCombo() const { return rank_by_; }
   QTextBrowser* details() const { return details_; }
+  /// Shows configuration `configuration` (touching 0, grasping 1, reference 2) alone.
+  void solo(int configuration);
+  QToolButton* soloButton(int i) const { return solo_[i]; }
   QCheckBox* toggle(int i) const {
     return toggles_[i];
   }  ///< touching, grasping, reference, forces, cones
@@ -93,9 +102,12 @@ class ResultsPanel : public QWidget {
   QComboBox* rank_by_ = nullptr;
   QTextBrowser* details_ = nullptr;
   QCheckBox* toggles_[5] = {};
+  QToolButton* solo_[3] = {};
+  bool soloing_ = false;
   std::vector<GraspSolution> solutions_;
   std::vector<std::optional<GraspQuality>> qualities_;
   bool filling_ = false;
+  bool stale_ = false;
   bool quality_pending_ = false;
   int generation_ = 0;
   std::thread quality_thread_;
