@@ -114,14 +114,28 @@ std::vector<Eigen::Isometry3d> linkPoses(const HandModel& hand, const Eigen::Iso
 }
 
 // `skip[l]`: link l is already drawn at this very pose by an earlier configuration.
+// `shrink[l]` (empty: 1 for all): link l's shapes drawn that much smaller about their own
+// centres.
 void placeHand(Scene& scene, const HandGeometry& geometry,
                const std::vector<Eigen::Isometry3d>& X_WL, const std::vector<bool>& skip,
-               const Color& color, const std::string& group) {
+               const Color& color, const std::string& group,
+               const std::vector<double>& shrink = {}) {
   for (const auto& part : geometry.parts) {
     if (!skip.empty() && skip[part.link]) continue;
     MeshInstance instance;
     instance.mesh = part.mesh;
     instance.X_WM = (X_WL[part.link] * part.X_LS).matrix();
+    const double k = shrink.empty() ? 1.0 : shrink[part.link];
+    if (k != 1.0) {
+      Bounds box;
+      for (const Eigen::Vector3f& p : scene.meshes[part.mesh].positions)
+        box.extend(p.cast<double>());
+      if (!box.empty()) {
+        const Eigen::Vector3d c = box.center();
+        instance.X_WM =
+            instance.X_WM * Eigen::Translation3d(c) * Eigen::Scaling(k) * Eigen::Translation3d(-c);
+      }
+    }
     instance.color = color;
     instance.group = group;
     scene.instances.push_back(std::move(instance));
@@ -232,6 +246,26 @@ Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
   // drawn once, in the first configuration's colour, instead of as a muddle of blended copies.
   std::vector<std::vector<Eigen::Isometry3d>> drawn(hand.links.size());
   const double same_tolerance = 1e-9 * std::max(1.0, solution.X_WP.translation().norm());
+  const auto same = [&](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff() <= same_tolerance;
+  };
+  // The touching and grasping hands nearly coincide: a slightly smaller touching copy sits
+  // inside the grasping one instead of fighting it for depth pixel by pixel. Only links that
+  // move between the two shrink (one drawn once, the palm, keeps its size).
+  std::vector<double> touching_shrink;
+  const bool both = std::find(options.configurations.begin(), options.configurations.end(),
+                              HandConfiguration::kGrasping) != options.configurations.end() &&
+                    std::find(options.configurations.begin(), options.configurations.end(),
+                              HandConfiguration::kTouching) != options.configurations.end();
+  if (both && options.touching_scale != 1.0 && solution.q_grasping.size() == hand.dofCount() &&
+      solution.q_touching.size() == hand.dofCount()) {
+    const auto touching = linkPoses(hand, solution.X_WP, solution.q_touching, "touching");
+    const auto grasping = linkPoses(hand, solution.X_WP, solution.q_grasping, "grasping");
+    touching_shrink.assign(touching.size(), 1.0);
+    for (std::size_t l = 0; l < touching.size(); ++l) {
+      if (!same(touching[l], grasping[l])) touching_shrink[l] = options.touching_scale;
+    }
+  }
   for (HandConfiguration configuration : options.configurations) {
     const int index = static_cast<int>(configuration);
     if (shown[index]) continue;
@@ -244,15 +278,14 @@ Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
     const auto X_WL = linkPoses(hand, solution.X_WP, q, group);
     std::vector<bool> skip(X_WL.size(), false);
     for (std::size_t l = 0; l < X_WL.size(); ++l) {
-      for (const auto& earlier : drawn[l]) {
-        skip[l] = skip[l] ||
-                  (earlier.matrix() - X_WL[l].matrix()).cwiseAbs().maxCoeff() <= same_tolerance;
-      }
+      for (const auto& earlier : drawn[l]) skip[l] = skip[l] || same(earlier, X_WL[l]);
       if (!skip[l]) drawn[l].push_back(X_WL[l]);
     }
     Color color = configurationColor(configuration);
     color.a = options.configuration_alpha[index];
-    placeHand(scene, geometry, X_WL, skip, color, group);
+    placeHand(
+        scene, geometry, X_WL, skip, color, group,
+        configuration == HandConfiguration::kTouching ? touching_shrink : std::vector<double>{});
     scene.legend.push_back({group, color});
   }
 

@@ -35,6 +35,11 @@ struct GraspSceneOptions {
   /// Alpha per configuration, indexed by HandConfiguration. The reference hand usually sits
   /// inside the object, so it is the most transparent.
   std::array<float, 3> configuration_alpha = {1.0f, 0.6f, 0.35f};
+  /// When both are drawn, the touching hand's moving links are drawn this much smaller about
+  /// each shape's centre: the two configurations nearly coincide, and a slightly smaller copy
+  /// inside the grasping hand reads as one hand tinted dark where they agree, instead of
+  /// black and green fighting for depth in facet-sized patches. 1: same size.
+  double touching_scale = 0.97;
   bool show_object = true;
   float object_alpha = 0.55f;  ///< 1: opaque.
   Color object_color{0.93f, 0.62f, 0.32f, 1.0f};
