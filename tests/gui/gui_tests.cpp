@@ -1144,6 +1144,28 @@ class GuiTests : public QObject {
     }
   }
 
+  void anInfeasibleRunSaysWhyUnderTheBar() {
+    MainWindow window;
+    window.setDialogsEnabled(false);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    // The planar hand's defaults ask for the paper's printed minimum torque, which no grasp
+    // of the ellipse meets.
+    QComboBox* hands = window.problemPanel()->handCombo();
+    const int planar = hands->findText("planar_two_finger", Qt::MatchStartsWith);
+    QVERIFY(planar >= 0);
+    hands->setCurrentIndex(planar);
+    window.problemPanel()->startsSpin()->setValue(4);
+    window.problemPanel()->threadsSpin()->setValue(2);
+    QVERIFY(solveAndWait(window));
+    QVERIFY(window.session().result.solutions.empty());
+    const std::string& why = window.session().result.diagnosis.summary;
+    QVERIFY(!why.empty());
+    const QString line = window.progressLabel()->text();
+    QVERIFY2(line.startsWith("None of 4 starts feasible"), qPrintable(line));
+    QVERIFY2(line.contains(QString::fromStdString(why)), qPrintable(line));
+  }
+
   void screenshotAfterASolveMatchesTheGolden() {
     auto window = example2Window(4);
     QVERIFY(window);

@@ -215,6 +215,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   left_layout->addLayout(solve_row);
   progress_label_ = new QLabel(tr("Not solved yet"));
   progress_label_->setObjectName("progressLabel");
+  progress_label_->setWordWrap(true);
   left_layout->addWidget(progress_label_);
   auto* left_dock = new QDockWidget(tr("Problem"), this);
   left_dock->setObjectName("problemDock");
@@ -825,6 +826,9 @@ void MainWindow::updateCounters() {
   if (session_.result.solutions.empty()) {
     line = tr("None of %1 starts feasible").arg(st.starts);
     if (listed > 0) line += tr("; listed: the closest attempt");
+    // The whole diagnosis here: the status bar cuts a long one to its width.
+    if (!session_.result.diagnosis.summary.empty())
+      line += ". " + QString::fromStdString(session_.result.diagnosis.summary);
   } else {
     line = tr("%1 of %2 starts feasible, %3 distinct, %4 listed")
                .arg(st.feasible)
