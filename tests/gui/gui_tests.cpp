@@ -1166,6 +1166,34 @@ class GuiTests : public QObject {
     QVERIFY2(line.contains(QString::fromStdString(why)), qPrintable(line));
   }
 
+  void theGraspIsFramedWholeAndBesideTheLegend() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QVERIFY(solveAndWait(*window));
+    // A narrow view: framed on the whole picture, the grasp would reach under the legend.
+    window->resize(900, 860);
+    QTest::qWait(100);
+    GraspView* view = window->view();
+    view->fitToScene();
+    QWidget* legend = nullptr;
+    for (QWidget* child : view->findChildren<QWidget*>(QString(), Qt::FindDirectChildrenOnly))
+      legend = child->isVisible() ? child : legend;
+    QVERIFY(legend);
+    const QRect covered = legend->geometry();
+    int inside = 0, under_legend = 0, points = 0;
+    for (const Eigen::Vector3d& p : render::framingPoints(view->scene())) {
+      const auto pixel = render::projectToPixel(view->camera(), view->width(), view->height(), p);
+      QVERIFY(pixel);
+      ++points;
+      inside += pixel->x() >= 0 && pixel->x() < view->width() && pixel->y() >= 0 &&
+                pixel->y() < view->height();
+      under_legend += covered.contains(QPoint(int(pixel->x()), int(pixel->y())));
+    }
+    QVERIFY(points > 100);
+    QCOMPARE(inside, points);   // the whole hand and object in the picture
+    QCOMPARE(under_legend, 0);  // none of it under the legend
+  }
+
   void screenshotAfterASolveMatchesTheGolden() {
     auto window = example2Window(4);
     QVERIFY(window);

@@ -153,9 +153,27 @@ void GraspView::fitToScene() {
   const auto points = render::framingPoints(scene_);
   if (!points.empty()) {
     const double aspect = height() > 0 ? double(width()) / height() : 4.0 / 3.0;
-    const render::Camera c = render::framePoints(points, forward(), up(), fov_y_deg_, aspect, 1.08);
-    target_ = c.target;
+    render::Camera c = render::framePoints(points, forward(), up(), fov_y_deg_, aspect, 1.08);
+    if (!scene_.legend.empty() && width() > 0 && height() > 0) {
+      // The legend covers the top-left corner: frame the scene beside it or below it,
+      // whichever shows it larger (as prehensile-cli render does).
+      const QSize legend = paintLegend(nullptr, scene_.legend) + QSize(16, 16);
+      render::PictureRegion beside, below;
+      beside.x0 = std::min(0.5, -1.0 + 2.0 * legend.width() / width());
+      below.y1 = std::max(-0.5, 1.0 - 2.0 * legend.height() / height());
+      const render::Camera a =
+          render::framePoints(points, forward(), up(), fov_y_deg_, aspect, 1.08, beside);
+      const render::Camera b =
+          render::framePoints(points, forward(), up(), fov_y_deg_, aspect, 1.08, below);
+      c = (a.eye - a.target).norm() <= (b.eye - b.target).norm() ? a : b;
+    }
     distance_ = (c.eye - c.target).norm();
+    // The orbit camera has no lens shift: the same picture, near enough, by moving the camera
+    // sideways so that the target appears at the region's centre.
+    const double t = std::tan(0.5 * fov_y_deg_ * kDeg);
+    const Eigen::Vector3d right = forward().cross(up()).normalized();
+    target_ = c.target - right * (c.lens_shift.x() * t * aspect * distance_) -
+              up() * (c.lens_shift.y() * t * distance_);
   }
   scene_.camera.pose = camera();
   update();
