@@ -360,6 +360,20 @@ class GuiTests : public QObject {
     QCOMPARE(reopened.session().selected, 1);
     QCOMPARE(reopened.resultsPanel()->selectedIndex(), 1);
     QCOMPARE(reopened.resultsPanel()->count(), window->resultsPanel()->count());
+    // Fields the text comparison above cannot see if both sides drop them: the self-clearances
+    // and the symmetric-copy marks come back as they were solved.
+    const auto& solved = window->session().result.solutions;
+    const auto& read = reopened.session().result.solutions;
+    QCOMPARE(read.size(), solved.size());
+    const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+    for (std::size_t i = 0; i < solved.size(); ++i) {
+      QVERIFY(std::isfinite(solved[i].clearance_finger_palm));
+      QVERIFY(same(read[i].clearance_finger_finger, solved[i].clearance_finger_finger));
+      QVERIFY(same(read[i].clearance_finger_palm, solved[i].clearance_finger_palm));
+      QCOMPARE(read[i].symmetric_copy_of, solved[i].symmetric_copy_of);
+    }
+    QCOMPARE(reopened.session().result.stats.symmetric_copies,
+             window->session().result.stats.symmetric_copies);
     QCOMPARE(reopened.problemPanel()->jointTable()->item(1, ProblemPanel::kJointStiffness)->text(),
              QString("310.5"));
     const auto& a = window->session().result.solutions;

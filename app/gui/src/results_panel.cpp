@@ -417,8 +417,16 @@ void ResultsPanel::setResult(const GraspProblem& problem, const SynthesisResult&
     table_->setItem(i, kTorque,
                     numberItem(s.torques.size() ? s.torques.cwiseAbs().maxCoeff() : 0.0));
     fillQualityCells(i, i);
-    auto* feasible = new QTableWidgetItem(s.feasible ? tr("yes") : tr("no"));
+    const bool copy = s.symmetric_copy_of >= 0 && s.symmetric_copy_of < count();
+    auto* feasible = new QTableWidgetItem(!s.feasible ? tr("no")
+                                          : copy      ? tr("yes, copy")
+                                                      : tr("yes"));
     feasible->setFlags(feasible->flags() & ~Qt::ItemIsEditable);
+    if (copy)
+      feasible->setToolTip(
+          tr("The grasp of start %1 turned by a rotation that maps the object "
+             "and the load onto themselves: as good in every respect")
+              .arg(solutions_[static_cast<std::size_t>(s.symmetric_copy_of)].start_index));
     table_->setItem(i, kFeasible, feasible);
     table_->setItem(i, kStart, numberItem(s.start_index));
   }

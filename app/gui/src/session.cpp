@@ -116,11 +116,14 @@ Json solutionJson(const GraspSolution& s) {
           {"torques", vec(s.torques)},
           {"clearance", number(s.clearance)},
           {"clearance_grasping", number(s.clearance_grasping)},
+          {"clearance_finger_finger", number(s.clearance_finger_finger)},
+          {"clearance_finger_palm", number(s.clearance_finger_palm)},
           {"contacts", contacts},
           {"iterations", s.iterations},
           {"stop_reason", toString(s.stop_reason)},
           {"solve_time_ms", number(s.solve_time_ms)},
           {"start_index", s.start_index},
+          {"symmetric_copy_of", s.symmetric_copy_of},
           {"y", vec(s.y)}};
 }
 
@@ -142,6 +145,11 @@ GraspSolution solutionFrom(const Json& j) {
   s.torques = vecX(j.at("torques"));
   s.clearance = number(j.at("clearance"));
   s.clearance_grasping = number(j.at("clearance_grasping"));
+  // Sessions saved before the self-clearances were kept have none: not computed.
+  if (j.contains("clearance_finger_finger"))
+    s.clearance_finger_finger = number(j.at("clearance_finger_finger"));
+  if (j.contains("clearance_finger_palm"))
+    s.clearance_finger_palm = number(j.at("clearance_finger_palm"));
   for (const auto& c : j.at("contacts")) s.contacts.push_back(contactFrom(c));
   s.iterations = integer(j.at("iterations"), "iterations", 0);
   // Sessions saved before the stop reason was kept have none: the optimiser converged.
@@ -150,6 +158,8 @@ GraspSolution solutionFrom(const Json& j) {
     throw std::runtime_error("stop_reason: expected one of the solution file's stop reasons");
   s.solve_time_ms = number(j.at("solve_time_ms"));
   s.start_index = integer(j.at("start_index"), "start_index", -1);
+  if (j.contains("symmetric_copy_of"))
+    s.symmetric_copy_of = integer(j.at("symmetric_copy_of"), "symmetric_copy_of", -1);
   s.y = vecX(j.at("y"));
   return s;
 }
@@ -168,7 +178,8 @@ Json resultJson(const SynthesisResult& r) {
               {"seed", st.seed},
               {"cancelled", st.cancelled},
               {"rejected_for_clearance", st.rejected_for_clearance},
-              {"stopped_by_budget", st.stopped_by_budget}}},
+              {"stopped_by_budget", st.stopped_by_budget},
+              {"symmetric_copies", st.symmetric_copies}}},
             {"has_best_infeasible", r.has_best_infeasible}};
   if (r.has_best_infeasible) j["best_infeasible"] = solutionJson(r.best_infeasible);
   const InfeasibilityDiagnosis& d = r.diagnosis;
@@ -197,6 +208,8 @@ SynthesisResult resultFrom(const Json& j) {
         integer(st.at("rejected_for_clearance"), "stats/rejected_for_clearance", 0);
   if (st.contains("stopped_by_budget"))
     r.stats.stopped_by_budget = integer(st.at("stopped_by_budget"), "stats/stopped_by_budget", 0);
+  if (st.contains("symmetric_copies"))
+    r.stats.symmetric_copies = integer(st.at("symmetric_copies"), "stats/symmetric_copies", 0);
   r.has_best_infeasible = j.at("has_best_infeasible").get<bool>();
   if (r.has_best_infeasible) r.best_infeasible = solutionFrom(j.at("best_infeasible"));
   const Json& d = j.at("diagnosis");
