@@ -10,6 +10,11 @@ target_compile_definitions(gui_tests PRIVATE
   PREHENSILE_DATA_DIR="${PREHENSILE_DATA_DIR}"
   GUI_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
   GUI_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+# Sanitizer builds run at -O1: its rounding takes some starts of a solve on other paths, so
+# their results, and the golden screenshot, are the release build's to compare.
+if(PREHENSILE_SANITIZE)
+  target_compile_definitions(gui_tests PRIVATE PREHENSILE_SANITIZED_BUILD=1)
+endif()
 if(TARGET prehensile)
   add_dependencies(gui_tests prehensile)
   target_compile_definitions(gui_tests PRIVATE PREHENSILE_GUI_EXE="$<TARGET_FILE:prehensile>")

@@ -1231,6 +1231,11 @@ class GuiTests : public QObject {
       QSKIP("updated the golden");
     }
     QVERIFY2(QFile::exists(golden), qPrintable("no golden; actual written to " + actual_path));
+#ifdef PREHENSILE_SANITIZED_BUILD
+    // The solve, the drawing and the grab ran under the sanitizer; the picture is the release
+    // build's to compare (see tests/gui/CMakeLists.txt).
+    QSKIP("sanitizer build: its -O1 solve may list other grasps than the golden's");
+#endif
     const auto comparison =
         render::compareImages(render::readPng(golden.toStdString()), toImage(shot), 24, 0.003);
     if (!comparison.passed && !comparison.diff.empty()) {
