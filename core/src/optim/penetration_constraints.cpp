@@ -268,6 +268,25 @@ ObjectSamples::ObjectSamples(const ParametricSurface& object, double spacing) {
   for (const Vector3d& p : pts) points_[fill[cellOf(p)]++] = p;
 }
 
+std::vector<SphereCluster> clusterSpheres(const std::vector<HandSphere>& spheres,
+                                          std::size_t size) {
+  std::vector<SphereCluster> clusters;
+  for (std::size_t i0 = 0; i0 < spheres.size();) {
+    std::size_t i1 = i0;
+    while (i1 < spheres.size() && i1 - i0 < size && spheres[i1].link == spheres[i0].link) ++i1;
+    SphereCluster c;
+    c.begin = i0;
+    c.end = i1;
+    for (std::size_t i = i0; i < i1; ++i) c.center_L += spheres[i].p_L;
+    c.center_L /= static_cast<double>(i1 - i0);
+    for (std::size_t i = i0; i < i1; ++i)
+      c.radius = std::max(c.radius, (spheres[i].p_L - c.center_L).norm() + spheres[i].radius);
+    clusters.push_back(c);
+    i0 = i1;
+  }
+  return clusters;
+}
+
 PenetrationConstraints::PenetrationConstraints(
     const HandModel& hand, const ParametricSurface& object, const MeshDistanceGrid* grid,
     std::vector<std::vector<PathJoint>> link_path, std::vector<LinkCollision> links,
@@ -282,6 +301,13 @@ PenetrationConstraints::PenetrationConstraints(
       samples_(std::move(samples)),
       settings_(settings),
       object_radius_(object.boundingRadius()) {
+  // Eight spheres a cluster: a link's edge points and core spheres come in runs along its
+  // rims and axis, so a run is compact, and most of a neighbouring finger's runs are far.
+  for (PenetrationRow& row : rows_) {
+    if (row.kind != PenetrationRow::Kind::kSelf) continue;
+    row.clusters_a = clusterSpheres(row.spheres_a, 8);
+    row.clusters_b = clusterSpheres(row.spheres_b, 8);
+  }
   force_.assign(hand.links.size(), Vector3d::Zero());
   moment_.assign(hand.links.size(), Vector3d::Zero());
   terms_.reserve(1024);
@@ -358,16 +384,20 @@ void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseCont
     return false;
   };
   auto spheresVsPieces = [&](const std::vector<HandSphere>& spheres,
+                             const std::vector<SphereCluster>& clusters,
                              const std::vector<const ConvexPiece*>& pieces) {
     for (const ConvexPiece* piece : pieces) {
       const Eigen::Isometry3d X_PS = st.X_PL[piece->link] * piece->X_LS;
       const Eigen::Isometry3d X_SP = X_PS.inverse();
       const Vector3d c = X_PS * piece->center_S;
-      // Spheres come grouped by link: one bounding test per link.
+      // Spheres come grouped by link (clusters in the same order): one bounding test per link.
+      std::size_t k = 0;
       for (std::size_t i0 = 0; i0 < spheres.size();) {
         const int link = spheres[i0].link;
         std::size_t i1 = i0;
         while (i1 < spheres.size() && spheres[i1].link == link) ++i1;
+        const std::size_t k0 = k;
+        while (k < clusters.size() && clusters[k].begin < i1) ++k;
         const Vector3d cl = st.X_PL[link] * links_[link].center_L;
         if (excluded(link, piece->link) ||
             (cl - c).norm() - links_[link].bound_radius - piece->bound_radius > B) {
@@ -375,21 +405,27 @@ void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseCont
           continue;
         }
         // The piece's bounding sphere first (a mesh hull has tens of planes), tested in the
-        // link's frame: one transform per link instead of two per sphere, since most of a
-        // neighbouring finger's spheres fail it. Squared distances, as no root is needed.
+        // link's frame against each cluster, then its spheres: one transform per link instead
+        // of two per sphere, since most of a neighbouring finger's spheres fail it. A cluster
+        // that fails holds only spheres that would. Squared distances, as no root is needed.
         const Eigen::Isometry3d& X_PLk = st.X_PL[link];
         const Vector3d c_L = X_PLk.linear().transpose() * (c - X_PLk.translation());
-        for (std::size_t i = i0; i < i1; ++i) {
-          const HandSphere& s = spheres[i];
-          const double reach = B + piece->bound_radius + s.radius;
-          if ((s.p_L - c_L).squaredNorm() > reach * reach) continue;
-          const Vector3d p_P = X_PLk * s.p_L;
-          const Vector3d p_S = X_SP * p_P;
-          Vector3d g_S;
-          const double d = piece->signedDistance(p_S, g_S) - s.radius;
-          if (d > B) continue;
-          // The sphere's point belongs to its link; the piece's coincident point to the other.
-          terms_.push_back({d, link, piece->link, X_PS.linear() * g_S, p_P, p_P});
+        for (std::size_t kc = k0; kc < k; ++kc) {
+          const SphereCluster& cluster = clusters[kc];
+          const double reach_c = B + piece->bound_radius + cluster.radius;
+          if ((cluster.center_L - c_L).squaredNorm() > reach_c * reach_c) continue;
+          for (std::size_t i = cluster.begin; i < cluster.end; ++i) {
+            const HandSphere& s = spheres[i];
+            const double reach = B + piece->bound_radius + s.radius;
+            if ((s.p_L - c_L).squaredNorm() > reach * reach) continue;
+            const Vector3d p_P = X_PLk * s.p_L;
+            const Vector3d p_S = X_SP * p_P;
+            Vector3d g_S;
+            const double d = piece->signedDistance(p_S, g_S) - s.radius;
+            if (d > B) continue;
+            // The sphere's point belongs to its link; the piece's coincident point to the other.
+            terms_.push_back({d, link, piece->link, X_PS.linear() * g_S, p_P, p_P});
+          }
         }
         i0 = i1;
       }
@@ -415,8 +451,8 @@ void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseCont
       terms_.push_back({d, ca.link, cb.link, diff / len, pa, pb});
     }
   }
-  spheresVsPieces(row.spheres_a, row.pieces_b);
-  spheresVsPieces(row.spheres_b, row.pieces_a);
+  spheresVsPieces(row.spheres_a, row.clusters_a, row.pieces_b);
+  spheresVsPieces(row.spheres_b, row.clusters_b, row.pieces_a);
 }
 
 void PenetrationConstraints::excludeOverlapping(const HandState& state) {

@@ -109,6 +109,17 @@ class ObjectSamples {
   double cell_ = 1.0;
 };
 
+/// Consecutive spheres of one link, [begin, end) in a row's list, inside a bounding sphere of
+/// the link's frame: a piece is tested against the cluster before its spheres.
+struct SphereCluster {
+  std::size_t begin = 0, end = 0;
+  Eigen::Vector3d center_L = Eigen::Vector3d::Zero();
+  double radius = 0.0;  ///< Covers every sphere of the cluster, radius included.
+};
+
+/// Clusters of at most `size` consecutive spheres of the same link, in list order.
+std::vector<SphereCluster> clusterSpheres(const std::vector<HandSphere>& spheres, std::size_t size);
+
 /// One row of penetration terms.
 struct PenetrationRow {
   enum class Kind { kObject, kSelf };
@@ -121,7 +132,8 @@ struct PenetrationRow {
   /// Self rows: side B, and which (link a, link b) pairs of terms count.
   std::vector<HandSphere> spheres_b;
   std::vector<const ConvexPiece*> pieces_b;
-  std::vector<HandCapsule> capsules_a, capsules_b;  ///< Self rows.
+  std::vector<HandCapsule> capsules_a, capsules_b;    ///< Self rows.
+  std::vector<SphereCluster> clusters_a, clusters_b;  ///< Self rows; made by the constructor.
   std::vector<std::pair<int, int>> excluded_pairs;
 };
 
