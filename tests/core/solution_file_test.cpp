@@ -254,6 +254,25 @@ TEST_F(SolutionFileIo, HandSelfClearanceRoundTrips) {
   EXPECT_TRUE(std::isnan(back.result.solutions[0].clearance_finger_palm));
 }
 
+TEST_F(SolutionFileIo, SymmetricCopyNamesItsOriginalsRankInTheFile) {
+  // The synthesis marks a copy by the original's index in its result; the file ranks by energy,
+  // which swaps the two given here, so the mark must follow the original to its file rank.
+  const GraspProblem p = example1();
+  SynthesisResult r = result(p);
+  r.solutions[0].symmetric_copy_of = 1;  // 0.872 marked as a copy of 0.766
+  r.stats.symmetric_copies = 1;
+  const json doc = json::parse(serializeSolution(p, r, kRoot));
+  EXPECT_FALSE(doc.at("solutions").at(0).contains("symmetric_copy_of"));
+  EXPECT_EQ(doc.at("solutions").at(1).at("symmetric_copy_of").get<int>(), 0);
+  EXPECT_EQ(doc.at("stats").at("symmetric_copies").get<int>(), 1);
+  const fs::path file = dir_ / "symmetric_copy.json";
+  writeFileAtomically(file, doc.dump());
+  const SolutionDocument back = readSolutionFile(file);
+  EXPECT_EQ(back.result.solutions[0].symmetric_copy_of, -1);
+  EXPECT_EQ(back.result.solutions[1].symmetric_copy_of, 0);
+  EXPECT_EQ(back.result.stats.symmetric_copies, 1);
+}
+
 /// The message readSolutionFile refuses `file` with; "accepted" when it reads it.
 std::string readError(const fs::path& file) {
   try {

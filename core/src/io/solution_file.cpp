@@ -114,7 +114,6 @@ Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool 
   j["stop_reason"] = toString(s.stop_reason);
   j["solve_time_ms"] = internal::numberJson(s.solve_time_ms);
   j["start_index"] = s.start_index;
-  if (s.symmetric_copy_of >= 0) j["symmetric_copy_of"] = s.symmetric_copy_of;
   j["best_infeasible"] = best_infeasible;
   if (quality.quality) j["quality"] = analysis::qualityJson(*quality.quality);
   if (!quality.error.empty()) j["quality_error"] = quality.error;
@@ -197,11 +196,20 @@ std::string serializeDocument(const GraspProblem& problem, const SynthesisResult
   root["object"] = object;
   root["problem"] = problemJson(problem);
 
-  // In the ranking's order (feasible first), then the best infeasible attempt.
+  // In the ranking's order (feasible first), then the best infeasible attempt. A symmetric
+  // copy names its original by the rank the original has in this file, which a ranking other
+  // than energy changes.
+  std::vector<int> rank_of(result.solutions.size(), -1);
+  for (std::size_t r = 0; r < order.size(); ++r) rank_of[order[r]] = static_cast<int>(r);
   Json solutions = Json::array();
   for (const std::size_t i : order) {
-    solutions.push_back(solutionJson(hand, result.solutions[i], static_cast<int>(solutions.size()),
-                                     false, quality[i]));
+    Json j = solutionJson(hand, result.solutions[i], static_cast<int>(solutions.size()), false,
+                          quality[i]);
+    const int original = result.solutions[i].symmetric_copy_of;
+    if (original >= 0 && static_cast<std::size_t>(original) < rank_of.size() &&
+        rank_of[static_cast<std::size_t>(original)] >= 0)
+      j["symmetric_copy_of"] = rank_of[static_cast<std::size_t>(original)];
+    solutions.push_back(std::move(j));
   }
   if (result.has_best_infeasible) {
     GraspSolution best = result.best_infeasible;
