@@ -83,6 +83,10 @@ class Solution:
     @property
     def start_index(self) -> int: ...
     @property
+    def symmetric_copy_of(self) -> Optional[int]:
+        """Index in the same result of the grasp this one equals turned by a symmetry of the
+        object and load; None when it is no copy."""
+    @property
     def quality(self) -> dict[str, Any]:
         """Grasp quality measures (epsilon, volume, force closure, stiffness)."""
 

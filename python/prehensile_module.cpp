@@ -130,6 +130,7 @@ py::dict statsDict(const SynthesisStats& s) {
   d["cancelled"] = s.cancelled;
   d["rejected_for_clearance"] = s.rejected_for_clearance;
   d["stopped_by_budget"] = s.stopped_by_budget;
+  d["symmetric_copies"] = s.symmetric_copies;
   return d;
 }
 
@@ -387,6 +388,14 @@ PYBIND11_MODULE(prehensile, m) {
           [](const Solution& s) { return std::string(toString(s.solution.stop_reason)); })
       .def_property_readonly("start_index",
                              [](const Solution& s) { return s.solution.start_index; })
+      .def_property_readonly(
+          "symmetric_copy_of",
+          [](const Solution& s) -> std::optional<int> {
+            if (s.solution.symmetric_copy_of < 0) return std::nullopt;
+            return s.solution.symmetric_copy_of;
+          },
+          "Index in the same result of the grasp this one equals turned by a symmetry of the "
+          "object and load; None when it is no copy.")
       .def_property_readonly(
           "quality",
           [](Solution& s) {

@@ -57,6 +57,10 @@ class ModuleTest(unittest.TestCase):
         self.assertEqual(r.stats["starts"], 6)
         self.assertEqual(r.stats["seed"], 3)
         self.assertGreater(len(r.solutions), 0)
+        # Every distinct grasp is listed here, so the marked copies are all of them.
+        self.assertEqual(len(r.solutions), r.stats["distinct"])
+        self.assertEqual(r.stats["symmetric_copies"],
+                         sum(x.symmetric_copy_of is not None for x in r.solutions))
         s = r.solutions[0]
         self.assertTrue(s.feasible)
         for q in (s.q_t, s.q_g, s.q_r, s.torques):
@@ -124,6 +128,7 @@ class ModuleTest(unittest.TestCase):
                                 abs(x - y) <= 1e-12 * max(1.0, abs(x)), field)
             self.assertEqual(a.feasible, b.feasible)
             self.assertEqual(a.stop_reason, b.stop_reason)
+            self.assertEqual(a.symmetric_copy_of, b.symmetric_copy_of)
             self.assertAlmostEqual(a.quality["epsilon"], b.quality["epsilon"], places=9)
 
     def test_read_solution_names_a_missing_file(self):
