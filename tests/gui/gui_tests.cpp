@@ -35,6 +35,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "autosave.hpp"
 #include "grasp_view.hpp"
@@ -79,6 +80,19 @@ std::unique_ptr<MainWindow> example2Window(int starts = 4) {
   window->problemPanel()->threadsSpin()->setValue(2);
   window->problemPanel()->startsSpin()->setValue(starts);
   return window;
+}
+
+/// A known point of example 2's ellipsoid on the side the default view shows (for clicks that
+/// pick a region).
+Eigen::Vector3d visibleObjectPoint(const MainWindow& window) {
+  return window.session().problem.object->evaluate(0, {4.9, 1.2}).p;
+}
+
+/// The view's pixel where `p` is drawn; nothing when it is off the view.
+std::optional<QPoint> viewPixel(const GraspView& view, const Eigen::Vector3d& p) {
+  const auto pixel = render::projectToPixel(view.camera(), view.width(), view.height(), p);
+  if (!pixel) return std::nullopt;
+  return QPoint(int(std::lround(pixel->x())), int(std::lround(pixel->y())));
 }
 
 bool solveAndWait(MainWindow& window, int timeout_ms = 120000) {
@@ -588,16 +602,13 @@ class GuiTests : public QObject {
     ProblemPanel* panel = window->problemPanel();
     GraspView* view = window->view();
     QTest::qWait(50);
-    // The pixel where a known point of the ellipsoid's visible side is drawn.
-    const Eigen::Vector3d target = window->session().problem.object->evaluate(0, {4.9, 1.2}).p;
-    const auto pixel =
-        render::projectToPixel(view->camera(), view->width(), view->height(), target);
+    const Eigen::Vector3d target = visibleObjectPoint(*window);
+    const std::optional<QPoint> pixel = viewPixel(*view, target);
     QVERIFY(pixel);
     panel->setPickFinger(1);  // index
     panel->setPickRadius(8.0);
     const int edits = window->undoStack()->count();
-    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier,
-                      QPoint(int(std::lround(pixel->x())), int(std::lround(pixel->y()))));
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, *pixel);
     const ContactSpec& c = window->session().problem.contacts.at(1);
     QCOMPARE(c.finger, 1);
     QVERIFY2(!isWholePatch(*window->session().problem.object, c.patch, c.region),
@@ -918,11 +929,9 @@ class GuiTests : public QObject {
     ProblemPanel* panel = window->problemPanel();
     GraspView* view = window->view();
     QTest::qWait(50);
-    const Eigen::Vector3d target = window->session().problem.object->evaluate(0, {4.9, 1.2}).p;
-    const auto pixel =
-        render::projectToPixel(view->camera(), view->width(), view->height(), target);
+    const std::optional<QPoint> pixel = viewPixel(*view, visibleObjectPoint(*window));
     QVERIFY(pixel);
-    const QPoint at(int(std::lround(pixel->x())), int(std::lround(pixel->y())));
+    const QPoint at = *pixel;
     panel->setPickFinger(1);
     QCOMPARE(window->pickingFinger(), 1);
     QCOMPARE(view->cursor().shape(), Qt::CrossCursor);
