@@ -14,6 +14,14 @@ target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(core_tests PRIVATE PREHENSILE_DATA_DIR="${PREHENSILE_DATA_DIR}"
   PREHENSILE_CLI="$<TARGET_FILE:prehensile-cli>")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Its own binary: it replaces the global operator new to count allocations, which the
+# sanitizers' allocators must keep for themselves.
+if(NOT PREHENSILE_SANITIZE)
+  add_executable(allocation_tests ${CMAKE_CURRENT_SOURCE_DIR}/allocation/evaluation_allocation_test.cpp)
+  target_link_libraries(allocation_tests PRIVATE prehensile_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(allocation_tests PRIVATE PREHENSILE_DATA_DIR="${PREHENSILE_DATA_DIR}")
+  gtest_discover_tests(allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
 add_subdirectory(render)
 if(PREHENSILE_BUILD_GUI AND TARGET prehensile_gui)
   add_subdirectory(gui)

@@ -2,6 +2,7 @@
 // points of both paper examples and of variants exercising PC, SF and planar/spatial paths.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <random>
 
@@ -35,7 +36,27 @@ Eigen::VectorXd randomPoint(KinestaticProblem& p, std::mt19937_64& rng) {
   return y;
 }
 
-/// Relative error of an analytic Jacobian against central differences.
+/// Central differences of the rows at y along variable k, with step h.
+Eigen::VectorXd centralDifference(KinestaticProblem& p, const Eigen::VectorXd& y, int k, double h,
+                                  bool equality) {
+  Eigen::VectorXd yp = y, ym = y, cp, cm;
+  yp(k) += h;
+  ym(k) -= h;
+  if (equality) {
+    p.equalities(yp, cp, nullptr);
+    p.equalities(ym, cm, nullptr);
+  } else {
+    p.inequalities(yp, cp, nullptr);
+    p.inequalities(ym, cm, nullptr);
+  }
+  return (cp - cm) / (2 * h);
+}
+
+/// Relative error of an analytic Jacobian against central differences. The collision rows are
+/// piecewise smooth (a polytope's distance is its largest face distance; a cylinder's inside
+/// distance has creases): where a mismatch appears, the differences are taken again with a
+/// step eight times smaller, and if the two disagree with each other the step straddles a
+/// crease there. Such entries are counted, not compared; they must stay rare.
 void expectJacobianMatches(KinestaticProblem& p, const Eigen::VectorXd& y, bool equality) {
   Eigen::VectorXd c0;
   Eigen::MatrixXd J;
@@ -44,26 +65,30 @@ void expectJacobianMatches(KinestaticProblem& p, const Eigen::VectorXd& y, bool 
   else
     p.inequalities(y, c0, &J);
   const double h = 1e-6;
+  const auto& rows = equality ? p.equalityRows() : p.inequalityRows();
+  int creases = 0;
   for (int k = 0; k < y.size(); ++k) {
-    Eigen::VectorXd yp = y, ym = y, cp, cm;
-    yp(k) += h;
-    ym(k) -= h;
-    if (equality) {
-      p.equalities(yp, cp, nullptr);
-      p.equalities(ym, cm, nullptr);
-    } else {
-      p.inequalities(yp, cp, nullptr);
-      p.inequalities(ym, cm, nullptr);
-    }
-    const Eigen::VectorXd fd = (cp - cm) / (2 * h);
+    const Eigen::VectorXd fd = centralDifference(p, y, k, h, equality);
+    Eigen::VectorXd fd_fine;
     for (int r = 0; r < fd.size(); ++r) {
-      const double scale = std::max(1.0, std::abs(fd(r)));
-      const auto& rows = equality ? p.equalityRows() : p.inequalityRows();
-      EXPECT_NEAR(J(r, k), fd(r), 2e-5 * scale)
-          << (equality ? "equality" : "inequality") << " row " << r << " ("
-          << toString(rows[r].group) << ", " << rows[r].detail << "), variable " << k;
+      const double tolerance = 2e-5 * std::max(1.0, std::abs(fd(r)));
+      if (std::abs(J(r, k) - fd(r)) <= tolerance) continue;
+      if (fd_fine.size() == 0) fd_fine = centralDifference(p, y, k, h / 8, equality);
+      const bool crease = rows[r].group == ConstraintGroup::kPenetration ||
+                          rows[r].group == ConstraintGroup::kSelfCollision;
+      if (crease && std::abs(fd_fine(r) - fd(r)) > tolerance) {
+        ++creases;
+        continue;
+      }
+      ADD_FAILURE() << (equality ? "equality" : "inequality") << " row " << r << " ("
+                    << toString(rows[r].group) << ", " << rows[r].detail << "), variable " << k
+                    << ": analytic " << J(r, k) << ", central difference " << fd(r) << " (step "
+                    << h << "), " << fd_fine(r) << " (step " << h / 8 << ")";
     }
   }
+  // A crease meets a handful of entries at most (one row, the few variables that move it).
+  EXPECT_LE(creases, 6) << "entries where the differences straddle a crease";
+  if (creases > 0) std::printf("[ creases  ] %d entries straddle a crease\n", creases);
 }
 
 void checkGradientsAt(KinestaticProblem& p, const Eigen::VectorXd& y) {

@@ -144,6 +144,11 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
   const double param_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_FALSE(rp.solutions.empty());
+  // The parametric optimum, as far as 32 starts find it: eight starts may all miss it.
+  GraspProblem param_many = param;
+  param_many.solver.starts = 32;
+  const SynthesisResult rp_many = synthesizeGrasps(param_many);
+  ASSERT_FALSE(rp_many.solutions.empty());
 
   // 240 x 120 latitude-longitude mesh (57k triangles, sagitta under 0.01 mm), the regions
   // the parametric grasps use: the thumb on the +z face, index and middle on the -z face.
@@ -174,6 +179,7 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
   fs::remove_all(dir);
   ASSERT_FALSE(rm.solutions.empty());
   const double ep = rp.solutions.front().energy, em = rm.solutions.front().energy;
+  const double ep_best = rp_many.solutions.front().energy;
   std::printf(
       "[ mesh     ] example 2: parametric best %.2f N mm (%.0f ms per start), mesh best "
       "%.2f N mm (%.0f ms per start), %d threads\n",
@@ -182,8 +188,9 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
   // Tolerance: the mesh's insideOutside is the exact signed distance, the ellipsoid's an
   // algebraic one that underestimates distance off the surface (8.3 instead of 10 at 10 mm
   // off the flat face), so the phalanx-clearance rows are stricter on the parametric object
-  // and mesh grasps may be cheaper; a mesh grasp far dearer would be an error of the charts.
-  EXPECT_GT(em, 0.90 * ep);
+  // and mesh grasps may be cheaper, but not far below the parametric optimum; a mesh grasp far
+  // dearer than the parametric one of the same eight starts would be an error of the charts.
+  EXPECT_GT(em, 0.90 * ep_best);
   EXPECT_LT(em, 1.03 * ep);
   for (const GraspSolution& s : rm.solutions) expectGraspOnMesh(mesh, s, "ellipsoid mesh");
 }

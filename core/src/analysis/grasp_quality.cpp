@@ -45,7 +45,7 @@ std::vector<ContactFrame> contactFrames(const GraspProblem& problem,
           std::abs(c.n_in.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
       c.t1 = c.n_in.cross(a).normalized();
       c.t2 = c.n_in.cross(c.t1).normalized();
-      // The solver's torsion axis is the outward normal (kinestatic_problem.cpp).
+      // The solver's torsion axis is the outward normal (kinestatic_workspace.cpp).
       c.torsion_axis = -c.n_in;
     }
     c.mu = spec.friction;

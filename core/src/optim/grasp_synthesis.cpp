@@ -66,10 +66,6 @@ class KinematicStage final : public SmoothProgram {
     for (int k = 0; k < m_; ++k) cols_.push_back(L.q_touching + k);
     for (int k = L.palm; k < L.size; ++k) cols_.push_back(k);  // palm and gamma
     nz_ = static_cast<int>(cols_.size()) + nc_;
-    for (int r = 0; r < p_.equalityCount(); ++r)
-      if (p_.equalityRows()[r].touching_only) eq_rows_.push_back(r);
-    for (int r = 0; r < p_.inequalityCount(); ++r)
-      if (p_.inequalityRows()[r].touching_only) in_rows_.push_back(r);
     lb_.resize(nz_);
     ub_.resize(nz_);
     for (std::size_t i = 0; i < cols_.size(); ++i) {
@@ -96,8 +92,8 @@ class KinematicStage final : public SmoothProgram {
   VectorXd lambdas(const VectorXd& z) const { return z.tail(nc_); }
 
   int variableCount() const override { return nz_; }
-  int equalityCount() const override { return static_cast<int>(eq_rows_.size()); }
-  int inequalityCount() const override { return static_cast<int>(in_rows_.size()); }
+  int equalityCount() const override { return p_.equalityCount(kRows); }
+  int inequalityCount() const override { return p_.inequalityCount(kRows); }
   const VectorXd& lowerBounds() const override { return lb_; }
   const VectorXd& upperBounds() const override { return ub_; }
 
@@ -132,12 +128,12 @@ class KinematicStage final : public SmoothProgram {
   }
 
   void equalities(const VectorXd& z, VectorXd& c, MatrixXd* jac) override {
-    p_.equalities(toY(z), full_c_, jac ? &full_j_ : nullptr);
-    extract(eq_rows_, c, jac);
+    p_.equalities(toY(z), c, jac ? &full_j_ : nullptr, kRows);
+    if (jac) extractColumns(*jac);
   }
   void inequalities(const VectorXd& z, VectorXd& c, MatrixXd* jac) override {
-    p_.inequalities(toY(z), full_c_, jac ? &full_j_ : nullptr);
-    extract(in_rows_, c, jac);
+    p_.inequalities(toY(z), c, jac ? &full_j_ : nullptr, kRows);
+    if (jac) extractColumns(*jac);
   }
 
  private:
@@ -145,22 +141,18 @@ class KinematicStage final : public SmoothProgram {
     const VariableLayout& L = p_.layout();
     return m_ + (L.gamma_offset[c] - L.palm);
   }
-  void extract(const std::vector<int>& rows, VectorXd& c, MatrixXd* jac) const {
-    c.resize(rows.size());
-    for (std::size_t r = 0; r < rows.size(); ++r) c(r) = full_c_(rows[r]);
-    if (!jac) return;
-    jac->setZero(rows.size(), nz_);
-    for (std::size_t r = 0; r < rows.size(); ++r)
-      for (std::size_t i = 0; i < cols_.size(); ++i) (*jac)(r, i) = full_j_(rows[r], cols_[i]);
+  void extractColumns(MatrixXd& jac) const {
+    jac.setZero(full_j_.rows(), nz_);
+    for (std::size_t i = 0; i < cols_.size(); ++i) jac.col(i) = full_j_.col(cols_[i]);
   }
 
   KinestaticProblem& p_;
   VectorXd y_;
   int m_ = 0, nc_ = 0, nz_ = 0;
+  /// The rows of the touching configuration only: they alone depend on what this stage moves.
+  static constexpr ConstraintSelection kRows = ConstraintSelection::kTouching;
   std::vector<int> cols_;
-  std::vector<int> eq_rows_, in_rows_;
   VectorXd lb_, ub_;
-  VectorXd full_c_;
   MatrixXd full_j_;
 };
 
@@ -881,9 +873,12 @@ SynthesisResult synthesizeGrasps(const GraspProblem& problem, const SynthesisOpt
   std::exception_ptr error;
   std::atomic<bool> failed{false};  // once a start throws, the other workers stop too
 
+  // The formulation is set up once (collision geometry, distance grids); each thread adds its
+  // own workspace.
+  const KinestaticProblem prototype(shared);
   auto worker = [&]() {
     try {
-      KinestaticProblem formulation(shared);
+      KinestaticProblem formulation = prototype.forAnotherThread();
       // Clearance is measured as each feasible start ends, in parallel and while the search
       // runs, so that a Cancel returns at once and a best-so-far grasp carries it.
       std::optional<ClearanceChecker> checker;

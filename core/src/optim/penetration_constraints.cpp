@@ -308,10 +308,16 @@ PenetrationConstraints::PenetrationConstraints(
     row.clusters_a = clusterSpheres(row.spheres_a, 8);
     row.clusters_b = clusterSpheres(row.spheres_b, 8);
   }
-  force_.assign(hand.links.size(), Vector3d::Zero());
-  moment_.assign(hand.links.size(), Vector3d::Zero());
-  terms_.reserve(1024);
-  touched_.reserve(hand.links.size());
+  link_count_ = hand.links.size();
+}
+
+PenetrationConstraints::Buffers PenetrationConstraints::makeBuffers() const {
+  Buffers b;
+  b.force.assign(link_count_, Vector3d::Zero());
+  b.moment.assign(link_count_, Vector3d::Zero());
+  b.terms.reserve(1024);
+  b.touched.reserve(link_count_);
+  return b;
 }
 
 InsideOutside PenetrationConstraints::objectDistance(const Vector3d& x, double threshold) const {
@@ -319,7 +325,8 @@ InsideOutside PenetrationConstraints::objectDistance(const Vector3d& x, double t
   return object_->signedDistance(x);
 }
 
-void PenetrationConstraints::objectTerms(const PenetrationRow& row, const PoseContext& pose) {
+void PenetrationConstraints::objectTerms(const PenetrationRow& row, const PoseContext& pose,
+                                         std::vector<Term>& terms) const {
   const HandState& st = *pose.state;
   const double B = settings_.band;
   // A link whose bounding sphere is further than B from the object's is skipped whole.
@@ -346,7 +353,7 @@ void PenetrationConstraints::objectTerms(const PenetrationRow& row, const PoseCo
     const InsideOutside io = objectDistance(x, s.radius + B);
     const double d = io.value - s.radius;
     if (d > B) continue;
-    terms_.push_back({d, s.link, -1, pose.R.transpose() * io.gradient, p_P, p_P});
+    terms.push_back({d, s.link, -1, pose.R.transpose() * io.gradient, p_P, p_P});
   }
   // Object points inside the hand's convex pieces.
   for (const ConvexPiece* piece : row.pieces_a) {
@@ -370,12 +377,13 @@ void PenetrationConstraints::objectTerms(const PenetrationRow& row, const PoseCo
       if (d > B) return;
       // The piece moves, the object point does not: d falls as the piece moves along g.
       const Vector3d p_P = pose.R.transpose() * (p_W - pose.t);
-      terms_.push_back({d, piece->link, -1, -(X_PS.linear() * g_S), p_P, p_P});
+      terms.push_back({d, piece->link, -1, -(X_PS.linear() * g_S), p_P, p_P});
     });
   }
 }
 
-void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseContext& pose) {
+void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseContext& pose,
+                                       std::vector<Term>& terms) const {
   const HandState& st = *pose.state;
   const double B = settings_.band;
   auto excluded = [&](int a, int b) {
@@ -424,7 +432,7 @@ void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseCont
             const double d = piece->signedDistance(p_S, g_S) - s.radius;
             if (d > B) continue;
             // The sphere's point belongs to its link; the piece's coincident point to the other.
-            terms_.push_back({d, link, piece->link, X_PS.linear() * g_S, p_P, p_P});
+            terms.push_back({d, link, piece->link, X_PS.linear() * g_S, p_P, p_P});
           }
         }
         i0 = i1;
@@ -448,7 +456,7 @@ void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseCont
       const double len = diff.norm();
       const double d = len - ca.radius - cb.radius;
       if (d > B || len < 1e-12) continue;
-      terms_.push_back({d, ca.link, cb.link, diff / len, pa, pb});
+      terms.push_back({d, ca.link, cb.link, diff / len, pa, pb});
     }
   }
   spheresVsPieces(row.spheres_a, row.clusters_a, row.pieces_b);
@@ -458,11 +466,12 @@ void PenetrationConstraints::selfTerms(const PenetrationRow& row, const PoseCont
 void PenetrationConstraints::excludeOverlapping(const HandState& state) {
   PoseContext pose;
   pose.state = &state;
+  std::vector<Term> terms;
   for (PenetrationRow& row : rows_) {
     if (row.kind != PenetrationRow::Kind::kSelf) continue;
-    terms_.clear();
-    selfTerms(row, pose);
-    for (const Term& term : terms_)
+    terms.clear();
+    selfTerms(row, pose, terms);
+    for (const Term& term : terms)
       if (term.d < 0.0)
         row.excluded_pairs.emplace_back(std::min(term.link_a, term.link_b),
                                         std::max(term.link_a, term.link_b));
@@ -470,42 +479,46 @@ void PenetrationConstraints::excludeOverlapping(const HandState& state) {
     row.excluded_pairs.erase(std::unique(row.excluded_pairs.begin(), row.excluded_pairs.end()),
                              row.excluded_pairs.end());
   }
-  terms_.clear();
 }
 
 double PenetrationConstraints::evaluate(
     int r, const PoseContext& pose, const RowColumns& cols,
-    Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> grad, bool with_grad) {
+    Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> grad, bool with_grad,
+    Buffers& buffers) const {
   const PenetrationRow& row = rows_[r];
-  terms_.clear();
+  std::vector<Term>& terms = buffers.terms;
+  std::vector<Vector3d>& force = buffers.force;
+  std::vector<Vector3d>& moment = buffers.moment;
+  std::vector<int>& touched = buffers.touched;
+  terms.clear();
   if (row.kind == PenetrationRow::Kind::kObject)
-    objectTerms(row, pose);
+    objectTerms(row, pose, terms);
   else
-    selfTerms(row, pose);
+    selfTerms(row, pose, terms);
   const double t = settings_.temperature, B = settings_.band;
   // Soft minimum over the terms and the cap B.
   double dmin = B;
-  for (const Term& term : terms_) dmin = std::min(dmin, term.d);
+  for (const Term& term : terms) dmin = std::min(dmin, term.d);
   double Z = std::exp(-(B - dmin) / t);
-  for (const Term& term : terms_) Z += std::exp(-(term.d - dmin) / t);
+  for (const Term& term : terms) Z += std::exp(-(term.d - dmin) / t);
   const double value = dmin - t * std::log(Z);
   if (!with_grad) return value;
 
   const bool object_row = row.kind == PenetrationRow::Kind::kObject;
-  touched_.clear();
+  touched.clear();
   Vector3d f_world = Vector3d::Zero();
   std::array<double, 3> rot{0.0, 0.0, 0.0};
   auto add = [&](int link, double w, const Vector3d& g_P, const Vector3d& p_P, bool object) {
-    if (force_[link].isZero(0.0) && moment_[link].isZero(0.0)) touched_.push_back(link);
-    force_[link] += w * g_P;
-    moment_[link] += w * p_P.cross(g_P);
+    if (force[link].isZero(0.0) && moment[link].isZero(0.0)) touched.push_back(link);
+    force[link] += w * g_P;
+    moment[link] += w * p_P.cross(g_P);
     if (object) {
       const Vector3d g_W = pose.R * g_P;
       f_world += w * g_W;
       for (int i = 0; i < pose.n_rot; ++i) rot[i] += w * g_W.dot((*pose.dR)[i] * p_P);
     }
   };
-  for (const Term& term : terms_) {
+  for (const Term& term : terms) {
     const double excess = term.d - dmin;
     if (excess > 40.0 * t) continue;
     const double w = std::exp(-excess / t) / Z;
@@ -513,15 +526,15 @@ double PenetrationConstraints::evaluate(
     if (term.link_b >= 0) add(term.link_b, w, -term.g_P, term.p_Pb, false);
   }
   // d softmin / dq_j = sum_i w_i g_i . (a_j x (p_i - o_j)) = a_j . (M - o_j x F), per link.
-  for (const int link : touched_) {
-    const Vector3d F = force_[link], M = moment_[link];
+  for (const int link : touched) {
+    const Vector3d F = force[link], M = moment[link];
     for (const PathJoint& pj : link_path_[link]) {
       const Vector3d& a = pose.state->axis_P[pj.joint];
       const Vector3d& o = pose.state->origin_P[pj.joint];
       grad(cols.q + pj.dof) += pj.multiplier * a.dot(M - o.cross(F));
     }
-    force_[link].setZero();
-    moment_[link].setZero();
+    force[link].setZero();
+    moment[link].setZero();
   }
   if (row.kind == PenetrationRow::Kind::kObject) {
     const int n_trans = pose.planar ? 2 : 3;

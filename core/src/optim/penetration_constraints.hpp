@@ -161,12 +161,27 @@ struct PathJoint {
   double multiplier = 1.0;
 };
 
-/// The rows' shared set-up (immutable) and their evaluation (buffers: one per thread).
+/// The rows' shared set-up (immutable once built) and their evaluation, into buffers that
+/// each thread keeps (Buffers).
 class PenetrationConstraints {
+  /// One signed distance: d grows along g_P as link_a's point p_P moves and, for a pair
+  /// of links, falls along g_P as link_b's point p_Pb moves (palm frame).
+  struct Term {
+    double d;
+    int link_a, link_b;  ///< link_b = -1: the object is the other side.
+    Eigen::Vector3d g_P, p_P, p_Pb;
+  };
+
  public:
   struct Settings {
     double temperature = 1.0;  ///< t of the soft minimum (length unit).
     double band = 1.0;         ///< B: terms further than this are left out.
+  };
+  /// One thread's scratch space for evaluate(): sized by makeBuffers(), then reused.
+  struct Buffers {
+    std::vector<Term> terms;
+    std::vector<Eigen::Vector3d> force, moment;  ///< Per link, weighted gradient sums.
+    std::vector<int> touched;
   };
 
   PenetrationConstraints() = default;
@@ -186,18 +201,15 @@ class PenetrationConstraints {
   /// Soft-minimum clearance of row r (length unit); with `grad`, its gradient added into
   /// `grad` (zeroed by the caller) at the columns given.
   double evaluate(int r, const PoseContext& pose, const RowColumns& cols,
-                  Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> grad, bool with_grad);
+                  Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> grad, bool with_grad,
+                  Buffers& buffers) const;
+  Buffers makeBuffers() const;
 
  private:
-  /// One signed distance: d grows along g_P as link_a's point p_P moves and, for a pair
-  /// of links, falls along g_P as link_b's point p_Pb moves (palm frame).
-  struct Term {
-    double d;
-    int link_a, link_b;  ///< link_b = -1: the object is the other side.
-    Eigen::Vector3d g_P, p_P, p_Pb;
-  };
-  void objectTerms(const PenetrationRow& row, const PoseContext& pose);
-  void selfTerms(const PenetrationRow& row, const PoseContext& pose);
+  void objectTerms(const PenetrationRow& row, const PoseContext& pose,
+                   std::vector<Term>& terms) const;
+  void selfTerms(const PenetrationRow& row, const PoseContext& pose,
+                 std::vector<Term>& terms) const;
   InsideOutside objectDistance(const Eigen::Vector3d& x, double threshold) const;
 
   const ParametricSurface* object_ = nullptr;
@@ -209,10 +221,7 @@ class PenetrationConstraints {
   ObjectSamples samples_;
   Settings settings_;
   double object_radius_ = 0.0;
-  // Buffers.
-  std::vector<Term> terms_;
-  std::vector<Eigen::Vector3d> force_, moment_;  ///< Per link, weighted gradient sums.
-  std::vector<int> touched_;
+  std::size_t link_count_ = 0;
 };
 
 template <class F>

@@ -4,6 +4,8 @@
 // (2, branch), (3), (10), (15), (16), bounds (4), (14), objective (19). Every function comes
 // with its analytic gradient. Rows are scaled by the problem's length, force and torque
 // scales so that one tolerance fits all; violations are reported back in their own units.
+// The formulation (layout, scales, bounds, constraint blocks: core/src/optim/constraints/) is
+// built once and shared; each KinestaticProblem adds one thread's workspace to it.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -57,6 +59,11 @@ enum class ConstraintGroup {
 };
 std::string toString(ConstraintGroup group);
 
+/// Which rows an evaluation computes: all of them, or only those that depend on the touching
+/// configuration, palm pose and contact parameters (the kinematic stage of the
+/// initialisation), which skips the grasping kinematics and the contact forces.
+enum class ConstraintSelection { kAll, kTouching };
+
 /// Description of one constraint row.
 struct ConstraintRow {
   ConstraintGroup group;
@@ -68,25 +75,32 @@ struct ConstraintRow {
 };
 
 /// The nonlinear program. With fingertip pads, y also holds each pad contact's parameters
-/// beta (after gamma): (1), (2), the spring law, (9) and (13) use the pad point p(beta). Evaluation keeps buffers, so an instance serves one thread;
-/// make one per thread from the same GraspProblem (construction is cheap).
+/// beta (after gamma): (1), (2), the spring law, (9) and (13) use the pad point p(beta).
+/// Evaluation keeps buffers and the palm base rotation, so an instance serves one thread;
+/// forAnotherThread() gives the next thread its own, over the same formulation.
 class KinestaticProblem {
  public:
+  /// Sets up the formulation of `problem` (collision geometry, mesh distance grids included).
   explicit KinestaticProblem(std::shared_ptr<const GraspProblem> problem);
   ~KinestaticProblem();
   KinestaticProblem(const KinestaticProblem&) = delete;
   KinestaticProblem& operator=(const KinestaticProblem&) = delete;
   KinestaticProblem(KinestaticProblem&&) noexcept;
   KinestaticProblem& operator=(KinestaticProblem&&) noexcept;
+  /// The same formulation with a fresh workspace (identity palm base rotation): cheap, and
+  /// safe to use on another thread alongside this one.
+  KinestaticProblem forAnotherThread() const;
 
   const GraspProblem& problem() const;
   const VariableLayout& layout() const;
   const ProblemScales& scales() const;
   int variableCount() const;
-  int equalityCount() const;
-  int inequalityCount() const;
-  const std::vector<ConstraintRow>& equalityRows() const;
-  const std::vector<ConstraintRow>& inequalityRows() const;
+  int equalityCount(ConstraintSelection selection = ConstraintSelection::kAll) const;
+  int inequalityCount(ConstraintSelection selection = ConstraintSelection::kAll) const;
+  const std::vector<ConstraintRow>& equalityRows(
+      ConstraintSelection selection = ConstraintSelection::kAll) const;
+  const std::vector<ConstraintRow>& inequalityRows(
+      ConstraintSelection selection = ConstraintSelection::kAll) const;
 
   const Eigen::VectorXd& lowerBounds() const;
   const Eigen::VectorXd& upperBounds() const;
@@ -102,11 +116,14 @@ class KinestaticProblem {
   void setPalmPose(const Eigen::Isometry3d& X_WP, Eigen::VectorXd& y) const;
 
   /// Scaled objective (19) and its gradient (if grad != nullptr).
-  double objective(const Eigen::VectorXd& y, Eigen::VectorXd* grad);
+  double objective(const Eigen::VectorXd& y, Eigen::VectorXd* grad,
+                   ConstraintSelection selection = ConstraintSelection::kAll);
   /// Scaled equality residuals c(y) = 0 and their Jacobian (rows x variables), if jac.
-  void equalities(const Eigen::VectorXd& y, Eigen::VectorXd& c, Eigen::MatrixXd* jac);
+  void equalities(const Eigen::VectorXd& y, Eigen::VectorXd& c, Eigen::MatrixXd* jac,
+                  ConstraintSelection selection = ConstraintSelection::kAll);
   /// Scaled inequality residuals c(y) <= 0 and their Jacobian, if jac.
-  void inequalities(const Eigen::VectorXd& y, Eigen::VectorXd& c, Eigen::MatrixXd* jac);
+  void inequalities(const Eigen::VectorXd& y, Eigen::VectorXd& c, Eigen::MatrixXd* jac,
+                    ConstraintSelection selection = ConstraintSelection::kAll);
 
   /// Largest scaled violation of any constraint or bound (0 when feasible).
   double maxScaledViolation(const Eigen::VectorXd& y);
@@ -121,6 +138,7 @@ class KinestaticProblem {
 
  private:
   struct Impl;
+  explicit KinestaticProblem(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
