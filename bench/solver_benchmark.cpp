@@ -96,7 +96,8 @@ void run(const std::filesystem::path& file, int starts, OptimizerMethod method, 
          int threads) {
   const std::filesystem::path root = PREHENSILE_DATA_DIR;
   const std::filesystem::path path = file.is_absolute() ? file : root / "resources/problems" / file;
-  GraspProblem problem = readProblemFile(path, ProblemSearchPaths{{root}});
+  GraspProblem problem =
+      readProblemFile(path, plugin::defaultHandRegistry(), ProblemSearchPaths{{root}});
   problem.solver.method = method;
   problem.solver.staged_initialisation = staged;
   if (starts > 0) problem.solver.starts = starts;
@@ -153,8 +154,8 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 /// on (the tests check what happens, not how fast).
 void responsivenessBench() {
   const std::filesystem::path root = PREHENSILE_DATA_DIR;
-  GraspProblem p =
-      readProblemFile(root / "resources/problems/example2.json", ProblemSearchPaths{{root}});
+  GraspProblem p = readProblemFile(root / "resources/problems/example2.json",
+                                   plugin::defaultHandRegistry(), ProblemSearchPaths{{root}});
   p.solver.starts = 400;
   p.solver.threads = 2;
   std::vector<double> latency;
@@ -180,8 +181,8 @@ void responsivenessBench() {
   record("responsiveness", "cancel latency max", *std::max_element(latency.begin(), latency.end()),
          "ms");
   for (const char* file : {"example1.json", "example2.json"}) {
-    GraspProblem q =
-        readProblemFile(root / "resources/problems" / file, ProblemSearchPaths{{root}});
+    GraspProblem q = readProblemFile(root / "resources/problems" / file,
+                                     plugin::defaultHandRegistry(), ProblemSearchPaths{{root}});
     q.solver.starts = 8;
     const SynthesisResult r = synthesizeGrasps(q);
     if (r.solutions.empty()) continue;
@@ -295,7 +296,8 @@ void clearanceBench(int starts) {
       "torque_limits": {"min": 10, "max": 1000},
       "solver": {"starts": 8, "seed": 1}})";
     t0 = std::chrono::steady_clock::now();
-    GraspProblem problem = parseProblem(text, dir / "bumpy.json", ProblemSearchPaths{{root}});
+    GraspProblem problem = parseProblem(text, dir / "bumpy.json", plugin::defaultHandRegistry(),
+                                        ProblemSearchPaths{{root}});
     const double load_ms = msSince(t0);
     if (starts > 0) problem.solver.starts = starts;
     t0 = std::chrono::steady_clock::now();

@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
   QGuiApplication app(argc, argv);
 
   // The scene: the SAH with a mesh object, as the workbench draws it.
-  const plugin::HandEntry* entry = plugin::processHandRegistry().find("schunk_sah");
+  const plugin::HandEntry* entry = plugin::defaultHandRegistry().find("schunk_sah");
   if (!entry) {
     std::fprintf(stderr, "prehensile-view-bench: hand schunk_sah not found\n");
     return 1;

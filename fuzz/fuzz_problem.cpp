@@ -21,7 +21,8 @@ void checkAccepted(const GraspProblem& p, const std::filesystem::path& origin,
     fuzz::finding(std::string("an accepted problem fails validate(): ") + e.what());
   }
   try {
-    const GraspProblem again = parseProblem(serializeProblem(p), origin, search);
+    const GraspProblem again = parseProblem(serializeProblem(p, plugin::defaultHandRegistry()),
+                                            origin, plugin::defaultHandRegistry(), search);
     fuzz::require(again.contacts.size() == p.contacts.size(), "round trip keeps the contacts");
   } catch (const std::exception& e) {
     fuzz::finding(std::string("an accepted problem does not read back: ") + e.what());
@@ -36,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const ProblemSearchPaths search{{fuzz::dataDir()}};
   const std::string text(reinterpret_cast<const char*>(data), size);
   fuzz::expectCleanRejection({origin.string()}, [&] {
-    const GraspProblem p = parseProblem(text, origin, search);
+    const GraspProblem p = parseProblem(text, origin, plugin::defaultHandRegistry(), search);
     checkAccepted(p, origin, search);
   });
   return 0;

@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const ProblemSearchPaths search{{fuzz::dataDir()}};
   const std::string text(reinterpret_cast<const char*>(data), size);
   fuzz::expectAnyRejection({origin.string()}, [&] {
-    const gui::Session s = gui::parseSession(text, origin, search);
+    const gui::Session s = gui::parseSession(text, origin, plugin::defaultHandRegistry(), search);
     const auto listed = gui::listedSolutions(s.result);
     fuzz::require(s.selected >= -1 && s.selected < static_cast<int>(listed.size()),
                   "the selection is in range");

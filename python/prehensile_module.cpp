@@ -61,9 +61,13 @@ struct Result {
 
 std::vector<fs::path> dataDirs() { return plugin::defaultDataDirs(); }
 
+// The hands problems resolve against and hands() lists: the standard registry, scanned on
+// first use.
+const plugin::HandRegistry& moduleHands() { return plugin::defaultHandRegistry(); }
+
 Problem loadProblem(const fs::path& path) {
-  return {
-      std::make_shared<const GraspProblem>(readProblemFile(path, ProblemSearchPaths{dataDirs()}))};
+  return {std::make_shared<const GraspProblem>(
+      readProblemFile(path, moduleHands(), ProblemSearchPaths{dataDirs()}))};
 }
 
 Problem problemFromDict(const py::dict& document, const fs::path& base_dir) {
@@ -71,12 +75,12 @@ Problem problemFromDict(const py::dict& document, const fs::path& base_dir) {
   // The origin names the document in messages and anchors its relative paths.
   const fs::path origin = fs::absolute(base_dir) / "<dict>";
   return {std::make_shared<const GraspProblem>(
-      parseProblem(text, origin, ProblemSearchPaths{dataDirs()}))};
+      parseProblem(text, origin, moduleHands(), ProblemSearchPaths{dataDirs()}))};
 }
 
 py::list hands() {
   py::list out;
-  const plugin::HandRegistry& registry = plugin::processHandRegistry();
+  const plugin::HandRegistry& registry = moduleHands();
   for (const plugin::HandEntry& e : registry.hands()) {
     py::dict d;
     d["id"] = e.id;
@@ -321,7 +325,7 @@ PYBIND11_MODULE(prehensile, m) {
       .def_property_readonly("source_path",
                              [](const Problem& p) { return p.problem->source_path.string(); })
       .def(
-          "to_json", [](const Problem& p) { return serializeProblem(*p.problem); },
+          "to_json", [](const Problem& p) { return serializeProblem(*p.problem, moduleHands()); },
           "The problem file's JSON text.")
       .def("__repr__", [](const Problem& p) {
         return "<prehensile.Problem '" + p.problem->name + "', hand '" + p.problem->hand->name +

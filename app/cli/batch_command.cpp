@@ -44,8 +44,8 @@ const char* kBatchHelp =
     "  --objects DIR        every *.json object file of DIR, with the hand and settings of\n"
     "  --template FILE      this problem file (its \"object\" is replaced)\n"
     "  --shard I/N          run only items k with k mod N == I-1 (I from 1 to N)\n"
-    "  --starts N, --threads T, --seed S, --max-seconds X, --package-path NAME=DIR\n"
-    "                       as for solve\n"
+    "  --starts N, --threads T, --seed S, --max-seconds X, --package-path NAME=DIR,\n"
+    "  --plugin-path DIR    as for solve\n"
     "  --rank-by MEASURE    order of the solutions in each file (default energy): energy,\n"
     "                       epsilon, volume, min-singular-value, stiffness, robustness\n"
     "  --robustness N       also estimate robustness to pose error with N samples\n"
@@ -68,6 +68,7 @@ int usageError(const std::string& message) {
 struct BatchArgs {
   std::vector<std::string> problems;
   PackagePaths packages;
+  std::vector<fs::path> plugin_dirs;
   std::string list, objects, templ, out_dir;
   Shard shard;
   std::optional<int> starts, threads;
@@ -108,13 +109,14 @@ int runBatch(const std::vector<std::string>& args) {
     } else if (arg == "--out-dir" || arg == "--list" || arg == "--objects" || arg == "--template" ||
                arg == "--shard" || arg == "--starts" || arg == "--threads" || arg == "--seed" ||
                arg == "--max-seconds" || arg == "--rank-by" || arg == "--robustness" ||
-               arg == "--cone-edges" || arg == "--package-path") {
+               arg == "--cone-edges" || arg == "--package-path" || arg == "--plugin-path") {
       if (i + 1 >= args.size()) return usageError(arg + " needs a value");
       const std::string v = args[++i];
       if (arg == "--package-path") {
         std::string error;
         if (!addPackagePath(v, a.packages, error)) return usageError(error);
       }
+      if (arg == "--plugin-path") a.plugin_dirs.emplace_back(v);
       if (arg == "--out-dir") a.out_dir = v;
       if (arg == "--list") a.list = v;
       if (arg == "--objects") a.objects = v;
@@ -225,6 +227,8 @@ int runBatch(const std::vector<std::string>& args) {
                  out_dir.string().c_str());
   }
 
+  // Scanned once: every problem of the batch resolves its hand against the same hands.
+  const plugin::HandRegistry hands = scanHands(a.plugin_dirs);
   std::signal(SIGINT, onBatchInterrupt);
   std::signal(SIGTERM, onBatchInterrupt);
   int infeasible = 0, failed = 0, solved = 0;
@@ -240,7 +244,7 @@ int runBatch(const std::vector<std::string>& args) {
         writeFileAtomically(item.problem,
                             problemFromTemplate(a.templ, objects[todo[t]], item.name));
       }
-      problem = readProblemFile(item.problem, ProblemSearchPaths{dirs, a.packages});
+      problem = readProblemFile(item.problem, hands, ProblemSearchPaths{dirs, a.packages});
       if (a.starts) problem.solver.starts = *a.starts;
       if (a.threads) problem.solver.threads = *a.threads;
       if (a.seed) problem.solver.seed = *a.seed;

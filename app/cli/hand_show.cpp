@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "arguments.hpp"
+#include "data_paths.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
@@ -56,11 +57,12 @@ Eigen::VectorXd posture(const HandModel& hand, const std::string& text) {
 int runHandShow(const std::vector<std::string>& args) {
   std::string id, out, posture_text = "zero", view = "iso";
   PackagePaths packages;
+  std::vector<std::filesystem::path> plugin_dirs;
   int width = 1280, height = 960;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     if (arg == "--out" || arg == "--posture" || arg == "--view" || arg == "--package-path" ||
-        arg == "--size") {
+        arg == "--plugin-path" || arg == "--size") {
       if (i + 1 >= args.size()) {
         std::fprintf(stderr, "prehensile-cli hand show: %s needs a value\n", arg.c_str());
         return 2;
@@ -69,6 +71,7 @@ int runHandShow(const std::vector<std::string>& args) {
       if (arg == "--out") out = v;
       if (arg == "--posture") posture_text = v;
       if (arg == "--view") view = v;
+      if (arg == "--plugin-path") plugin_dirs.emplace_back(v);
       if (arg == "--package-path") {
         std::string error;
         if (!addPackagePath(v, packages, error)) {
@@ -95,7 +98,8 @@ int runHandShow(const std::vector<std::string>& args) {
   if (id.empty() || out.empty()) {
     std::fputs(
         "usage: prehensile-cli hand show ID|SIDECAR --out PNG [--posture "
-        "zero|open|mid|closed|J=V,...] [--view iso|front|side|top] [--size WxH]\n",
+        "zero|open|mid|closed|J=V,...] [--view iso|front|side|top] [--size WxH] "
+        "[--plugin-path DIR]...\n",
         stderr);
     return 2;
   }
@@ -104,7 +108,8 @@ int runHandShow(const std::vector<std::string>& args) {
     std::error_code ec;
     if (std::filesystem::is_regular_file(id, ec)) {
       hand = std::make_shared<const HandModel>(loadHand(id, packages));
-    } else if (const plugin::HandEntry* e = plugin::processHandRegistry().find(id)) {
+    } else if (const plugin::HandRegistry hands = scanHands(plugin_dirs);
+               const plugin::HandEntry* e = hands.find(id)) {
       hand = e->hand;
     } else {
       throw std::invalid_argument("'" + id + "' is neither a sidecar file nor a hand id (see " +

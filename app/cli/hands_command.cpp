@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "data_paths.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
 #include "prehensile/core/plugin/plugin_metadata.hpp"
 
@@ -39,8 +40,7 @@ int runHands(const std::vector<std::string>& args) {
     } else if (args[i] == "--no-load") {
       no_load = true;
     } else if (args[i] == "--plugin-path" && i + 1 < args.size()) {
-      extra.emplace_back(args[i + 1]);
-      plugin::addPluginDir(args[++i]);
+      extra.emplace_back(args[++i]);
     } else {
       std::fprintf(stderr,
                    "prehensile-cli hands: unknown option '%s'\n(see prehensile-cli help hands)\n",
@@ -60,7 +60,7 @@ int runHands(const std::vector<std::string>& args) {
       std::fprintf(stderr, "skipped (bad-metadata): %s\n", e.c_str());
     return found.empty() ? 1 : 0;
   }
-  const plugin::HandRegistry& registry = plugin::processHandRegistry();
+  const plugin::HandRegistry registry = scanHands(extra);
   std::printf("%-20s %-7s %-8s %-5s %s\n", "id", "source", "fingers", "dofs", "file");
   for (const plugin::HandEntry& e : registry.hands()) {
     std::printf("%-20s %-7s %-8d %-5d %s\n", e.id.c_str(),

@@ -63,6 +63,7 @@ struct SolveArgs {
   std::optional<double> diagnosis_seconds;
   std::string problem;
   PackagePaths packages;
+  std::vector<std::filesystem::path> plugin_dirs;
   std::string example;
   std::string out;
   std::string render;
@@ -145,7 +146,7 @@ int runSolve(const std::vector<std::string>& args) {
     } else if (arg == "--plugin-path") {
       const auto v = value(arg.c_str());
       if (!v) return usageError(arg + " needs a value");
-      plugin::addPluginDir(*v);
+      a.plugin_dirs.emplace_back(*v);
     } else if (arg == "--package-path") {
       const auto v = value(arg.c_str());
       if (!v) return usageError(arg + " needs a value");
@@ -229,7 +230,8 @@ int runSolve(const std::vector<std::string>& args) {
 
   GraspProblem problem;
   try {
-    problem = readProblemFile(problem_path, ProblemSearchPaths{dirs, a.packages});
+    const plugin::HandRegistry hands = scanHands(a.plugin_dirs);
+    problem = readProblemFile(problem_path, hands, ProblemSearchPaths{dirs, a.packages});
     if (a.starts) problem.solver.starts = *a.starts;
     if (a.threads) problem.solver.threads = *a.threads;
     if (a.seed) problem.solver.seed = *a.seed;

@@ -3,9 +3,10 @@
 #include <QCommandLineParser>
 #include <QStringList>
 #include <cstdio>
+#include <filesystem>
+#include <vector>
 
 #include "main_window.hpp"
-#include "prehensile/core/plugin/hand_registry.hpp"
 
 namespace {
 
@@ -58,12 +59,10 @@ int main(int argc, char** argv) {
                  "prehensile: --restore-autosave and --discard-autosave exclude each other\n");
     return 2;
   }
-  // Before the window scans the hand registry.
-  for (const QString& dir : parser.values(plugin_path)) {
-    prehensile::plugin::addPluginDir(dir.toStdString());
-  }
+  std::vector<std::filesystem::path> plugin_dirs;
+  for (const QString& dir : parser.values(plugin_path)) plugin_dirs.emplace_back(dir.toStdString());
 
-  prehensile::gui::MainWindow window;
+  prehensile::gui::MainWindow window(plugin_dirs);
   if (parser.isSet(kPackagePath)) {
     QString error;
     if (!window.setPackagePaths(parser.values(kPackagePath) + window.packagePaths(), &error,

@@ -36,8 +36,8 @@ struct Example2 {
 const Example2& example2() {
   static const Example2 e = [] {
     Example2 x;
-    x.problem = test_support::untimed(
-        readProblemFile(kRoot / "resources/problems/example2.json", {{kRoot}}));
+    x.problem = test_support::untimed(readProblemFile(kRoot / "resources/problems/example2.json",
+                                                      plugin::defaultHandRegistry(), {{kRoot}}));
     x.problem.solver.starts = 4;
     SynthesisOptions options;
     options.diagnose_infeasible = false;
@@ -150,8 +150,8 @@ TEST(GraspEquivalence, ARunListsNoGraspTwice) {
   // Example 2 with its own 32 starts. Checked from the contacts alone: no two listed grasps
   // have the same energy and the same contact points, and every marked copy equals its
   // original turned by the rotation between their palms.
-  GraspProblem p =
-      test_support::untimed(readProblemFile(kRoot / "resources/problems/example2.json", {{kRoot}}));
+  GraspProblem p = test_support::untimed(readProblemFile(kRoot / "resources/problems/example2.json",
+                                                         plugin::defaultHandRegistry(), {{kRoot}}));
   SynthesisOptions options;
   options.diagnose_infeasible = false;
   const SynthesisResult r = synthesizeGrasps(p, options);

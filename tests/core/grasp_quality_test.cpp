@@ -139,8 +139,8 @@ const Solved& solvedExample(const char* file, int starts) {
   auto it = cache.find(file);
   if (it == cache.end()) {
     Solved s;
-    s.problem =
-        test_support::untimed(readProblemFile(kRoot / "resources/problems" / file, {{kRoot}}));
+    s.problem = test_support::untimed(readProblemFile(kRoot / "resources/problems" / file,
+                                                      plugin::defaultHandRegistry(), {{kRoot}}));
     s.problem.solver.starts = starts;
     s.problem.solver.seed = 3;
     SynthesisOptions options;

@@ -21,8 +21,9 @@ namespace {
 const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
 
 GraspProblem example(const std::string& file) {
-  return test_support::untimed(
-      readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}}));
+  return test_support::untimed(readProblemFile(kRoot / "resources/problems" / file,
+                                               plugin::defaultHandRegistry(),
+                                               ProblemSearchPaths{{kRoot}}));
 }
 
 std::string readText(const std::filesystem::path& path) {
@@ -95,8 +96,8 @@ TEST(GraspSynthesis, Example1WithLineThinPhalangesReachesTheIndependentOptimum) 
   ASSERT_NE(at, std::string::npos);
   text.replace(at, rel.size(), (dir / "planar_two_finger.hand.json").string());
   std::ofstream(dir / "example1_thin.json") << text;
-  GraspProblem p = test_support::untimed(
-      readProblemFile(dir / "example1_thin.json", ProblemSearchPaths{{kRoot}}));
+  GraspProblem p = test_support::untimed(readProblemFile(
+      dir / "example1_thin.json", plugin::defaultHandRegistry(), ProblemSearchPaths{{kRoot}}));
   p.solver.starts = 48;  // the 0.766 grasp and its mirror are each found by seeded starts
   p.solver.threads = 2;
   p.solver.seed = 1;

@@ -73,7 +73,8 @@ TEST(HandImport, PackageMeshHandInMetresSolvesUnedited) {
   // sibling-folder rule, wherever the sidecar is.
   write(dir / "imported.hand.json", imported.sidecar_json);
   const fs::path problem_file = write(dir / "imported_sphere.json", imported.problem_json);
-  GraspProblem problem = test_support::untimed(readProblemFile(problem_file));
+  GraspProblem problem =
+      test_support::untimed(readProblemFile(problem_file, plugin::defaultHandRegistry()));
   EXPECT_EQ(problem.hand->length_unit, "m");
   problem.solver.starts = 4;
   SynthesisOptions o;

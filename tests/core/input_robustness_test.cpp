@@ -54,7 +54,8 @@ std::string errorOf(const std::function<void()>& f, const std::vector<std::strin
 
 std::string problemError(const std::string& text, std::vector<std::string> parts) {
   parts.insert(parts.begin(), kOrigin.string());
-  return errorOf([&] { parseProblem(text, kOrigin, kSearch); }, parts);
+  return errorOf([&] { parseProblem(text, kOrigin, plugin::defaultHandRegistry(), kSearch); },
+                 parts);
 }
 
 const std::string kHead = R"({"format": "prehensile-problem/1",
@@ -117,12 +118,15 @@ TEST(JsonLimits, HugeObjectIsRefused) {
 }
 
 TEST_F(InputRobustness, NonRegularAndOversizedFilesAreRefused) {
-  errorOf([&] { readProblemFile(dir_, kSearch); }, {dir_.string(), "not a regular file"});
-  errorOf([] { readProblemFile("/dev/zero", kSearch); }, {"/dev/zero", "not a regular file"});
+  errorOf([&] { readProblemFile(dir_, plugin::defaultHandRegistry(), kSearch); },
+          {dir_.string(), "not a regular file"});
+  errorOf([] { readProblemFile("/dev/zero", plugin::defaultHandRegistry(), kSearch); },
+          {"/dev/zero", "not a regular file"});
   // A sparse file: no disk space is used, but its size is over the limit.
   const fs::path big = write("big.json", "{");
   fs::resize_file(big, (std::uintmax_t{256} << 20) + 1);
-  errorOf([&] { readProblemFile(big, kSearch); }, {big.string(), "256 MiB"});
+  errorOf([&] { readProblemFile(big, plugin::defaultHandRegistry(), kSearch); },
+          {big.string(), "256 MiB"});
   errorOf([&] { readSolutionFile(big); }, {big.string(), "256 MiB"});
   errorOf([&] { loadHand(big); }, {big.string(), "256 MiB"});
 }
@@ -134,8 +138,9 @@ TEST(ProblemLimits, AbsurdStartsAndThreadsAreRefused) {
   problemError(kHead + R"(, "solver": {"starts": 1000001}})",
                {": /solver/starts: ", "[1, 1000000]", "1000001"});
   problemError(kHead + R"(, "solver": {"threads": 1025}})", {": /solver/threads: ", "[0, 1024]"});
-  const GraspProblem p = parseProblem(
-      kHead + R"(, "solver": {"starts": 1000000, "threads": 1024}})", kOrigin, kSearch);
+  const GraspProblem p =
+      parseProblem(kHead + R"(, "solver": {"starts": 1000000, "threads": 1024}})", kOrigin,
+                   plugin::defaultHandRegistry(), kSearch);
   EXPECT_EQ(p.solver.starts, 1000000);
   EXPECT_EQ(p.solver.threads, 1024);
 }

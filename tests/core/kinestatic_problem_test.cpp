@@ -17,8 +17,9 @@ namespace {
 const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
 
 std::shared_ptr<const GraspProblem> loadExample(const std::string& file) {
-  return std::make_shared<const GraspProblem>(
-      readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}}));
+  return std::make_shared<const GraspProblem>(readProblemFile(kRoot / "resources/problems" / file,
+                                                              plugin::defaultHandRegistry(),
+                                                              ProblemSearchPaths{{kRoot}}));
 }
 
 Eigen::VectorXd randomPoint(KinestaticProblem& p, std::mt19937_64& rng) {
@@ -201,7 +202,8 @@ namespace {
 TEST(KinestaticProblem, SolutionsReEvaluateFromTheirVariables) {
   for (const char* file : {"resources/problems/example2.json", "objects/box/box.json"}) {
     SCOPED_TRACE(file);
-    GraspProblem problem = readProblemFile(kRoot / file, ProblemSearchPaths{{kRoot}, {}});
+    GraspProblem problem = readProblemFile(kRoot / file, plugin::defaultHandRegistry(),
+                                           ProblemSearchPaths{{kRoot}, {}});
     problem.solver.starts = 4;
     problem = test_support::untimed(problem);
     SynthesisOptions options;

@@ -36,7 +36,8 @@ struct Outcome {
 
 /// Solves `problem` with `starts` starts, writes core's solution file and checks it.
 Outcome solveAndCheck(const fs::path& problem, int starts) {
-  GraspProblem p = test_support::untimed(readProblemFile(problem, ProblemSearchPaths{{kRoot}}));
+  GraspProblem p = test_support::untimed(
+      readProblemFile(problem, plugin::defaultHandRegistry(), ProblemSearchPaths{{kRoot}}));
   p.solver.starts = starts;
   SynthesisOptions options;
   options.diagnose_infeasible = false;  // its relaxed re-solves say nothing about geometry

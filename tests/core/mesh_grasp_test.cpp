@@ -136,8 +136,8 @@ void expectGraspOnMesh(const GraspProblem& p, const GraspSolution& s, const std:
 }
 
 TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
-  GraspProblem param =
-      test_support::untimed(readProblemFile(kRoot / "resources/problems/example2.json", {{kRoot}}));
+  GraspProblem param = test_support::untimed(readProblemFile(
+      kRoot / "resources/problems/example2.json", plugin::defaultHandRegistry(), {{kRoot}}));
   param.solver.starts = 8;
   const auto t0 = std::chrono::steady_clock::now();
   const SynthesisResult rp = synthesizeGrasps(param);
@@ -171,7 +171,8 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
                         "middle_j1": 300, "middle_j2": 200, "middle_j3": 100},
     "torque_limits": {"min": 10, "max": 1000},
     "solver": {"starts": 8, "seed": 1, "max_seconds_per_start": 600}})";
-  const GraspProblem mesh = parseProblem(text, dir / "example2_mesh.json", {{kRoot}});
+  const GraspProblem mesh =
+      parseProblem(text, dir / "example2_mesh.json", plugin::defaultHandRegistry(), {{kRoot}});
   const auto t1 = std::chrono::steady_clock::now();
   const SynthesisResult rm = synthesizeGrasps(mesh);
   const double mesh_ms =
@@ -196,8 +197,8 @@ TEST(MeshGrasp, EllipsoidMeshMatchesParametricEnergies) {
 }
 
 TEST(MeshGrasp, HandSelfClearanceOnlyWhenComputed) {
-  GraspProblem p =
-      test_support::untimed(readProblemFile(kRoot / "objects/box/box.json", {{kRoot}}));
+  GraspProblem p = test_support::untimed(
+      readProblemFile(kRoot / "objects/box/box.json", plugin::defaultHandRegistry(), {{kRoot}}));
   p.solver.starts = 2;
   SynthesisOptions off;
   off.compute_clearance = false;
@@ -218,8 +219,8 @@ class ShippedObject : public ::testing::TestWithParam<const char*> {};
 // The problem files ask for fingertip pads; they solve with the fixed fingertip points too.
 TEST_P(ShippedObject, SahFindsFeasibleGraspOnTheMesh) {
   const std::string name = GetParam();
-  GraspProblem p = test_support::untimed(
-      readProblemFile(kRoot / "objects" / name / (name + ".json"), {{kRoot}}));
+  GraspProblem p = test_support::untimed(readProblemFile(
+      kRoot / "objects" / name / (name + ".json"), plugin::defaultHandRegistry(), {{kRoot}}));
   p.solver.starts = 4;  // the files ask for 32; each of these 4 was feasible
   const SynthesisResult r = synthesizeGrasps(p);
   ASSERT_FALSE(r.solutions.empty()) << name << ": no feasible grasp";

@@ -20,8 +20,8 @@ namespace {
 const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
 
 std::shared_ptr<const GraspProblem> load(const std::filesystem::path& file) {
-  GraspProblem p =
-      test_support::untimed(readProblemFile(kRoot / file, ProblemSearchPaths{{kRoot}}));
+  GraspProblem p = test_support::untimed(
+      readProblemFile(kRoot / file, plugin::defaultHandRegistry(), ProblemSearchPaths{{kRoot}}));
   p.solver.starts = 4;
   p.solver.threads = 2;
   return std::make_shared<const GraspProblem>(std::move(p));

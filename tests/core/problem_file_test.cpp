@@ -18,7 +18,8 @@ const fs::path kRoot = PREHENSILE_DATA_DIR;
 const ProblemSearchPaths kSearch{{kRoot}};
 
 GraspProblem example(const std::string& name) {
-  return readProblemFile(kRoot / "resources" / "problems" / (name + ".json"), kSearch);
+  return readProblemFile(kRoot / "resources" / "problems" / (name + ".json"),
+                         plugin::defaultHandRegistry(), kSearch);
 }
 
 int dof(const GraspProblem& p, const std::string& name) {
@@ -151,10 +152,11 @@ TEST(ProblemFile, RoundTrip) {
     p.solver.staged_attempts = 2;
     p.solver.max_seconds_per_start = 0.1;
     validate(p);
-    const std::string text = serializeProblem(p);
-    const GraspProblem q = parseProblem(text, p.source_path, kSearch);
+    const std::string text = serializeProblem(p, plugin::defaultHandRegistry());
+    const GraspProblem q =
+        parseProblem(text, p.source_path, plugin::defaultHandRegistry(), kSearch);
     expectSameProblem(p, q);
-    EXPECT_EQ(serializeProblem(q), text);
+    EXPECT_EQ(serializeProblem(q, plugin::defaultHandRegistry()), text);
   }
 }
 
@@ -162,9 +164,9 @@ TEST(ProblemFile, RoundTrip) {
 // installed; a hand from a folder of its own keeps its path.
 TEST(ProblemFile, HandIsWrittenByIdWhenRegistered) {
   const GraspProblem p = example("example1");
-  const std::string text = serializeProblem(p);
+  const std::string text = serializeProblem(p, plugin::defaultHandRegistry());
   EXPECT_NE(text.find("\"hand\": \"planar_two_finger\""), std::string::npos) << text;
-  const GraspProblem q = parseProblem(text, p.source_path, kSearch);
+  const GraspProblem q = parseProblem(text, p.source_path, plugin::defaultHandRegistry(), kSearch);
   EXPECT_EQ(fs::canonical(q.hand->sidecar_path), fs::canonical(p.hand->sidecar_path));
 
   const fs::path copy = fs::temp_directory_path() / "prehensile_problem_hand_copy";
@@ -176,8 +178,9 @@ TEST(ProblemFile, HandIsWrittenByIdWhenRegistered) {
   moved.replace(
       moved.find("\"planar_two_finger\""), 19,
       "\"" + (copy / "planar_two_finger" / "planar_two_finger.hand.json").string() + "\"");
-  const GraspProblem r = parseProblem(moved, "", kSearch);
-  EXPECT_NE(serializeProblem(r).find(copy.string()), std::string::npos);
+  const GraspProblem r = parseProblem(moved, "", plugin::defaultHandRegistry(), kSearch);
+  EXPECT_NE(serializeProblem(r, plugin::defaultHandRegistry()).find(copy.string()),
+            std::string::npos);
   fs::remove_all(copy);
 }
 
@@ -190,7 +193,8 @@ TEST(ProblemFile, Defaults) {
     "joint_stiffness": {"f2_j1": 3},
     "torque_limits": {"max": [9, 8, 7, 6]}
   })";
-  const GraspProblem p = parseProblem(text, kRoot / "my_problem.json", kSearch);
+  const GraspProblem p =
+      parseProblem(text, kRoot / "my_problem.json", plugin::defaultHandRegistry(), kSearch);
   EXPECT_EQ(p.name, "my_problem");
   ASSERT_EQ(p.contacts.size(), 2u);  // One per finger.
   EXPECT_EQ(p.contacts[1].finger, 1);
@@ -206,7 +210,7 @@ TEST(ProblemFile, Defaults) {
 std::string errorOf(const std::string& fixture) {
   const fs::path path = kRoot / "tests" / "data" / "problems" / fixture;
   try {
-    readProblemFile(path, kSearch);
+    readProblemFile(path, plugin::defaultHandRegistry(), kSearch);
   } catch (const std::runtime_error& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
@@ -280,7 +284,7 @@ TEST(ProblemFile, MinTorqueAboveMax) {
 TEST(ProblemFile, TypeErrorsNameTheField) {
   const auto error = [](const std::string& text) {
     try {
-      parseProblem(text, "inline.json", kSearch);
+      parseProblem(text, "inline.json", plugin::defaultHandRegistry(), kSearch);
     } catch (const std::runtime_error& e) {
       return std::string(e.what());
     }
@@ -354,11 +358,12 @@ TEST(ProblemFile, PackagePathsResolveTheHandsPackageUris) {
     "package_paths": {"sah_metres_meshes": ")" +
       rel + R"("},
     "object": {"type": "sphere", "radius": [0.04]}})";
-  const GraspProblem p = parseProblem(text, dir / "p.json");
+  const GraspProblem p = parseProblem(text, dir / "p.json", plugin::defaultHandRegistry());
   ASSERT_TRUE(p.hand);
   EXPECT_EQ(p.hand->links[0].collisions[0].kind, LinkShape::Kind::kMesh);
   EXPECT_EQ(p.package_paths.at("sah_metres_meshes"), rel);
-  const GraspProblem q = parseProblem(serializeProblem(p), dir / "p.json");
+  const GraspProblem q = parseProblem(serializeProblem(p, plugin::defaultHandRegistry()),
+                                      dir / "p.json", plugin::defaultHandRegistry());
   EXPECT_EQ(q.package_paths, p.package_paths);
 
   // Without it the error names the field and the package.
@@ -366,7 +371,7 @@ TEST(ProblemFile, PackagePathsResolveTheHandsPackageUris) {
   without.erase(without.find("\"package_paths\""),
                 without.find("\"object\"") - without.find("\"package_paths\""));
   try {
-    parseProblem(without, dir / "p.json");
+    parseProblem(without, dir / "p.json", plugin::defaultHandRegistry());
     FAIL() << "the package cannot be found without package_paths";
   } catch (const std::exception& e) {
     const std::string m = e.what();
@@ -378,7 +383,7 @@ TEST(ProblemFile, PackagePathsResolveTheHandsPackageUris) {
   bad.replace(bad.find("{\"sah_metres_meshes\""),
               bad.find("},\n    \"object\"") + 1 - bad.find("{\"sah_metres_meshes\""), "[1]");
   try {
-    parseProblem(bad, dir / "p.json");
+    parseProblem(bad, dir / "p.json", plugin::defaultHandRegistry());
     FAIL() << "package_paths must be an object";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("/package_paths"), std::string::npos) << e.what();

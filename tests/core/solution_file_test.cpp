@@ -24,7 +24,8 @@ using nlohmann::json;
 const fs::path kRoot = PREHENSILE_DATA_DIR;
 
 GraspProblem example1() {
-  return readProblemFile(kRoot / "resources/problems/example1.json", {{kRoot}});
+  return readProblemFile(kRoot / "resources/problems/example1.json", plugin::defaultHandRegistry(),
+                         {{kRoot}});
 }
 
 GraspSolution solution(const GraspProblem& p, double energy, bool feasible, int start) {

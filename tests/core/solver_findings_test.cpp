@@ -27,8 +27,9 @@ namespace fs = std::filesystem;
 const fs::path kRoot = PREHENSILE_DATA_DIR;
 
 GraspProblem problem(const std::string& json) {
-  return test_support::untimed(
-      parseProblem(json, kRoot / "finding.json", ProblemSearchPaths{{kRoot}, {}}));
+  return test_support::untimed(parseProblem(json, kRoot / "finding.json",
+                                            plugin::defaultHandRegistry(),
+                                            ProblemSearchPaths{{kRoot}, {}}));
 }
 
 /// Solves, writes the solution file and runs both independent checkers on it.
@@ -172,7 +173,8 @@ TEST(SolverFindings, SuperquadricPoleDepthIsMeasuredInFull) {
   ASSERT_EQ(g.solutions.size(), 1u);
   const double exact = g.solutions[0].min_touching;
   ASSERT_LT(exact, -2e-4);
-  const GraspProblem p = readProblemFile(dir / "problem.json", ProblemSearchPaths{{kRoot}, {}});
+  const GraspProblem p = readProblemFile(dir / "problem.json", plugin::defaultHandRegistry(),
+                                         ProblemSearchPaths{{kRoot}, {}});
   std::ifstream in(file);
   const nlohmann::json s = nlohmann::json::parse(in).at("solutions").at(0);
   Eigen::Matrix4d T;

@@ -28,8 +28,9 @@ namespace {
 const std::filesystem::path kRoot = PREHENSILE_DATA_DIR;
 
 GraspProblem example(const std::string& file) {
-  return test_support::untimed(
-      readProblemFile(kRoot / "resources/problems" / file, ProblemSearchPaths{{kRoot}}));
+  return test_support::untimed(readProblemFile(kRoot / "resources/problems" / file,
+                                               plugin::defaultHandRegistry(),
+                                               ProblemSearchPaths{{kRoot}}));
 }
 
 bool finite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }

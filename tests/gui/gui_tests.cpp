@@ -129,7 +129,8 @@ QString writeSphereStl(const QString& path, double r, int n = 24) {
 }
 
 QString problemText(const Session& s) {
-  return QString::fromStdString(serializeSession(s, "/tmp/compare/session.json"));
+  return QString::fromStdString(
+      serializeSession(s, "/tmp/compare/session.json", plugin::defaultHandRegistry()));
 }
 
 // Mesh instances of the three hand configurations in the view's scene.
@@ -363,14 +364,17 @@ class GuiTests : public QObject {
     QTemporaryDir dir;
     const QString path = dir.filePath("session.json");
     QVERIFY(window->saveSession(path));
-    const std::string saved = serializeSession(window->session(), path.toStdString());
+    const std::string saved =
+        serializeSession(window->session(), path.toStdString(), plugin::defaultHandRegistry());
 
     MainWindow reopened;
     reopened.setDialogsEnabled(false);
     reopened.show();
     QVERIFY(QTest::qWaitForWindowExposed(&reopened));
     QVERIFY(reopened.openSession(path));
-    QCOMPARE(serializeSession(reopened.session(), path.toStdString()), saved);
+    QCOMPARE(
+        serializeSession(reopened.session(), path.toStdString(), plugin::defaultHandRegistry()),
+        saved);
     QCOMPARE(reopened.session().selected, 1);
     QCOMPARE(reopened.resultsPanel()->selectedIndex(), 1);
     QCOMPARE(reopened.resultsPanel()->count(), window->resultsPanel()->count());
@@ -405,7 +409,8 @@ class GuiTests : public QObject {
     auto window = example2Window(4);
     QVERIFY(window);
     QVERIFY(solveAndWait(*window));
-    const std::string before = serializeSession(window->session(), "/tmp/x.json");
+    const std::string before =
+        serializeSession(window->session(), "/tmp/x.json", plugin::defaultHandRegistry());
     QTemporaryDir dir;
     auto write = [&](const QString& name, const QByteArray& text) {
       QFile file(dir.filePath(name));
@@ -429,7 +434,8 @@ class GuiTests : public QObject {
     QCOMPARE(errors.count(), 4);
     QVERIFY(errors.at(2).at(0).toString().contains("contactz"));
     QVERIFY(window->logPanel()->toPlainText().contains("contactz"));
-    QCOMPARE(serializeSession(window->session(), "/tmp/x.json"), before);
+    QCOMPARE(serializeSession(window->session(), "/tmp/x.json", plugin::defaultHandRegistry()),
+             before);
     QVERIFY(window->resultsPanel()->count() >= 1);
   }
 
@@ -486,12 +492,13 @@ class GuiTests : public QObject {
     QVERIFY(solveAndWait(*window));
     QVERIFY(window->resultsPanel()->count() >= 1);
     const std::string origin = "/tmp/edited.json";
-    const nlohmann::json saved = nlohmann::json::parse(serializeSession(window->session(), origin));
+    const nlohmann::json saved = nlohmann::json::parse(
+        serializeSession(window->session(), origin, plugin::defaultHandRegistry()));
     auto refusal = [&](const std::function<void(nlohmann::json&)>& edit) {
       nlohmann::json j = saved;
       edit(j);
       try {
-        parseSession(j.dump(), origin, {dataDirs()});
+        parseSession(j.dump(), origin, plugin::defaultHandRegistry(), {dataDirs()});
       } catch (const std::exception& e) {
         return std::string(e.what());
       }
@@ -516,12 +523,14 @@ class GuiTests : public QObject {
     const QString path = dir.filePath("problem.json");
     QVERIFY(window->saveProblem(path));
     QCOMPARE(sniffFileKind(path.toStdString()), std::string("problem"));
-    const GraspProblem read = readProblemFile(path.toStdString(), {dataDirs()});
+    const GraspProblem read =
+        readProblemFile(path.toStdString(), plugin::defaultHandRegistry(), {dataDirs()});
     GraspProblem original = window->session().problem;
     original.source_path = path.toStdString();
     GraspProblem again = read;
     again.source_path = path.toStdString();
-    QCOMPARE(serializeProblem(again), serializeProblem(original));
+    QCOMPARE(serializeProblem(again, plugin::defaultHandRegistry()),
+             serializeProblem(original, plugin::defaultHandRegistry()));
   }
 
   void handsComeFromTheRegistryAndBadPluginsAreListed() {
@@ -728,13 +737,14 @@ class GuiTests : public QObject {
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
     // Example 2 with many starts on two threads, so that the kill lands mid-solve.
-    GraspProblem problem = readProblemFile(kExample2.toStdString(), {dataDirs()});
+    GraspProblem problem =
+        readProblemFile(kExample2.toStdString(), plugin::defaultHandRegistry(), {dataDirs()});
     problem.solver.starts = 400;
     problem.solver.threads = 2;
     problem.joint_stiffness[1] = 310.5;
     problem.source_path.clear();
     const QString problem_path = dir.filePath("problem.json");
-    writeTextFileAtomically(problem_path, serializeProblem(problem));
+    writeTextFileAtomically(problem_path, serializeProblem(problem, plugin::defaultHandRegistry()));
     const QString autosave_dir = dir.filePath("autosave");
     QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
     env.insert("PREHENSILE_AUTOSAVE_DIR", autosave_dir);
@@ -776,7 +786,8 @@ class GuiTests : public QObject {
     QCOMPARE(QDir(autosave_dir).entryList({"autosave-*.lock"}).size(), 1);
     // The killed session read back: the problem as loaded, and a best-so-far result.
     const std::string killed_path = autosaves().front().absoluteFilePath().toStdString();
-    const Session killed = parseSession(before.dump(), killed_path, {dataDirs()});
+    const Session killed =
+        parseSession(before.dump(), killed_path, plugin::defaultHandRegistry(), {dataDirs()});
     QCOMPARE(killed.problem.joint_stiffness[1], 310.5);
     QCOMPARE(killed.problem.solver.starts, 400);
     QVERIFY(killed.has_result && killed.result.stats.cancelled);
@@ -831,7 +842,8 @@ class GuiTests : public QObject {
     // Saved now, the session holds the edited problem and no results of the other one.
     QVERIFY(window->saveSession(dir.filePath("stale.json")));
     const Session saved = parseSession(readTextFile(dir.filePath("stale.json").toStdString()),
-                                       dir.filePath("stale.json").toStdString(), {dataDirs()});
+                                       dir.filePath("stale.json").toStdString(),
+                                       plugin::defaultHandRegistry(), {dataDirs()});
     QVERIFY(!saved.has_result);
     QCOMPARE(saved.problem.contacts[0].friction, 0.3);
     QVERIFY(results->count() >= 1);  // still listed in the window, for undo
@@ -889,7 +901,8 @@ class GuiTests : public QObject {
     QVERIFY(window->close());
     QCOMPARE(asked, 2);
     const Session saved = parseSession(readTextFile(dir.filePath("s.json").toStdString()),
-                                       dir.filePath("s.json").toStdString(), {dataDirs()});
+                                       dir.filePath("s.json").toStdString(),
+                                       plugin::defaultHandRegistry(), {dataDirs()});
     QCOMPARE(saved.problem.joint_stiffness[0], 460.0);
 
     // Nobody to ask (no dialogs, no answer): it closes, and the autosave stays for the next
@@ -1007,14 +1020,15 @@ class GuiTests : public QObject {
       QCOMPARE(fresh.progressLabel()->text(), QString("Not solved yet"));
     }
     // A result keeps at most max_solutions grasps: the line says so.
-    GraspProblem capped = readProblemFile(kExample2.toStdString(), {dataDirs()});
+    GraspProblem capped =
+        readProblemFile(kExample2.toStdString(), plugin::defaultHandRegistry(), {dataDirs()});
     capped.solver.max_solutions = 1;
     capped.solver.starts = 6;
     capped.solver.threads = 2;
     capped.source_path.clear();
     QTemporaryDir dir;
     const QString path = dir.filePath("capped.json");
-    writeTextFileAtomically(path, serializeProblem(capped));
+    writeTextFileAtomically(path, serializeProblem(capped, plugin::defaultHandRegistry()));
     MainWindow window;
     window.setDialogsEnabled(false);
     window.show();

@@ -88,7 +88,8 @@ TEST(HandRegistry, ListsTheThreeCompiledPluginsAndTheDataOnlyHands) {
 }
 
 TEST(ShippedHands, PlanarTwoFingerSolvesExample1) {
-  GraspProblem p = readProblemFile(kRoot / "resources/problems/example1.json", {{kRoot}});
+  GraspProblem p =
+      readProblemFile(kRoot / "resources/problems/example1.json", shippedRegistry(), {{kRoot}});
   EXPECT_EQ(p.hand->sidecar_path, shippedRegistry().find("planar_two_finger")->hand->sidecar_path);
   expectSolves(p, 4, "planar");
 }
@@ -104,14 +105,15 @@ TEST(ShippedHands, SchunkSahByIdSolvesExample2) {
       "index_j1": 300, "index_j2": 200, "index_j3": 100,
       "middle_j1": 300, "middle_j2": 200, "middle_j3": 100},
     "torque_limits": {"min": 10, "max": 1000}})";
-  const GraspProblem p = parseProblem(text, kRoot / "resources/problems/sah_by_id.json", {{kRoot}});
+  const GraspProblem p =
+      parseProblem(text, kRoot / "resources/problems/sah_by_id.json", shippedRegistry(), {{kRoot}});
   EXPECT_EQ(p.hand->name, "schunk_sah");
   expectSolves(p, 4, "sah");
 }
 
 TEST(ShippedHands, BarrettSolvesItsSphere) {
-  const GraspProblem p =
-      readProblemFile(kRoot / "resources/problems/barrett_sphere.json", {{kRoot}});
+  const GraspProblem p = readProblemFile(kRoot / "resources/problems/barrett_sphere.json",
+                                         shippedRegistry(), {{kRoot}});
   EXPECT_EQ(p.hand->name, "barrett_bh");
   expectSolves(p, 6, "barrett");
 }
@@ -120,7 +122,7 @@ TEST(ShippedHands, SahInitialGuessIsInsideTheLimitsAndReproducible) {
   setenv("PREHENSILE_SAH_STAGED_GUESS", "1", 1);
   const HandRegistry registry = shippedRegistry();
   unsetenv("PREHENSILE_SAH_STAGED_GUESS");
-  GraspProblem p = readProblemFile(kRoot / "resources/problems/example2.json", {{kRoot}});
+  GraspProblem p = readProblemFile(kRoot / "resources/problems/example2.json", registry, {{kRoot}});
   const HandEntry* sah = registry.find("schunk_sah");
   ASSERT_TRUE(sah && sah->initial_guess);
   std::mt19937_64 a(3), b(3);
@@ -223,8 +225,9 @@ TEST(OutOfTreePlugin, TemplateLoadsAndSolves) {
   EXPECT_EQ(loaded.entry->id, "my_hand");
   EXPECT_TRUE(loaded.entry->initial_guess);
   // Through a problem file naming it by id, as a user would after --plugin-path.
-  addPluginDir(kOutOfTree);
-  const GraspProblem p = readProblemFile(kTestData / "problems/my_hand_ellipse.json", {{kRoot}});
+  const HandRegistry hands = HandRegistry::scan({defaultPluginDirs({kOutOfTree}), {kRoot}});
+  const GraspProblem p =
+      readProblemFile(kTestData / "problems/my_hand_ellipse.json", hands, {{kRoot}});
   EXPECT_EQ(p.hand->name, "my_hand");
   EXPECT_TRUE(p.initial_guess);
   expectSolves(p, 8, "template");
@@ -234,13 +237,70 @@ TEST(ProblemFile, UnknownHandIdListsTheKnownOnes) {
   try {
     parseProblem(R"({"format": "prehensile-problem/1", "hand": "no_such_hand",
                      "object": {"type": "sphere", "radius": 1}})",
-                 kTestData / "problems/x.json", {{kRoot}});
+                 kTestData / "problems/x.json", shippedRegistry(), {{kRoot}});
     FAIL() << "accepted an unknown hand id";
   } catch (const std::exception& e) {
     expectContains(e.what(), "/hand");
     expectContains(e.what(), "schunk_sah");
     expectContains(e.what(), "no_such_hand");
   }
+}
+
+TEST(ProblemFile, ResolvesHandsAgainstTheRegistryItIsGivenAndNoOther) {
+  // The template plugin's sidecar, by path; and the plugin on the environment's plugin path, so
+  // that a reader consulting the default registry (scanned on first use; ctest runs each test
+  // in its own process) would find it.
+  const fs::path sidecar = kRoot / "plugins/template/hand/my_hand.hand.json";
+  const std::string text = R"({"format": "prehensile-problem/1", "hand": ")" + sidecar.string() +
+                           R"(", "object": {"type": "ellipse", "semi_axes": [0.7, 0.6]},
+    "contacts": [{"finger": "f1"}, {"finger": "f2"}]})";
+  const fs::path origin = kTestData / "problems/by_sidecar.json";
+  setenv("PREHENSILE_PLUGIN_PATH", kOutOfTree.c_str(), 1);
+  const HandRegistry none;
+  const GraspProblem bare = parseProblem(text, origin, none, {{kRoot}});
+  unsetenv("PREHENSILE_PLUGIN_PATH");
+  EXPECT_EQ(bare.hand->name, "my_hand");
+  EXPECT_FALSE(bare.initial_guess) << "a plugin's hook came from a registry not passed";
+  // Written back against no registry: the sidecar path, not the plugin's id.
+  EXPECT_NE(serializeProblem(bare, none).find("my_hand.hand.json"), std::string::npos);
+
+  // Given the plugin's registry, the sidecar brings the plugin's hand and hooks, and its id
+  // resolves; written back, the hand is named by that id.
+  const HandRegistry with_plugin = HandRegistry::scan({{kOutOfTree}, {}});
+  const HandEntry* entry = with_plugin.find("my_hand");
+  ASSERT_NE(entry, nullptr);
+  const GraspProblem hooked = parseProblem(text, origin, with_plugin, {{kRoot}});
+  EXPECT_EQ(hooked.hand, entry->hand);
+  EXPECT_TRUE(hooked.initial_guess);
+  const std::string by_id = serializeProblem(hooked, with_plugin);
+  EXPECT_NE(by_id.find(R"("hand": "my_hand")"), std::string::npos) << by_id;
+  EXPECT_TRUE(parseProblem(by_id, origin, with_plugin, {{kRoot}}).initial_guess);
+
+  // The id against a registry without the plugin: refused, listing that registry's hands.
+  try {
+    parseProblem(by_id, origin, shippedRegistry(), {{kRoot}});
+    ADD_FAILURE() << "resolved an id the registry does not list";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    expectContains(what, "/hand");
+    const std::size_t open = what.find("a hand id (");
+    ASSERT_NE(open, std::string::npos) << what;
+    const std::string listed = what.substr(open, what.find(')', open) - open);
+    expectContains(listed, "schunk_sah");
+    EXPECT_EQ(listed.find("my_hand"), std::string::npos) << what;
+  }
+}
+
+TEST(HandRegistry, TheDefaultRegistryIsScannedOnceAndStays) {
+  const HandRegistry& first = defaultHandRegistry();
+  EXPECT_NE(first.find("schunk_sah"), nullptr);
+  const HandEntry* sah = first.find("schunk_sah");
+  // Another scan elsewhere (a program's own, with --plugin-path) leaves it as it was.
+  const HandRegistry own = HandRegistry::scan({defaultPluginDirs({kOutOfTree}), {kRoot}});
+  EXPECT_NE(own.find("my_hand"), nullptr);
+  EXPECT_EQ(&defaultHandRegistry(), &first);
+  EXPECT_EQ(defaultHandRegistry().find("schunk_sah"), sah);
+  EXPECT_EQ(defaultHandRegistry().find("my_hand"), nullptr);
 }
 
 std::string runCli(const std::string& arguments, int& status) {

@@ -440,7 +440,7 @@ CheckOutcome checkProblem(const fs::path& problem_file, const CheckOptions& opti
   const ProblemSearchPaths search{{options.repo_root}};
   GraspProblem p;
   try {
-    p = readProblemFile(problem_file, search);
+    p = readProblemFile(problem_file, plugin::defaultHandRegistry(), search);
   } catch (const std::exception& e) {
     add(o.failures, kRejected, e.what());
     return o;

@@ -628,6 +628,7 @@ int main(int argc, char** argv) {
       fs::remove_all(folder);
       try {
         (void)prehensile::readProblemFile(writeProblem(g, folder),
+                                          prehensile::plugin::defaultHandRegistry(),
                                           prehensile::ProblemSearchPaths{{opt.repo}});
         // --keep leaves the problems in DIR/work: a folder to pick from for --corpus.
         if (!opt.keep) fs::remove_all(folder);

@@ -49,7 +49,9 @@ TEST(ProblemGenerator, ProblemsAreAcceptedAndCoverTheFormat) {
     const GeneratedProblem g = generateProblem(1, i, options());
     const fs::path file = writeProblem(g, dir / g.name);
     GraspProblem p;
-    ASSERT_NO_THROW(p = readProblemFile(file, ProblemSearchPaths{{kRoot}})) << g.json;
+    ASSERT_NO_THROW(
+        p = readProblemFile(file, plugin::defaultHandRegistry(), ProblemSearchPaths{{kRoot}}))
+        << g.json;
     hands.insert(p.hand->name);
     objects.insert(p.object->type());
     units.insert(p.hand->length_unit);
@@ -62,7 +64,8 @@ TEST(ProblemGenerator, ProblemsAreAcceptedAndCoverTheFormat) {
   // bend, refused by the reader until the generator kept them clear (docs/fuzzing.md, F10).
   for (const std::uint64_t i : {1351u, 1465u, 1580u}) {
     const GeneratedProblem g = generateProblem(100, i, options());
-    EXPECT_NO_THROW(readProblemFile(writeProblem(g, dir / g.name), ProblemSearchPaths{{kRoot}}))
+    EXPECT_NO_THROW(readProblemFile(writeProblem(g, dir / g.name), plugin::defaultHandRegistry(),
+                                    ProblemSearchPaths{{kRoot}}))
         << g.name;
   }
   fs::remove_all(dir);

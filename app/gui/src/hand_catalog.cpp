@@ -20,10 +20,21 @@ QString HandEntry::label() const {
   return text;
 }
 
-HandCatalog::HandCatalog() { fill(plugin::processHandRegistry()); }
+HandCatalog::HandCatalog(const std::vector<fs::path>& plugin_dirs) {
+  if (plugin_dirs.empty()) {
+    registry_ = &plugin::defaultHandRegistry();
+  } else {
+    owned_ = std::make_unique<const plugin::HandRegistry>(
+        plugin::HandRegistry::scan({plugin::defaultPluginDirs(plugin_dirs), dataDirs()}));
+    registry_ = owned_.get();
+  }
+  fill(*registry_);
+}
 
-HandCatalog::HandCatalog(const plugin::HandSearchPaths& paths) {
-  fill(plugin::HandRegistry::scan(paths));
+HandCatalog::HandCatalog(const plugin::HandSearchPaths& paths)
+    : owned_(std::make_unique<const plugin::HandRegistry>(plugin::HandRegistry::scan(paths))),
+      registry_(owned_.get()) {
+  fill(*registry_);
 }
 
 void HandCatalog::fill(const plugin::HandRegistry& registry) {

@@ -1,7 +1,8 @@
 #pragma once
-// The hands the workbench offers: every hand of the core's hand registry (compiled plugins
-// first, then data-only sidecars), the same list `prehensile-cli hands` prints and problem
-// files resolve their "hand" against. Plugins that failed to load are kept as messages.
+// The hands the workbench offers: every hand of its hand registry (compiled plugins first,
+// then data-only sidecars), the same list `prehensile-cli hands` prints, and the registry the
+// problem and session files it opens resolve their "hand" against. Plugins that failed to
+// load are kept as messages.
 
 #include <QString>
 #include <QStringList>
@@ -35,11 +36,19 @@ struct HandEntry {
 
 class HandCatalog {
  public:
-  /// The process-wide registry (core::plugin::processHandRegistry(): the plugin folders of
-  /// --plugin-path, PREHENSILE_PLUGIN_PATH, the build and the install; the data folders).
-  HandCatalog();
+  /// The standard hands (plugin::defaultHandRegistry(): PREHENSILE_PLUGIN_PATH, the build's
+  /// or the install's plugin folder, the data folders) or, given plugin folders
+  /// (--plugin-path), a registry scanned with those first.
+  explicit HandCatalog(const std::vector<std::filesystem::path>& plugin_dirs = {});
   /// A registry scanned on these paths (tests).
   explicit HandCatalog(const plugin::HandSearchPaths& paths);
+  HandCatalog(const HandCatalog&) = delete;
+  HandCatalog& operator=(const HandCatalog&) = delete;
+  HandCatalog(HandCatalog&&) = default;
+  HandCatalog& operator=(HandCatalog&&) = default;
+
+  /// The registry the entries come from: what opened files resolve their "hand" against.
+  const plugin::HandRegistry& registry() const { return *registry_; }
 
   const std::vector<HandEntry>& entries() const { return entries_; }
   /// Plugins or sidecars that could not be loaded, one line each.
@@ -52,6 +61,8 @@ class HandCatalog {
  private:
   void fill(const plugin::HandRegistry& registry);
 
+  std::unique_ptr<const plugin::HandRegistry> owned_;  // null for the default registry
+  const plugin::HandRegistry* registry_ = nullptr;
   std::vector<HandEntry> entries_;
   QStringList errors_;
 };

@@ -112,14 +112,16 @@ QString energyText(double e) { return std::isfinite(e) ? QString::number(e, 'g',
 
 // What the results depend on: the problem file without its name and search settings (starts,
 // threads and seed change how the search runs, not what a grasp of the problem is). Empty
-// when the problem cannot be written, which never matches.
+// when the problem cannot be written, which never matches. Written against no registry, so
+// the hand is named by its sidecar path whatever the hand list.
 std::string problemFingerprint(const GraspProblem& problem) {
   GraspProblem p = problem;
   p.name.clear();
   p.solver = decltype(p.solver){};
   p.source_path = "/";
   try {
-    return serializeProblem(p);
+    static const plugin::HandRegistry kNoHands;
+    return serializeProblem(p, kNoHands);
   } catch (const std::exception&) {
     return {};
   }
@@ -169,7 +171,8 @@ QString fileStem(const std::string& name) {
 
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+MainWindow::MainWindow(const std::vector<fs::path>& plugin_dirs, QWidget* parent)
+    : QMainWindow(parent), catalog_(plugin_dirs) {
   setAcceptDrops(true);
   undo_ = new QUndoStack(this);
   solver_ = new SolveController(this);
@@ -1052,7 +1055,8 @@ bool MainWindow::openSession(const QString& path) {
   }
   Session loaded;
   try {
-    loaded = parseSession(readTextFile(path.toStdString()), path.toStdString(), searchPaths());
+    loaded = parseSession(readTextFile(path.toStdString()), path.toStdString(), catalog_.registry(),
+                          searchPaths());
   } catch (const std::exception& e) {
     // Which kind of file it is, even when it is too broken to parse: its "format" line.
     QString kind = tr("the file %1 (a session or problem file was expected)");
@@ -1083,8 +1087,8 @@ bool MainWindow::saveSession(const QString& path) {
       saved.has_result = false;
       saved.selected = -1;
     }
-    const std::string text =
-        serializeSession(saved, QFileInfo(path).absoluteFilePath().toStdString());
+    const std::string text = serializeSession(
+        saved, QFileInfo(path).absoluteFilePath().toStdString(), catalog_.registry());
     writeTextFileAtomically(path, text);
   } catch (const std::exception& e) {
     reportError(tr("Cannot save the session:\n%1").arg(e.what()));
@@ -1107,7 +1111,7 @@ bool MainWindow::openProblem(const QString& path) {
   }
   Session loaded;
   try {
-    loaded.problem = readProblemFile(path.toStdString(), searchPaths());
+    loaded.problem = readProblemFile(path.toStdString(), catalog_.registry(), searchPaths());
   } catch (const std::exception& e) {
     reportError(tr("Cannot open the problem file %1:\n%2")
                     .arg(QFileInfo(path).fileName(), humanError(path, e)));
@@ -1125,7 +1129,7 @@ bool MainWindow::saveProblem(const QString& path) {
   try {
     GraspProblem problem = session_.problem;
     problem.source_path = QFileInfo(path).absoluteFilePath().toStdString();
-    writeTextFileAtomically(path, serializeProblem(problem));
+    writeTextFileAtomically(path, serializeProblem(problem, catalog_.registry()));
   } catch (const std::exception& e) {
     reportError(tr("Cannot save the problem:\n%1").arg(e.what()));
     return false;
@@ -1487,8 +1491,8 @@ void MainWindow::autosaveNow() {
   autosave_timer_->stop();
   if (!autosave_ || !autosave_->enabled() || !session_.problem.hand) return;
   try {
-    const std::string text =
-        serializeSession(sessionForAutosave(), autosave_->sessionPath().toStdString());
+    const std::string text = serializeSession(
+        sessionForAutosave(), autosave_->sessionPath().toStdString(), catalog_.registry());
     autosave_->write(text);
   } catch (const std::exception& e) {
     if (!autosave_failed_) log(tr("Autosave failed: %1").arg(e.what()));
@@ -1502,7 +1506,8 @@ void MainWindow::autosaveNow() {
 bool MainWindow::restoreAutosave(const QString& path) {
   Session loaded;
   try {
-    loaded = parseSession(readTextFile(path.toStdString()), path.toStdString(), searchPaths());
+    loaded = parseSession(readTextFile(path.toStdString()), path.toStdString(), catalog_.registry(),
+                          searchPaths());
   } catch (const std::exception& e) {
     reportError(tr("Cannot restore the autosaved session:\n%1").arg(e.what()));
     return false;

@@ -9,9 +9,11 @@
 #include <QMessageBox>
 #include <QSize>
 #include <QStringList>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "hand_catalog.hpp"
 #include "mesh_object.hpp"
@@ -45,7 +47,11 @@ class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
-  explicit MainWindow(QWidget* parent = nullptr);
+  explicit MainWindow(QWidget* parent = nullptr) : MainWindow({}, parent) {}
+  /// With hand plugins also loaded from `plugin_dirs` (--plugin-path), before the standard
+  /// plugin folders.
+  explicit MainWindow(const std::vector<std::filesystem::path>& plugin_dirs,
+                      QWidget* parent = nullptr);
   ~MainWindow() override;
 
   // File operations; each returns false after reporting an error, leaving the session as it was.

@@ -231,19 +231,20 @@ std::vector<const GraspSolution*> listedSolutions(const SynthesisResult& result)
   return list;
 }
 
-std::string serializeSession(const Session& session, const fs::path& session_path) {
+std::string serializeSession(const Session& session, const fs::path& session_path,
+                             const plugin::HandRegistry& hands) {
   GraspProblem problem = session.problem;
   problem.source_path = session_path;  // hand path written relative to the session's folder
   Json j;
   j["format"] = kSessionFormat;
-  j["problem"] = Json::parse(serializeProblem(problem));
+  j["problem"] = Json::parse(serializeProblem(problem, hands));
   if (session.has_result) j["results"] = resultJson(session.result);
   j["selected"] = session.selected;
   return j.dump(1) + "\n";
 }
 
 Session parseSession(const std::string& text, const fs::path& origin,
-                     const ProblemSearchPaths& search) {
+                     const plugin::HandRegistry& hands, const ProblemSearchPaths& search) {
   const std::string where = origin.string() + ": ";
   Json j;
   try {
@@ -258,7 +259,7 @@ Session parseSession(const std::string& text, const fs::path& origin,
   if (!j.contains("problem")) throw std::runtime_error(where + "/problem is missing");
   Session session;
   // parseProblem names `origin` in its own messages and resolves the hand beside it.
-  session.problem = parseProblem(j["problem"].dump(), origin, search);
+  session.problem = parseProblem(j["problem"].dump(), origin, hands, search);
   try {
     if (j.contains("results")) {
       session.result = resultFrom(j["results"]);

@@ -28,10 +28,13 @@ struct Session {
 std::vector<const GraspSolution*> listedSolutions(const SynthesisResult& result);
 
 /// The session as JSON text; relative paths in it are relative to `session_path`'s folder.
-std::string serializeSession(const Session& session, const std::filesystem::path& session_path);
+/// The hand is named by its id when `hands` lists it (serializeProblem).
+std::string serializeSession(const Session& session, const std::filesystem::path& session_path,
+                             const plugin::HandRegistry& hands);
+/// Its problem's "hand" resolves against `hands` (parseProblem).
 /// @throws std::runtime_error naming `origin` and what is wrong.
 Session parseSession(const std::string& text, const std::filesystem::path& origin,
-                     const ProblemSearchPaths& search);
+                     const plugin::HandRegistry& hands, const ProblemSearchPaths& search);
 
 /// What a JSON file claims to be: "session", "problem" or "" (unreadable or unknown).
 std::string sniffFileKind(const std::filesystem::path& path);

@@ -39,8 +39,9 @@ struct ContactDefaults {
 
 class ProblemParser {
  public:
-  ProblemParser(const fs::path& origin, const ProblemSearchPaths& search)
-      : origin_(origin), search_(search), r_(origin.string()) {}
+  ProblemParser(const fs::path& origin, const plugin::HandRegistry& hands,
+                const ProblemSearchPaths& search)
+      : origin_(origin), hands_(hands), search_(search), r_(origin.string()) {}
 
   GraspProblem parse(const std::string& text) {
     const Json root = internal::parseJsonText(text, r_.origin());
@@ -188,13 +189,12 @@ class ProblemParser {
     const bool id_like =
         !text.empty() && text.find('/') == std::string::npos && !text.ends_with(".json");
     if (found.empty() && id_like) {
-      const plugin::HandRegistry& registry = plugin::processHandRegistry();
-      if (const plugin::HandEntry* e = registry.find(text)) {
+      if (const plugin::HandEntry* e = hands_.find(text)) {
         useRegistryHand(*e, p);
         return;
       }
       std::string ids;
-      for (const auto& e : registry.hands()) ids += (ids.empty() ? "" : ", ") + e.id;
+      for (const auto& e : hands_.hands()) ids += (ids.empty() ? "" : ", ") + e.id;
       r_.fail(at,
               "a hand id (" + (ids.empty() ? std::string("none found") : ids) +
                   ") or a hand sidecar file",
@@ -213,7 +213,7 @@ class ProblemParser {
       r_.failMessage(at, std::string("cannot load the hand: ") + e.what());
     }
     // The sidecar of a compiled plugin's hand: the plugin's hooks come with it.
-    if (const plugin::HandEntry* e = plugin::processHandRegistry().findBySidecar(sidecar);
+    if (const plugin::HandEntry* e = hands_.findBySidecar(sidecar);
         e && e->source == plugin::HandSource::kPlugin)
       useRegistryHand(*e, p);
   }
@@ -456,6 +456,7 @@ class ProblemParser {
   }
 
   fs::path origin_;
+  const plugin::HandRegistry& hands_;
   const ProblemSearchPaths& search_;
   JsonReader r_;
 };
@@ -464,9 +465,8 @@ class ProblemParser {
 // id, which resolves on any machine with the hand installed; when the id would resolve to
 // another hand, or for a hand from elsewhere, its sidecar path: relative to the problem file's
 // folder when the problem has one (so a moved folder keeps working), else absolute.
-std::string handText(const GraspProblem& p) {
+std::string handText(const GraspProblem& p, const plugin::HandRegistry& registry) {
   const fs::path sidecar = fs::absolute(p.hand->sidecar_path).lexically_normal();
-  const plugin::HandRegistry& registry = plugin::processHandRegistry();
   if (const plugin::HandEntry* e = registry.findBySidecar(sidecar);
       e && registry.find(e->id) == e && e->id.find('/') == std::string::npos &&
       !e->id.ends_with(".json")) {
@@ -492,21 +492,22 @@ Json regionJson(const ContactSpec& s, int dims) {
 }  // namespace
 
 GraspProblem parseProblem(const std::string& json_text, const std::filesystem::path& origin,
-                          const ProblemSearchPaths& search) {
-  return ProblemParser(origin, search).parse(json_text);
+                          const plugin::HandRegistry& hands, const ProblemSearchPaths& search) {
+  return ProblemParser(origin, hands, search).parse(json_text);
 }
 
-GraspProblem readProblemFile(const std::filesystem::path& path, const ProblemSearchPaths& search) {
-  return parseProblem(internal::readTextFile(path), path, search);
+GraspProblem readProblemFile(const std::filesystem::path& path, const plugin::HandRegistry& hands,
+                             const ProblemSearchPaths& search) {
+  return parseProblem(internal::readTextFile(path), path, hands, search);
 }
 
-std::string serializeProblem(const GraspProblem& p) {
+std::string serializeProblem(const GraspProblem& p, const plugin::HandRegistry& hands) {
   if (!p.hand || !p.object) throw std::invalid_argument("serializeProblem: no hand or object");
   const HandModel& hand = *p.hand;
   Json root;
   root["format"] = kFormat;
   root["name"] = p.name;
-  root["hand"] = handText(p);
+  root["hand"] = handText(p, hands);
   if (!p.package_paths.empty()) root["package_paths"] = p.package_paths;
 
   const Json object = internal::objectJson(*p.object);

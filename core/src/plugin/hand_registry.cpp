@@ -1,13 +1,11 @@
-// The hand registry: plugin folders, data-only hands, and the process-wide registry that
-// problem files resolve their "hand" against.
+// The hand registry: plugin folders, data-only hands, and the default registry on the
+// standard folders.
 #include "prehensile/core/plugin/hand_registry.hpp"
 
 #include <dlfcn.h>
 
 #include <algorithm>
 #include <cstdlib>
-#include <mutex>
-#include <optional>
 #include <set>
 #include <system_error>
 
@@ -75,17 +73,6 @@ fs::path coreLibraryDir() {
   std::error_code ec;
   const fs::path lib = fs::weakly_canonical(fs::absolute(info.dli_fname), ec);
   return ec ? fs::path() : lib.parent_path();
-}
-
-struct ProcessRegistry {
-  std::mutex mutex;
-  std::vector<fs::path> extra_dirs;
-  std::optional<HandRegistry> registry;
-};
-
-ProcessRegistry& processState() {
-  static ProcessRegistry state;
-  return state;
 }
 
 }  // namespace
@@ -185,19 +172,10 @@ const HandEntry* HandRegistry::findBySidecar(const fs::path& sidecar) const {
   return nullptr;
 }
 
-void addPluginDir(const fs::path& dir) {
-  ProcessRegistry& s = processState();
-  std::lock_guard<std::mutex> lock(s.mutex);
-  s.extra_dirs.push_back(dir);
-  s.registry.reset();
-}
-
-const HandRegistry& processHandRegistry() {
-  ProcessRegistry& s = processState();
-  std::lock_guard<std::mutex> lock(s.mutex);
-  if (!s.registry)
-    s.registry = HandRegistry::scan({defaultPluginDirs(s.extra_dirs), defaultDataDirs()});
-  return *s.registry;
+const HandRegistry& defaultHandRegistry() {
+  // A function-local static: initialised once, thread-safe, and never reassigned.
+  static const HandRegistry registry = HandRegistry::scan({defaultPluginDirs(), defaultDataDirs()});
+  return registry;
 }
 
 }  // namespace prehensile::plugin

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "prehensile/core/optim/grasp_problem.hpp"
+#include "prehensile/core/plugin/hand_registry.hpp"
 
 namespace prehensile {
 
@@ -19,18 +20,24 @@ struct ProblemSearchPaths {
   PackagePaths packages{};
 };
 
-/// Reads a problem file. Refused up front: files over 256 MiB or that are not regular files,
-/// JSON nested deeper than 64 levels or with an object of over 10000 members,
+/// Reads a problem file. Its "hand" is a sidecar path (beside the file, then in
+/// `search.data_dirs`) or the id of a hand in `hands`; a sidecar that a compiled plugin of
+/// `hands` was built on brings that plugin's hooks. Only `hands` is consulted: reading loads
+/// no plugin (pass plugin::defaultHandRegistry() for the standard hands, or an empty
+/// registry for sidecar paths alone). Refused up front: files over 256 MiB or that are not
+/// regular files, JSON nested deeper than 64 levels or with an object of over 10000 members,
 /// solver.starts over 1000000 and solver.threads over 1024.
 /// @throws std::runtime_error naming the file and the field
 /// (as a JSON pointer such as /contacts/1/region) and what was expected.
-GraspProblem readProblemFile(const std::filesystem::path& path,
+GraspProblem readProblemFile(const std::filesystem::path& path, const plugin::HandRegistry& hands,
                              const ProblemSearchPaths& search = {});
-/// Parses a problem from JSON text; `origin` names it in error messages and resolves relative
-/// paths.
+/// Parses a problem from JSON text, as readProblemFile does; `origin` names it in error
+/// messages and resolves relative paths.
 GraspProblem parseProblem(const std::string& json_text, const std::filesystem::path& origin,
-                          const ProblemSearchPaths& search = {});
-/// Writes the problem back as JSON text (the inverse of parseProblem).
-std::string serializeProblem(const GraspProblem& problem);
+                          const plugin::HandRegistry& hands, const ProblemSearchPaths& search = {});
+/// Writes the problem back as JSON text (the inverse of parseProblem). The hand is written as
+/// its id when `hands` lists it under an id that reads back as the same hand, else as its
+/// sidecar path.
+std::string serializeProblem(const GraspProblem& problem, const plugin::HandRegistry& hands);
 
 }  // namespace prehensile

@@ -116,14 +116,12 @@ class HandRegistry {
   std::vector<PluginError> errors_;
 };
 
-/// Adds a plugin folder for every later use of processHandRegistry() (prehensile-cli's
-/// --plugin-path). Call before the first problem is read; a registry already scanned is
-/// scanned again on its next use (references into the old one become invalid; the
-/// shared_ptr hands and hooks copied out of it stay valid).
-void addPluginDir(const std::filesystem::path& dir);
-
-/// The process-wide registry on defaultPluginDirs(added dirs) and defaultDataDirs(), scanned
-/// on first use; what problem files resolve their "hand" against. Thread-safe.
-const HandRegistry& processHandRegistry();
+/// The registry on defaultPluginDirs() and defaultDataDirs(), scanned on the first call
+/// (thread-safe) and never changed afterwards, so references into it stay valid for the life
+/// of the process. For callers that want the standard hands and no plugin folders of their
+/// own; they pass it where a registry is asked for (readProblemFile and friends), so that
+/// which hands a call sees is stated at the call. A program with options such as
+/// --plugin-path scans its own registry instead.
+const HandRegistry& defaultHandRegistry();
 
 }  // namespace prehensile::plugin
