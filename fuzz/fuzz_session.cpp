@@ -1,7 +1,8 @@
-// Workbench sessions (prehensile-session/1): the GUI's parseSession, compiled from
-// app/gui/src/session.cpp, on arbitrary text. The workbench catches every std::exception
-// from it, so exception types and messages are only noted (printed once each); crashes,
-// sanitizer reports, hangs and a selection out of range are findings.
+// Workbench sessions (prehensile-session/2, and the first format, still read): the GUI's
+// parseSession, compiled from app/gui/src/session.cpp, on arbitrary text. The workbench
+// catches every std::exception from it, so exception types and messages are only noted
+// (printed once each); crashes, sanitizer reports, hangs and a selection out of range are
+// findings.
 
 #include <cstddef>
 #include <cstdint>

@@ -123,19 +123,9 @@ py::dict qualityDict(const GraspQuality& q) {
   return d;
 }
 
+// The solution file's "stats" object, so that the dict has its fields, names and values.
 py::dict statsDict(const SynthesisStats& s) {
-  py::dict d;
-  d["starts"] = s.starts;
-  d["feasible"] = s.feasible;
-  d["distinct"] = s.distinct;
-  d["wall_time_ms"] = s.wall_time_ms;
-  d["threads"] = s.threads;
-  d["seed"] = s.seed;
-  d["cancelled"] = s.cancelled;
-  d["rejected_for_clearance"] = s.rejected_for_clearance;
-  d["stopped_by_budget"] = s.stopped_by_budget;
-  d["symmetric_copies"] = s.symmetric_copies;
-  return d;
+  return py::module_::import("json").attr("loads")(serializeStats(s));
 }
 
 py::dict progressDict(const SynthesisProgress& p) {
@@ -422,7 +412,9 @@ PYBIND11_MODULE(prehensile, m) {
             if (!r.result.has_best_infeasible) return std::nullopt;
             return Solution{r.problem, r.result.best_infeasible, r.qualities.best_infeasible};
           })
-      .def_property_readonly("stats", [](const Result& r) { return statsDict(r.result.stats); })
+      .def_property_readonly(
+          "stats", [](const Result& r) { return statsDict(r.result.stats); },
+          "The search statistics, as the solution file's \"stats\" object.")
       .def_property_readonly("diagnosis",
                              [](const Result& r) { return r.result.diagnosis.summary; })
       .def("__len__", [](const Result& r) { return r.result.solutions.size(); })

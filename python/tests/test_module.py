@@ -115,7 +115,11 @@ class ModuleTest(unittest.TestCase):
             path = pathlib.Path(d) / "solution.json"
             prehensile.write_solution(path, self.result)
             back = prehensile.read_solution(path)
+            written = json.loads(path.read_text())
         self.assertEqual(len(back), len(self.result))
+        # The stats dict is the file's stats object, field for field.
+        self.assertEqual(self.result.stats, written["stats"])
+        self.assertEqual(back.stats, written["stats"])
         for a, b in zip(self.result.solutions, back.solutions):
             for field in ("q_t", "q_g", "q_r", "torques", "palm_pose", "contact_points",
                           "contact_normals", "forces", "moments"):

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "prehensile/core/io/problem_file.hpp"
+#include "support/result_fields.hpp"
 
 namespace {
 
@@ -312,6 +313,87 @@ TEST_F(SolutionFileIo, ReadErrorsNameFileAndField) {
   std::ofstream(file) << doc.dump();
   const std::string msg = readError(file);
   EXPECT_NE(msg.find(file.string() + ": /solutions/1/q_touching: "), std::string::npos) << msg;
+}
+
+std::string joined(const std::vector<std::string>& fields) {
+  std::string text;
+  for (const std::string& f : fields) text += (text.empty() ? "" : ", ") + f;
+  return text;
+}
+
+// result() with every field set (test_support::withEveryFieldSet), in energy order so that a
+// solution file keeps it, its optimiser variables filled and its planar z exactly 0 (the
+// writer zeroes the out-of-plane components of planar hands).
+SynthesisResult everyField(const GraspProblem& p) {
+  SynthesisResult r = result(p);
+  std::swap(r.solutions[0], r.solutions[1]);
+  for (GraspSolution& s : r.solutions) {
+    s.y = Eigen::VectorXd::LinSpaced(9, -0.75, 1.25);
+    s.y_palm_base = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 2, 3).normalized()).matrix();
+    for (SolvedContact& c : s.contacts) c.point.z() = c.point_touching.z() = 0.0;
+  }
+  return test_support::withEveryFieldSet(r);
+}
+
+TEST(ResultSet, KeepsEveryFieldOfEverySolution) {
+  const GraspProblem p = example1();
+  const SynthesisResult r = everyField(p);
+  const SynthesisResult back = parseResultSet(serializeResultSet(p, r), "set.json", p);
+  const std::vector<std::string> lost = test_support::resultDifferences(r, back);
+  EXPECT_TRUE(lost.empty()) << "changed by the round trip: " << joined(lost);
+  // The comparison sees a field that the round trip does change.
+  SynthesisResult other = back;
+  other.solutions[1].y_palm_base = Eigen::Matrix3d::Identity();
+  EXPECT_EQ(test_support::resultDifferences(r, other),
+            std::vector<std::string>{"solutions.1.y_palm_base"});
+}
+
+TEST_F(SolutionFileIo, TheSolutionFileKeepsWhatTheResultSetKeeps) {
+  // Written by the same code: a solution file read back gives the result set's fields too,
+  // the diagnosis included.
+  const GraspProblem p = example1();
+  const SynthesisResult r = everyField(p);
+  const fs::path file = dir_ / "every_field.json";
+  writeFileAtomically(file, serializeSolution(p, r, kRoot));
+  const SynthesisResult back = readSolutionFile(file).result;
+  const std::vector<std::string> lost = test_support::resultDifferences(r, back);
+  EXPECT_TRUE(lost.empty()) << "changed by the solution file: " << joined(lost);
+  const json doc = json::parse(serializeSolution(p, r, kRoot));
+  const json set = json::parse(serializeResultSet(p, r));
+  EXPECT_EQ(doc.at("stats"), set.at("stats"));
+  EXPECT_EQ(doc.at("diagnosis"), set.at("diagnosis"));
+  EXPECT_EQ(doc.at("stats"), json::parse(serializeStats(r.stats)));
+  ASSERT_EQ(doc.at("solutions").size(), set.at("solutions").size());
+  for (std::size_t i = 0; i < set.at("solutions").size(); ++i) {
+    json with_quality = doc.at("solutions").at(i);
+    with_quality.erase("quality");
+    with_quality.erase("quality_error");
+    EXPECT_EQ(with_quality, set.at("solutions").at(i)) << "solution " << i;
+  }
+}
+
+TEST(ResultSet, ErrorsNameTheSetsPlaceInItsDocument) {
+  const GraspProblem p = example1();
+  json set = json::parse(serializeResultSet(p, result(p)));
+  set["solutions"][0]["contacts"][1]["link"] = "no_such_link";
+  try {
+    parseResultSet(set.dump(), "session.json", p, "/results");
+    FAIL() << "accepted a link the hand lacks";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("session.json: /results/solutions/0/contacts/1/link: "),
+              std::string::npos)
+        << e.what();
+  }
+  set = json::parse(serializeResultSet(p, result(p)));
+  set["solutions"][1]["y_palm_base"] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 2}};
+  try {
+    parseResultSet(set.dump(), "session.json", p, "/results");
+    FAIL() << "accepted a base rotation that is no rotation";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/results/solutions/1/y_palm_base: expected a rotation"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

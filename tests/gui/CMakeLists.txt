@@ -6,6 +6,8 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 add_executable(gui_tests gui_tests.cpp)
 set_target_properties(gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(gui_tests PRIVATE prehensile_gui Qt6::Test nlohmann_json::nlohmann_json)
+# support/result_fields.hpp, the field-by-field comparison the core tests use too.
+target_include_directories(gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(gui_tests PRIVATE
   PREHENSILE_DATA_DIR="${PREHENSILE_DATA_DIR}"
   GUI_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"

@@ -48,6 +48,7 @@
 #include "problem_panel.hpp"
 #include "results_panel.hpp"
 #include "session.hpp"
+#include "support/result_fields.hpp"
 
 using namespace prehensile;
 using namespace prehensile::gui;
@@ -126,6 +127,12 @@ QString writeSphereStl(const QString& path, double r, int n = 24) {
   }
   out << "endsolid sphere\n";
   return path;
+}
+
+std::string joined(const std::vector<std::string>& fields) {
+  std::string text;
+  for (const std::string& f : fields) text += (text.empty() ? "" : ", ") + f;
+  return text;
 }
 
 QString problemText(const Session& s) {
@@ -378,31 +385,71 @@ class GuiTests : public QObject {
     QCOMPARE(reopened.session().selected, 1);
     QCOMPARE(reopened.resultsPanel()->selectedIndex(), 1);
     QCOMPARE(reopened.resultsPanel()->count(), window->resultsPanel()->count());
-    // Fields the text comparison above cannot see if both sides drop them: the self-clearances
-    // and the symmetric-copy marks come back as they were solved.
-    const auto& solved = window->session().result.solutions;
-    const auto& read = reopened.session().result.solutions;
-    QCOMPARE(read.size(), solved.size());
-    const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
-    for (std::size_t i = 0; i < solved.size(); ++i) {
-      QVERIFY(std::isfinite(solved[i].clearance_finger_palm));
-      QVERIFY(same(read[i].clearance_finger_finger, solved[i].clearance_finger_finger));
-      QVERIFY(same(read[i].clearance_finger_palm, solved[i].clearance_finger_palm));
-      QCOMPARE(read[i].symmetric_copy_of, solved[i].symmetric_copy_of);
-    }
-    QCOMPARE(reopened.session().result.stats.symmetric_copies,
-             window->session().result.stats.symmetric_copies);
+    // Every field, which the text comparison above cannot see if both sides drop one.
+    const auto lost = [](const SynthesisResult& a, const SynthesisResult& b) {
+      return QString::fromStdString(joined(test_support::resultDifferences(a, b)));
+    };
+    QCOMPARE(lost(window->session().result, reopened.session().result), QString());
     QCOMPARE(reopened.problemPanel()->jointTable()->item(1, ProblemPanel::kJointStiffness)->text(),
              QString("310.5"));
-    const auto& a = window->session().result.solutions;
-    const auto& b = reopened.session().result.solutions;
-    QCOMPARE(b.size(), a.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      QVERIFY(a[i].q_reference == b[i].q_reference);  // bit-exact
-      QVERIFY(a[i].X_WP.matrix() == b[i].X_WP.matrix());
-      QCOMPARE(a[i].energy, b[i].energy);
+
+    // A result in which every field holds a value of its own (a symmetric copy, self-clearances
+    // of "no such pair" and "not computed", a best infeasible attempt, a diagnosis, stats),
+    // through a session file the workbench opens.
+    QVERIFY(window->session().result.solutions.size() >= 2);
+    for (const GraspSolution& s : window->session().result.solutions) {
+      QVERIFY(std::isfinite(s.clearance_finger_finger));
+      QVERIFY(std::isfinite(s.clearance_finger_palm));
     }
+    Session every = window->session();
+    every.result = test_support::withEveryFieldSet(every.result);
+    const QString every_path = dir.filePath("every.json");
+    writeTextFileAtomically(every_path, serializeSession(every, every_path.toStdString(),
+                                                         plugin::defaultHandRegistry()));
+    QVERIFY(reopened.openSession(every_path));
+    QCOMPARE(lost(every.result, reopened.session().result), QString());
+    QCOMPARE(reopened.session().selected, 1);
+    QCOMPARE(reopened.session().result.solutions[1].symmetric_copy_of, 0);
+    QVERIFY(std::isinf(reopened.session().result.solutions[1].clearance_finger_finger));
+    QVERIFY(std::isnan(reopened.session().result.solutions[1].clearance_finger_palm));
     QVERIFY(reopened.recentFiles().contains(QFileInfo(path).absoluteFilePath()));
+  }
+
+  void sessionsOfTheFirstFormatStillOpen() {
+    // Written by the workbench before sessions embedded the solution writer's result set.
+    const QString dir = QStringLiteral(PREHENSILE_DATA_DIR "/tests/data/sessions/");
+    const QString results = dir + "v1_example1_results.session.json";
+    QCOMPARE(sniffFileKind(results.toStdString()), std::string("session"));
+    const Session old = parseSession(readTextFile(results.toStdString()), results.toStdString(),
+                                     plugin::defaultHandRegistry(), {dataDirs()});
+    QVERIFY(old.has_result);
+    QCOMPARE(old.result.solutions.size(), std::size_t{1});
+    const GraspSolution& s = old.result.solutions[0];
+    QCOMPARE(s.energy, 0.8907180473251627);
+    QCOMPARE(s.q_touching[3], -1.5707963267948966);
+    QCOMPARE(s.contacts.size(), std::size_t{2});
+    QVERIFY(std::isnan(s.clearance_finger_finger));  // not kept then
+    QCOMPARE(old.result.stats.starts, 8);
+    QCOMPARE(old.selected, 0);
+    // Saved again, it is a session of the current format with the same results.
+    const std::string again =
+        serializeSession(old, "/tmp/again.json", plugin::defaultHandRegistry());
+    QVERIFY(again.find(kSessionFormat) != std::string::npos);
+    const Session back =
+        parseSession(again, "/tmp/again.json", plugin::defaultHandRegistry(), {dataDirs()});
+    QCOMPARE(
+        QString::fromStdString(joined(test_support::resultDifferences(old.result, back.result))),
+        QString());
+
+    const QString infeasible = dir + "v1_example1_infeasible.session.json";
+    MainWindow window;
+    window.setDialogsEnabled(false);
+    QVERIFY(window.openSession(infeasible));
+    const SynthesisResult& r = window.session().result;
+    QVERIFY(r.solutions.empty() && r.has_best_infeasible);
+    QVERIFY(r.diagnosis.ran);
+    QCOMPARE(r.diagnosis.summary, std::string("torques too small"));
+    QCOMPARE(window.resultsPanel()->count(), 1);
   }
 
   void brokenFilesShowAnErrorAndLeaveTheSessionUntouched() {
@@ -507,10 +554,14 @@ class GuiTests : public QObject {
     QVERIFY(refusal([](nlohmann::json&) {}) == "accepted");
     const std::string huge =
         refusal([](nlohmann::json& j) { j["results"]["stats"]["starts"] = 8.9e94; });
-    QVERIFY2(huge.find("stats/starts: expected a whole number") != std::string::npos, huge.c_str());
-    const std::string finger = refusal(
-        [](nlohmann::json& j) { j["results"]["solutions"][0]["contacts"][0]["finger"] = 7; });
-    QVERIFY2(finger.find("names finger 7") != std::string::npos, finger.c_str());
+    QVERIFY2(huge.find("/results/stats/starts: expected an integer") != std::string::npos,
+             huge.c_str());
+    const std::string finger = refusal([](nlohmann::json& j) {
+      j["results"]["solutions"][0]["contacts"][0]["finger"] = "little";
+    });
+    QVERIFY2(finger.find("/results/solutions/0/contacts/0/finger: expected a finger of the hand") !=
+                 std::string::npos,
+             finger.c_str());
     const std::string selected = refusal([](nlohmann::json& j) { j["selected"] = 2.5; });
     QVERIFY2(selected.find("selected: expected a whole number") != std::string::npos,
              selected.c_str());

@@ -1,25 +1,21 @@
 #include "session.hpp"
 
 #include <QSaveFile>
-#include <cmath>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "prehensile/core/io/solution_file.hpp"
+
 namespace prehensile::gui {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::json;
+// Ordered, so that the embedded problem and results keep their files' field order.
+using Json = nlohmann::ordered_json;
 
 namespace {
-
-// Non-finite numbers (the energy of a failed start) are not JSON: null stands for NaN.
-Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-double number(const Json& j) {
-  return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
-}
 
 // A whole number in [lo, hi]. nlohmann's get<int>() of 1e95 is undefined behaviour and of
 // 2.5 a silent truncation, so a hand-edited session could smuggle either in.
@@ -42,12 +38,15 @@ int integer(const Json& j, const char* field, long long lo = std::numeric_limits
   return static_cast<int>(v);
 }
 
-template <typename Derived>
-Json vec(const Eigen::MatrixBase<Derived>& v) {
-  Json a = Json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(number(v(i)));
-  return a;
+// Sessions of the first format (prehensile-session/1) hold results in a layout of their own,
+// which the workbench wrote before sessions embedded the solution writer's result set. They
+// are still read (files on users' disks), never written.
+
+// null stands for NaN (non-finite numbers are not JSON).
+double number(const Json& j) {
+  return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
 }
+
 Eigen::VectorXd vecX(const Json& j) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
   for (std::size_t i = 0; i < j.size(); ++i) v(static_cast<Eigen::Index>(i)) = number(j[i]);
@@ -59,23 +58,6 @@ Eigen::Matrix<double, N, 1> vecN(const Json& j) {
   Eigen::Matrix<double, N, 1> v;
   for (int i = 0; i < N; ++i) v(i) = number(j[static_cast<std::size_t>(i)]);
   return v;
-}
-
-Json contactJson(const SolvedContact& c) {
-  return {{"finger", c.finger},
-          {"link", c.link},
-          {"p_T", vec(c.p_T)},
-          {"n_T", vec(c.n_T)},
-          {"gamma", vec(c.gamma)},
-          {"gamma_size", c.gamma_size},
-          {"beta", vec(c.beta)},
-          {"beta_size", c.beta_size},
-          {"point", vec(c.point)},
-          {"normal", vec(c.normal)},
-          {"point_touching", vec(c.point_touching)},
-          {"point_grasping", vec(c.point_grasping)},
-          {"force", vec(c.force)},
-          {"moment", vec(c.moment)}};
 }
 
 SolvedContact contactFrom(const Json& j) {
@@ -95,36 +77,6 @@ SolvedContact contactFrom(const Json& j) {
   c.force = vecN<3>(j.at("force"));
   c.moment = vecN<3>(j.at("moment"));
   return c;
-}
-
-Json solutionJson(const GraspSolution& s) {
-  Json contacts = Json::array();
-  for (const auto& c : s.contacts) contacts.push_back(contactJson(c));
-  Json violations = Json::array();
-  for (const auto& v : s.violations) {
-    violations.push_back({{"group", v.group}, {"value", number(v.value)}, {"detail", v.detail}});
-  }
-  const Eigen::Matrix4d pose = s.X_WP.matrix();
-  return {{"feasible", s.feasible},
-          {"energy", number(s.energy)},
-          {"max_violation", number(s.max_violation)},
-          {"violations", violations},
-          {"palm_pose", vec(pose.reshaped())},
-          {"q_touching", vec(s.q_touching)},
-          {"q_grasping", vec(s.q_grasping)},
-          {"q_reference", vec(s.q_reference)},
-          {"torques", vec(s.torques)},
-          {"clearance", number(s.clearance)},
-          {"clearance_grasping", number(s.clearance_grasping)},
-          {"clearance_finger_finger", number(s.clearance_finger_finger)},
-          {"clearance_finger_palm", number(s.clearance_finger_palm)},
-          {"contacts", contacts},
-          {"iterations", s.iterations},
-          {"stop_reason", toString(s.stop_reason)},
-          {"solve_time_ms", number(s.solve_time_ms)},
-          {"start_index", s.start_index},
-          {"symmetric_copy_of", s.symmetric_copy_of},
-          {"y", vec(s.y)}};
 }
 
 GraspSolution solutionFrom(const Json& j) {
@@ -164,35 +116,7 @@ GraspSolution solutionFrom(const Json& j) {
   return s;
 }
 
-Json resultJson(const SynthesisResult& r) {
-  Json solutions = Json::array();
-  for (const auto& s : r.solutions) solutions.push_back(solutionJson(s));
-  const SynthesisStats& st = r.stats;
-  Json j = {{"solutions", solutions},
-            {"stats",
-             {{"starts", st.starts},
-              {"feasible", st.feasible},
-              {"distinct", st.distinct},
-              {"wall_time_ms", number(st.wall_time_ms)},
-              {"threads", st.threads},
-              {"seed", st.seed},
-              {"cancelled", st.cancelled},
-              {"rejected_for_clearance", st.rejected_for_clearance},
-              {"stopped_by_budget", st.stopped_by_budget},
-              {"symmetric_copies", st.symmetric_copies}}},
-            {"has_best_infeasible", r.has_best_infeasible}};
-  if (r.has_best_infeasible) j["best_infeasible"] = solutionJson(r.best_infeasible);
-  const InfeasibilityDiagnosis& d = r.diagnosis;
-  j["diagnosis"] = {{"ran", d.ran},
-                    {"blocking", d.blocking},
-                    {"torque_min_tested", d.torque_min_tested},
-                    {"torque_min_fraction", number(d.torque_min_fraction)},
-                    {"smallest_torque", number(d.smallest_torque)},
-                    {"summary", d.summary}};
-  return j;
-}
-
-SynthesisResult resultFrom(const Json& j) {
+SynthesisResult legacyResultFrom(const Json& j) {
   SynthesisResult r;
   for (const auto& s : j.at("solutions")) r.solutions.push_back(solutionFrom(s));
   const Json& st = j.at("stats");
@@ -214,12 +138,42 @@ SynthesisResult resultFrom(const Json& j) {
   if (r.has_best_infeasible) r.best_infeasible = solutionFrom(j.at("best_infeasible"));
   const Json& d = j.at("diagnosis");
   r.diagnosis.ran = d.at("ran").get<bool>();
+  if (!r.diagnosis.ran) return r;  // the other fields meant nothing
   r.diagnosis.blocking = d.at("blocking").get<std::vector<std::string>>();
   r.diagnosis.torque_min_tested = d.at("torque_min_tested").get<bool>();
   r.diagnosis.torque_min_fraction = number(d.at("torque_min_fraction"));
   r.diagnosis.smallest_torque = number(d.at("smallest_torque"));
   r.diagnosis.summary = d.at("summary").get<std::string>();
   return r;
+}
+
+// The results of a prehensile-session/1 file, checked against the problem's hand.
+SynthesisResult legacyResults(const Json& j, const std::string& where,
+                              const GraspProblem& problem) {
+  SynthesisResult result;
+  try {
+    result = legacyResultFrom(j);
+  } catch (const Json::exception& e) {
+    throw std::runtime_error(where + "/results: " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(where + "/results: " + e.what());
+  }
+  const int dofs = problem.hand->dofCount();
+  for (const GraspSolution* s : listedSolutions(result)) {
+    if (s->q_touching.size() != dofs || s->q_grasping.size() != dofs ||
+        s->q_reference.size() != dofs || s->torques.size() != dofs) {
+      throw std::runtime_error(where + "/results: joint vectors do not match the hand's " +
+                               std::to_string(dofs) + " dofs");
+    }
+    for (const SolvedContact& c : s->contacts) {
+      if (c.finger >= problem.hand->fingerCount()) {
+        throw std::runtime_error(where + "/results: a contact names finger " +
+                                 std::to_string(c.finger) + ", but the hand has " +
+                                 std::to_string(problem.hand->fingerCount()));
+      }
+    }
+  }
+  return result;
 }
 
 }  // namespace
@@ -238,7 +192,7 @@ std::string serializeSession(const Session& session, const fs::path& session_pat
   Json j;
   j["format"] = kSessionFormat;
   j["problem"] = Json::parse(serializeProblem(problem, hands));
-  if (session.has_result) j["results"] = resultJson(session.result);
+  if (session.has_result) j["results"] = Json::parse(serializeResultSet(problem, session.result));
   j["selected"] = session.selected;
   return j.dump(1) + "\n";
 }
@@ -252,39 +206,30 @@ Session parseSession(const std::string& text, const fs::path& origin,
   } catch (const Json::parse_error& e) {
     throw std::runtime_error(where + "invalid JSON: " + e.what());
   }
-  if (!j.is_object() || j.value("format", std::string()) != kSessionFormat) {
+  const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
+  const bool legacy = format == kLegacySessionFormat;
+  if (format != kSessionFormat && !legacy) {
     throw std::runtime_error(where + "expected a session file (\"format\": \"" +
-                             std::string(kSessionFormat) + "\")");
+                             std::string(kSessionFormat) + "\" or \"" + kLegacySessionFormat +
+                             "\")");
   }
   if (!j.contains("problem")) throw std::runtime_error(where + "/problem is missing");
   Session session;
   // parseProblem names `origin` in its own messages and resolves the hand beside it.
   session.problem = parseProblem(j["problem"].dump(), origin, hands, search);
+  if (j.contains("results")) {
+    // The solution file's reader checks the results against the hand and names the field.
+    session.result = legacy
+                         ? legacyResults(j["results"], where, session.problem)
+                         : parseResultSet(j["results"].dump(), origin, session.problem, "/results");
+    session.has_result = true;
+  }
   try {
-    if (j.contains("results")) {
-      session.result = resultFrom(j["results"]);
-      session.has_result = true;
-    }
     session.selected = j.contains("selected") ? integer(j["selected"], "selected", -1) : -1;
   } catch (const Json::exception& e) {
-    throw std::runtime_error(where + "/results: " + e.what());
+    throw std::runtime_error(where + "/selected: " + e.what());
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error(where + "/results: " + e.what());
-  }
-  const int dofs = session.problem.hand->dofCount();
-  for (const GraspSolution* s : listedSolutions(session.result)) {
-    if (s->q_touching.size() != dofs || s->q_grasping.size() != dofs ||
-        s->q_reference.size() != dofs || s->torques.size() != dofs) {
-      throw std::runtime_error(where + "/results: joint vectors do not match the hand's " +
-                               std::to_string(dofs) + " dofs");
-    }
-    for (const SolvedContact& c : s->contacts) {
-      if (c.finger >= session.problem.hand->fingerCount()) {
-        throw std::runtime_error(where + "/results: a contact names finger " +
-                                 std::to_string(c.finger) + ", but the hand has " +
-                                 std::to_string(session.problem.hand->fingerCount()));
-      }
-    }
+    throw std::runtime_error(where + "/" + e.what());
   }
   const int listed = static_cast<int>(listedSolutions(session.result).size());
   if (session.selected < -1 || session.selected >= listed) session.selected = -1;
@@ -295,7 +240,7 @@ std::string sniffFileKind(const fs::path& path) {
   try {
     const Json j = Json::parse(readTextFile(path));
     const std::string format = j.is_object() ? j.value("format", std::string()) : std::string();
-    if (format == kSessionFormat) return "session";
+    if (format == kSessionFormat || format == kLegacySessionFormat) return "session";
     if (format.starts_with("prehensile-problem/")) return "problem";
   } catch (const std::exception&) {
   }

@@ -1,7 +1,8 @@
 #pragma once
 // A workbench session: the problem being edited, the results of its last solve and which
-// grasp is selected, saved as one JSON file ("prehensile-session/1"). The problem part is
-// exactly the problem file the command line reads; the results keep every number bit-exact.
+// grasp is selected, saved as one JSON file ("prehensile-session/2"). The problem part is
+// exactly the problem file the command line reads, the results part the result set the
+// solution file holds (serializeResultSet), which keeps every number bit-exact.
 
 #include <QString>
 #include <filesystem>
@@ -14,7 +15,9 @@
 
 namespace prehensile::gui {
 
-inline constexpr const char* kSessionFormat = "prehensile-session/1";
+inline constexpr const char* kSessionFormat = "prehensile-session/2";
+/// The first format, whose results had a layout of their own: read, no longer written.
+inline constexpr const char* kLegacySessionFormat = "prehensile-session/1";
 
 struct Session {
   GraspProblem problem;
@@ -31,8 +34,8 @@ std::vector<const GraspSolution*> listedSolutions(const SynthesisResult& result)
 /// The hand is named by its id when `hands` lists it (serializeProblem).
 std::string serializeSession(const Session& session, const std::filesystem::path& session_path,
                              const plugin::HandRegistry& hands);
-/// Its problem's "hand" resolves against `hands` (parseProblem).
-/// @throws std::runtime_error naming `origin` and what is wrong.
+/// Reads a session of either format; its problem's "hand" resolves against `hands`
+/// (parseProblem). @throws std::runtime_error naming `origin` and what is wrong.
 Session parseSession(const std::string& text, const std::filesystem::path& origin,
                      const plugin::HandRegistry& hands, const ProblemSearchPaths& search);
 

@@ -81,8 +81,11 @@ struct QualityEntry {
   std::string error;
 };
 
+// Every field of one solution: the solution file's entry and the session's are this one, so a
+// field of GraspSolution is written here and read back in SolutionReader::readSolution.
+// `copy_of_rank`: the rank its symmetric original has in the same list, or -1.
 Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool best_infeasible,
-                  const QualityEntry& quality) {
+                  const QualityEntry* quality, int copy_of_rank) {
   Json j;
   j["rank"] = rank;
   j["feasible"] = s.feasible;
@@ -115,8 +118,70 @@ Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool 
   j["solve_time_ms"] = internal::numberJson(s.solve_time_ms);
   j["start_index"] = s.start_index;
   j["best_infeasible"] = best_infeasible;
-  if (quality.quality) j["quality"] = analysis::qualityJson(*quality.quality);
-  if (!quality.error.empty()) j["quality_error"] = quality.error;
+  if (quality && quality->quality) j["quality"] = analysis::qualityJson(*quality->quality);
+  if (quality && !quality->error.empty()) j["quality_error"] = quality->error;
+  if (copy_of_rank >= 0) j["symmetric_copy_of"] = copy_of_rank;
+  // The optimiser's variables and the palm rotation they are relative to, so that the grasp
+  // re-evaluates (KinestaticProblem::setPalmBaseRotation).
+  j["y"] = internal::vectorJson(s.y);
+  j["y_palm_base"] = internal::matrixJson(s.y_palm_base);
+  return j;
+}
+
+Json statsJson(const SynthesisStats& st) {
+  return {{"starts", st.starts},
+          {"feasible", st.feasible},
+          {"distinct", st.distinct},
+          {"symmetric_copies", st.symmetric_copies},
+          {"wall_time_ms", internal::numberJson(st.wall_time_ms)},
+          {"threads", st.threads},
+          {"seed", st.seed},
+          {"cancelled", st.cancelled},
+          {"rejected_for_clearance", st.rejected_for_clearance},
+          {"stopped_by_budget", st.stopped_by_budget}};
+}
+
+Json diagnosisJson(const InfeasibilityDiagnosis& d) {
+  Json j = {{"blocking", d.blocking}, {"summary", d.summary}};
+  if (d.torque_min_tested) {
+    j["torque_min_fraction"] = internal::numberJson(d.torque_min_fraction);
+    j["smallest_torque"] = internal::numberJson(d.smallest_torque);
+    j["smallest_torque_min"] = internal::numberJson(d.smallest_torque_min);
+  }
+  j["missed_feasible"] = d.missed_feasible;
+  return j;
+}
+
+// The result set: "solutions" in `order` (indices into result.solutions, feasible first),
+// then the best infeasible attempt; "diagnosis" when one ran; "stats". `quality` holds one
+// entry per solution (and `best_quality` the best infeasible attempt's), or is null for none.
+Json resultSetJson(const HandModel& hand, const SynthesisResult& result,
+                   const std::vector<std::size_t>& order, const std::vector<QualityEntry>* quality,
+                   const QualityEntry* best_quality) {
+  // A symmetric copy names its original by the rank the original has in this list, which a
+  // ranking other than energy changes.
+  std::vector<int> rank_of(result.solutions.size(), -1);
+  for (std::size_t r = 0; r < order.size(); ++r) rank_of[order[r]] = static_cast<int>(r);
+  Json solutions = Json::array();
+  for (const std::size_t i : order) {
+    const GraspSolution& s = result.solutions[i];
+    const int original = s.symmetric_copy_of;
+    const int copy_of_rank = original >= 0 && static_cast<std::size_t>(original) < rank_of.size()
+                                 ? rank_of[static_cast<std::size_t>(original)]
+                                 : -1;
+    solutions.push_back(solutionJson(hand, s, static_cast<int>(solutions.size()), false,
+                                     quality ? &(*quality)[i] : nullptr, copy_of_rank));
+  }
+  if (result.has_best_infeasible) {
+    GraspSolution best = result.best_infeasible;
+    best.feasible = false;
+    solutions.push_back(
+        solutionJson(hand, best, static_cast<int>(solutions.size()), true, best_quality, -1));
+  }
+  Json j;
+  j["solutions"] = solutions;
+  if (result.diagnosis.ran) j["diagnosis"] = diagnosisJson(result.diagnosis);
+  j["stats"] = statsJson(result.stats);
   return j;
 }
 
@@ -195,49 +260,8 @@ std::string serializeDocument(const GraspProblem& problem, const SynthesisResult
   const Json object = internal::objectJson(*problem.object);
   root["object"] = object;
   root["problem"] = problemJson(problem);
-
-  // In the ranking's order (feasible first), then the best infeasible attempt. A symmetric
-  // copy names its original by the rank the original has in this file, which a ranking other
-  // than energy changes.
-  std::vector<int> rank_of(result.solutions.size(), -1);
-  for (std::size_t r = 0; r < order.size(); ++r) rank_of[order[r]] = static_cast<int>(r);
-  Json solutions = Json::array();
-  for (const std::size_t i : order) {
-    Json j = solutionJson(hand, result.solutions[i], static_cast<int>(solutions.size()), false,
-                          quality[i]);
-    const int original = result.solutions[i].symmetric_copy_of;
-    if (original >= 0 && static_cast<std::size_t>(original) < rank_of.size() &&
-        rank_of[static_cast<std::size_t>(original)] >= 0)
-      j["symmetric_copy_of"] = rank_of[static_cast<std::size_t>(original)];
-    solutions.push_back(std::move(j));
-  }
-  if (result.has_best_infeasible) {
-    GraspSolution best = result.best_infeasible;
-    best.feasible = false;
-    solutions.push_back(
-        solutionJson(hand, best, static_cast<int>(solutions.size()), true, best_quality));
-  }
-  root["solutions"] = solutions;
-  if (result.diagnosis.ran) {
-    const InfeasibilityDiagnosis& d = result.diagnosis;
-    Json diag = {{"blocking", d.blocking}, {"summary", d.summary}};
-    if (d.torque_min_tested) {
-      diag["torque_min_fraction"] = internal::numberJson(d.torque_min_fraction);
-      diag["smallest_torque"] = internal::numberJson(d.smallest_torque);
-    }
-    root["diagnosis"] = diag;
-  }
-  const SynthesisStats& st = result.stats;
-  root["stats"] = {{"starts", st.starts},
-                   {"feasible", st.feasible},
-                   {"distinct", st.distinct},
-                   {"symmetric_copies", st.symmetric_copies},
-                   {"wall_time_ms", internal::numberJson(st.wall_time_ms)},
-                   {"threads", st.threads},
-                   {"seed", st.seed},
-                   {"cancelled", st.cancelled},
-                   {"rejected_for_clearance", st.rejected_for_clearance},
-                   {"stopped_by_budget", st.stopped_by_budget}};
+  Json set = resultSetJson(hand, result, order, &quality, &best_quality);
+  for (auto it = set.begin(); it != set.end(); ++it) root[it.key()] = std::move(it.value());
   return internal::prettyJson(root);
 }
 
@@ -295,6 +319,17 @@ RankedSolutionText serializeRankedSolution(const GraspProblem& problem,
   out.json = serializeDocument(problem, result, rankSolutions(result.solutions, m.known, rank_by),
                                m.quality, m.best, repository_root);
   return out;
+}
+
+std::string serializeResultSet(const GraspProblem& problem, const SynthesisResult& result) {
+  if (!problem.hand) throw std::invalid_argument("serializeResultSet: the problem has no hand");
+  std::vector<std::size_t> order(result.solutions.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  return internal::prettyJson(resultSetJson(*problem.hand, result, order, nullptr, nullptr));
+}
+
+std::string serializeStats(const SynthesisStats& stats) {
+  return internal::prettyJson(statsJson(stats));
 }
 
 void writeFileAtomically(const std::filesystem::path& path, const std::string& text) {
@@ -425,29 +460,47 @@ class SolutionReader {
       throw std::runtime_error(r_.origin() + ": " + solutionPointer(msg.substr(0, colon)) + ": " +
                                msg.substr(colon + 2));
     }
-    const Json& solutions = r_.member(root, top, "solutions", "an array of solutions");
-    if (!solutions.is_array()) r_.failValue(top / "solutions", "an array", solutions);
-    for (std::size_t i = 0; i < solutions.size(); ++i) {
-      const Json& s = solutions[i];
-      const Pointer at = top / "solutions" / i;
-      GraspSolution sol = readSolution(s, at, p);
-      if (s.contains("best_infeasible") &&
-          r_.boolean(s["best_infeasible"], at / "best_infeasible")) {
-        if (doc.result.has_best_infeasible) {
-          r_.failMessage(at / "best_infeasible",
-                         "only one solution may be the best infeasible attempt");
-        }
-        doc.result.has_best_infeasible = true;
-        doc.result.best_infeasible = std::move(sol);
-      } else {
-        doc.result.solutions.push_back(std::move(sol));
-      }
-    }
-    if (root.contains("stats")) readStats(root["stats"], top / "stats", doc.result.stats);
+    doc.result = readResultSet(root, top, p);
     return doc;
   }
 
+  // A result set alone (serializeResultSet's text) at pointer `at` of its document.
+  SynthesisResult readResultSetText(const std::string& text, const Pointer& at,
+                                    const GraspProblem& p) {
+    const Json root = internal::parseJsonText(text, r_.origin());
+    return readResultSet(root, at, p);
+  }
+
  private:
+  // "solutions" (the best infeasible attempt flagged among them), "diagnosis" and "stats" of
+  // `set`, which sits at `at`.
+  SynthesisResult readResultSet(const Json& set, const Pointer& at, const GraspProblem& p) {
+    if (!set.is_object()) r_.failValue(at, "an object", set);
+    SynthesisResult result;
+    const Json& solutions = r_.member(set, at, "solutions", "an array of solutions");
+    if (!solutions.is_array()) r_.failValue(at / "solutions", "an array", solutions);
+    for (std::size_t i = 0; i < solutions.size(); ++i) {
+      const Json& s = solutions[i];
+      const Pointer sat = at / "solutions" / i;
+      GraspSolution sol = readSolution(s, sat, p);
+      if (s.contains("best_infeasible") &&
+          r_.boolean(s["best_infeasible"], sat / "best_infeasible")) {
+        if (result.has_best_infeasible) {
+          r_.failMessage(sat / "best_infeasible",
+                         "only one solution may be the best infeasible attempt");
+        }
+        result.has_best_infeasible = true;
+        result.best_infeasible = std::move(sol);
+      } else {
+        result.solutions.push_back(std::move(sol));
+      }
+    }
+    if (set.contains("diagnosis"))
+      readDiagnosis(set["diagnosis"], at / "diagnosis", result.diagnosis);
+    if (set.contains("stats")) readStats(set["stats"], at / "stats", result.stats);
+    return result;
+  }
+
   void readHand(const Json& h, GraspProblem& p) {
     const Pointer at = Pointer("/hand");
     if (!h.is_object()) r_.failValue(at, "an object", h);
@@ -689,7 +742,34 @@ class SolutionReader {
       s.symmetric_copy_of = static_cast<int>(
           r_.integer(j["symmetric_copy_of"], at / "symmetric_copy_of", 0, 1 << 30));
     }
+    // Files written before the optimiser's variables were kept have none: y stays empty.
+    if (j.contains("y")) s.y = r_.vector(j["y"], at / "y", -1, false, true);
+    if (j.contains("y_palm_base")) {
+      const Eigen::Matrix3d B = r_.matrix(j["y_palm_base"], at / "y_palm_base", 3, 3);
+      if ((B.transpose() * B - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 ||
+          B.determinant() < 0.0)
+        r_.failMessage(at / "y_palm_base", "expected a rotation matrix (orthonormal, det 1)");
+      s.y_palm_base = B;
+    }
     return s;
+  }
+
+  void readDiagnosis(const Json& j, const Pointer& at, InfeasibilityDiagnosis& d) {
+    if (!j.is_object()) r_.failValue(at, "an object", j);
+    d.ran = true;
+    const Json& blocking = r_.member(j, at, "blocking", "an array of constraint groups");
+    if (!blocking.is_array()) r_.failValue(at / "blocking", "an array of strings", blocking);
+    for (std::size_t i = 0; i < blocking.size(); ++i)
+      d.blocking.push_back(r_.string(blocking[i], at / "blocking" / i));
+    d.summary = r_.string(r_.member(j, at, "summary", "a sentence"), at / "summary");
+    d.torque_min_tested = j.contains("torque_min_fraction");
+    for (auto [key, field] : {std::pair{"torque_min_fraction", &d.torque_min_fraction},
+                              std::pair{"smallest_torque", &d.smallest_torque},
+                              std::pair{"smallest_torque_min", &d.smallest_torque_min}}) {
+      if (j.contains(key)) *field = r_.number(j[key], at / key, true);
+    }
+    if (j.contains("missed_feasible"))
+      d.missed_feasible = r_.boolean(j["missed_feasible"], at / "missed_feasible");
   }
 
   void readStats(const Json& j, const Pointer& at, SynthesisStats& st) {
@@ -725,6 +805,12 @@ SolutionDocument parseSolution(const std::string& text, const std::filesystem::p
 
 SolutionDocument readSolutionFile(const std::filesystem::path& path) {
   return parseSolution(internal::readTextFile(path), path);
+}
+
+SynthesisResult parseResultSet(const std::string& json_text, const std::filesystem::path& origin,
+                               const GraspProblem& problem, const std::string& at) {
+  if (!problem.hand) throw std::invalid_argument("parseResultSet: the problem has no hand");
+  return SolutionReader(origin).readResultSetText(json_text, Pointer(at), problem);
 }
 
 SolutionQualities readSolutionQualities(const std::filesystem::path& path) {
