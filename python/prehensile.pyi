@@ -23,6 +23,9 @@ class Problem:
     @property
     def dofs(self) -> int: ...
     @property
+    def dof_names(self) -> list[str]:
+        """The independent joints' names, in the order of q_t, q_g and q_r."""
+    @property
     def contacts(self) -> int: ...
     @property
     def starts(self) -> int: ...
@@ -51,6 +54,9 @@ class Solution:
     @property
     def q_r(self) -> _Vector:
         """Reference configuration (the commanded one), dof order."""
+    @property
+    def z(self) -> _Vector:
+        """Synergy coordinates (q_r = mean + S z) when the problem uses synergies, else empty."""
     @property
     def torques(self) -> _Vector: ...
     @property

@@ -308,6 +308,9 @@ PYBIND11_MODULE(prehensile, m) {
       .def_property_readonly(
           "hand", [](const Problem& p) { return p.problem->hand->name; }, "The hand's name.")
       .def_property_readonly("dofs", [](const Problem& p) { return p.problem->hand->dofCount(); })
+      .def_property_readonly(
+          "dof_names", [](const Problem& p) { return p.problem->hand->dof_names; },
+          "The independent joints' names, in the order of q_t, q_g and q_r.")
       .def_property_readonly("contacts",
                              [](const Problem& p) { return p.problem->contacts.size(); })
       .def_property_readonly("starts", [](const Problem& p) { return p.problem->solver.starts; })
@@ -336,6 +339,9 @@ PYBIND11_MODULE(prehensile, m) {
       .def_property_readonly(
           "q_r", [](const Solution& s) { return s.solution.q_reference; },
           "Reference configuration (the commanded one), dof order.")
+      .def_property_readonly(
+          "z", [](const Solution& s) { return s.solution.synergy_z; },
+          "Synergy coordinates (q_r = mean + S z) when the problem uses synergies, else empty.")
       .def_property_readonly("torques", [](const Solution& s) { return s.solution.torques; })
       .def_property_readonly(
           "palm_pose", [](const Solution& s) { return poseMatrix(s.solution.X_WP); },

@@ -14,6 +14,7 @@
 
 #include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/optim/kinestatic_problem.hpp"
+#include "prehensile/core/plugin/hand_registry.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -63,7 +64,8 @@ const fs::path kRoot = PREHENSILE_DATA_DIR;
 
 void expectNoAllocation(const fs::path& file) {
   SCOPED_TRACE(file.string());
-  const GraspProblem problem = readProblemFile(kRoot / file, ProblemSearchPaths{{kRoot}, {}});
+  const GraspProblem problem =
+      readProblemFile(kRoot / file, plugin::defaultHandRegistry(), ProblemSearchPaths{{kRoot}, {}});
   KinestaticProblem p(std::make_shared<const GraspProblem>(problem));
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.3, 0.7);

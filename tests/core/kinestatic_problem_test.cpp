@@ -72,11 +72,13 @@ void expectJacobianMatches(KinestaticProblem& p, const Eigen::VectorXd& y, bool 
     const Eigen::VectorXd fd = centralDifference(p, y, k, h, equality);
     Eigen::VectorXd fd_fine;
     for (int r = 0; r < fd.size(); ++r) {
-      const double tolerance = 2e-5 * std::max(1.0, std::abs(fd(r)));
-      if (std::abs(J(r, k) - fd(r)) <= tolerance) continue;
-      if (fd_fine.size() == 0) fd_fine = centralDifference(p, y, k, h / 8, equality);
       const bool crease = rows[r].group == ConstraintGroup::kPenetration ||
                           rows[r].group == ConstraintGroup::kSelfCollision;
+      // The collision rows' distances come out of iterative solves (the ellipsoid's closest
+      // point, to a relative 1e-10 or so), whose error the differences amplify: 1e-4 there.
+      const double tolerance = (crease ? 1e-4 : 2e-5) * std::max(1.0, std::abs(fd(r)));
+      if (std::abs(J(r, k) - fd(r)) <= tolerance) continue;
+      if (fd_fine.size() == 0) fd_fine = centralDifference(p, y, k, h / 8, equality);
       if (crease && std::abs(fd_fine(r) - fd(r)) > tolerance) {
         ++creases;
         continue;
@@ -227,6 +229,55 @@ TEST(KinestaticProblem, SolutionsReEvaluateFromTheirVariables) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace prehensile
+
+namespace prehensile {
+namespace {
+
+/// Two synergies for the SAH of example 2: the thumb's flexion, and the fingers' flexion.
+SynergyBasis twoSahSynergies(const HandModel& hand) {
+  SynergyBasis b;
+  b.names = {"thumb", "fingers"};
+  b.mean = hand.rest_posture;
+  b.columns.setZero(hand.dofCount(), 2);
+  for (int d = 0; d < hand.dofCount(); ++d) {
+    const std::string& n = hand.dof_names[static_cast<std::size_t>(d)];
+    const bool thumb = n.rfind("thumb", 0) == 0;
+    b.columns(d, thumb ? 0 : 1) = n.back() == '0' ? 0.5 : 0.4;
+  }
+  b.columns.col(0).normalize();
+  b.columns.col(1).normalize();
+  b.z_lower = Eigen::Vector2d(-3, -3);
+  b.z_upper = Eigen::Vector2d(3, 3);
+  return b;
+}
+
+// The reference hand on two synergies: y holds z (2 numbers) instead of q_r (10), and the rows
+// that read q_r (hand balance, torque limits, the energy) differentiate through q_r = mean + S z.
+TEST(KinestaticProblem, SynergyGradientsMatchFiniteDifferences) {
+  GraspProblem problem = *loadExample("example2.json");
+  problem.synergies = twoSahSynergies(*problem.hand);
+  validate(problem);
+  const auto shared = std::make_shared<const GraspProblem>(problem);
+  KinestaticProblem p(shared);
+  EXPECT_EQ(p.variableCount(), 2 + 2 * 10 + 6 + 6);
+  EXPECT_EQ(p.layout().synergies, 2);
+  checkGradients(shared, 4);
+  // y carries z; the reference it encodes is mean + S z.
+  Eigen::VectorXd y = 0.5 * (p.lowerBounds() + p.upperBounds());
+  y.head<2>() << 0.7, -0.3;
+  const Eigen::VectorXd q_r = p.referenceConfiguration(y);
+  EXPECT_TRUE(q_r.isApprox(problem.synergies.reference(Eigen::Vector2d(0.7, -0.3)), 1e-12));
+  Eigen::VectorXd y2 = y;
+  y2.head<2>().setZero();
+  p.setReferenceConfiguration(q_r, y2);
+  EXPECT_NEAR(y2(0), 0.7, 1e-12);
+  EXPECT_NEAR(y2(1), -0.3, 1e-12);
+  EXPECT_TRUE(p.decode(y).q_reference.isApprox(q_r, 1e-12));
+  EXPECT_TRUE(p.decode(y).synergy_z.isApprox(Eigen::Vector2d(0.7, -0.3), 1e-12));
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ constexpr std::size_t of() {
 
 }  // namespace field_count
 
-static_assert(field_count::of<GraspSolution>() == 21,
+static_assert(field_count::of<GraspSolution>() == 22,
               "GraspSolution changed: write and read the field in core/src/io/solution_file.cpp, "
               "then compare it in resultDifferences()");
 static_assert(field_count::of<SolvedContact>() == 14,
@@ -112,6 +112,7 @@ inline void compare(Differences& d, const std::string& at, const GraspSolution& 
   d.check(at + "q_touching", a.q_touching, b.q_touching);
   d.check(at + "q_grasping", a.q_grasping, b.q_grasping);
   d.check(at + "q_reference", a.q_reference, b.q_reference);
+  d.check(at + "synergy_z", a.synergy_z, b.synergy_z);
   d.check(at + "torques", a.torques, b.torques);
   d.check(at + "clearance", a.clearance, b.clearance);
   d.check(at + "clearance_grasping", a.clearance_grasping, b.clearance_grasping);

@@ -8,6 +8,7 @@
 
 #include "internal/json_helpers.hpp"
 #include "internal/object_json.hpp"
+#include "internal/synergy_json.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
 
 namespace prehensile {
@@ -50,7 +51,7 @@ class ProblemParser {
         root, top,
         {"format", "name", "description", "hand", "package_paths", "object", "contact_defaults",
          "contacts", "joint_stiffness", "torque_limits", "external_wrench", "palm_bounds",
-         "phalanx_samples", "solver", "passive_fingers", "rest_posture"});
+         "phalanx_samples", "solver", "passive_fingers", "rest_posture", "synergies"});
     const Json& format = r_.member(root, top, "format", Json(kFormat).dump());
     if (!format.is_string() || format.get<std::string>() != kFormat) {
       r_.failValue(top / "format", Json(kFormat).dump(), format);
@@ -135,6 +136,8 @@ class ProblemParser {
       p.rest_posture =
           readDofVector(root["rest_posture"], top / "rest_posture", hand, hand.rest_posture);
     }
+    if (root.contains("synergies"))
+      p.synergies = readSynergies(root["synergies"], top / "synergies", hand);
     if (root.contains("palm_bounds")) {
       const Json& b = root["palm_bounds"];
       const Pointer at = top / "palm_bounds";
@@ -233,6 +236,21 @@ class ProblemParser {
 
   // Reads model, friction, torsional_friction, stiffness, align_normal (and, for a contact,
   // finger and region, handled by the caller).
+  /// {"count": k}: the first k synergies of the hand's sidecar; else a basis of its own.
+  SynergyBasis readSynergies(const Json& value, const Pointer& at, const HandModel& hand) {
+    if (value.is_object() && value.contains("count")) {
+      r_.requireObject(value, at, {"count"});
+      const int available = hand.synergies.count();
+      if (available == 0)
+        r_.failMessage(at / "count", "hand '" + hand.name +
+                                         "' names no synergies in its sidecar: give the "
+                                         "columns here (docs/problem-format.md)");
+      const auto k = static_cast<int>(r_.integer(value["count"], at / "count", 1, available));
+      return hand.synergies.first(k);
+    }
+    return internal::readSynergyBasis(value, at, r_, hand, hand.rest_posture);
+  }
+
   void readContactFields(const Json& value, const Pointer& at, ContactDefaults& d,
                          bool is_contact) {
     if (is_contact) {
@@ -536,6 +554,16 @@ std::string serializeProblem(const GraspProblem& p, const plugin::HandRegistry& 
   root["external_wrench"] = internal::vectorJson(p.external_wrench);
   root["passive_fingers"] = std::string(toString(p.passive_fingers));
   if (p.rest_posture.size()) root["rest_posture"] = internal::vectorJson(p.rest_posture);
+  if (!p.synergies.empty()) {
+    const int k = p.synergies.count();
+    const SynergyBasis& own = hand.synergies;
+    const bool hands_first =
+        own.count() >= k && own.first(k).mean == p.synergies.mean &&
+        own.first(k).columns == p.synergies.columns && own.first(k).names == p.synergies.names &&
+        own.first(k).z_lower == p.synergies.z_lower && own.first(k).z_upper == p.synergies.z_upper;
+    root["synergies"] =
+        hands_first ? Json{{"count", k}} : internal::synergyBasisJson(p.synergies, hand);
+  }
   if (p.has_palm_bounds) {
     root["palm_bounds"] = {{"lower", internal::vectorJson(p.palm_bounds.lower)},
                            {"upper", internal::vectorJson(p.palm_bounds.upper)}};

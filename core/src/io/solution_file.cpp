@@ -95,6 +95,8 @@ Json solutionJson(const HandModel& hand, const GraspSolution& s, int rank, bool 
   j["q_touching"] = internal::vectorJson(s.q_touching);
   j["q_grasping"] = internal::vectorJson(s.q_grasping);
   j["q_reference"] = internal::vectorJson(s.q_reference);
+  // With synergies the controller commands z; q_reference = mean + S z (the problem's basis).
+  if (s.synergy_z.size()) j["synergy_z"] = internal::vectorJson(s.synergy_z);
   j["torques"] = internal::vectorJson(s.torques);
   j["clearance"] = internal::numberJson(s.clearance);
   j["clearance_grasping"] = internal::numberJson(s.clearance_grasping);
@@ -664,6 +666,7 @@ class SolutionReader {
     s.q_touching = dofVector("q_touching");
     s.q_grasping = dofVector("q_grasping");
     s.q_reference = dofVector("q_reference");
+    if (j.contains("synergy_z")) s.synergy_z = r_.vector(j["synergy_z"], at / "synergy_z");
     s.torques = dofVector("torques");
     s.clearance = r_.number(r_.member(j, at, "clearance", "a number"), at / "clearance", true);
     if (j.contains("clearance_grasping")) {

@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "internal/json_helpers.hpp"
+#include "internal/synergy_json.hpp"
 #include "kinematics/urdf_loader.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 
@@ -248,7 +249,7 @@ HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
   }
   sc.checkKeys(doc,
                {"format", "name", "description", "urdf", "length_unit", "planar", "fingers",
-                "joint_stiffness", "torque_limits", "rest_posture"},
+                "joint_stiffness", "torque_limits", "rest_posture", "synergies"},
                "");
   const std::string format = sc.string(sc.member(doc, "format", "format"), "format");
   if (format != kFormat) {
@@ -509,6 +510,14 @@ HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
                        "]");
       hand.rest_posture[i] = q;
     }
+  }
+
+  if (doc.contains("synergies")) {
+    // Read as the problem file's "synergies" are, so that both say the same about an error.
+    const internal::Json synergies = internal::Json::parse(doc["synergies"].dump());
+    hand.synergies =
+        internal::readSynergyBasis(synergies, internal::Pointer("/synergies"),
+                                   internal::JsonReader(sc.file()), hand, hand.rest_posture);
   }
 
   if (hand.planar) checkPlanar(sc, hand);

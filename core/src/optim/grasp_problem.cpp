@@ -170,6 +170,25 @@ void validate(const GraspProblem& p) {
                  str(hand.dof_upper[i]) + "]");
   }
 
+  if (!p.synergies.empty()) {
+    const SynergyBasis& b = p.synergies;
+    const int k = b.count();
+    if (k > m)
+      fail("/synergies/columns",
+           "at most " + std::to_string(m) + " synergies, got " + std::to_string(k));
+    requireSize("/synergies/mean", b.mean, m, dofs);
+    requireFinite("/synergies/mean", b.mean);
+    if (b.columns.rows() != m || b.columns.cols() != k || b.z_lower.size() != k ||
+        b.z_upper.size() != k)
+      fail("/synergies/columns", "expected " + std::to_string(k) + " columns of " +
+                                     std::to_string(m) + " entries and a range for each");
+    if (!b.columns.allFinite()) fail("/synergies/columns", "must be finite");
+    for (int j = 0; j < k; ++j)
+      if (!(b.z_lower(j) < b.z_upper(j)))
+        fail("/synergies/columns/" + std::to_string(j) + "/range",
+             "expected lower < upper, got [" + str(b.z_lower(j)) + ", " + str(b.z_upper(j)) + "]");
+  }
+
   requireFinite("/external_wrench", p.external_wrench);
   if (p.has_palm_bounds) {
     requireFinite("/palm_bounds/lower", p.palm_bounds.lower);

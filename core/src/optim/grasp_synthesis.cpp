@@ -86,7 +86,7 @@ class KinematicStage final : public SmoothProgram {
     for (std::size_t i = 0; i < cols_.size(); ++i) y_(cols_[i]) = z(i);
     const VariableLayout& L = p_.layout();
     y_.segment(L.q_grasping, m_) = y_.segment(L.q_touching, m_);
-    y_.segment(L.q_reference, m_) = y_.segment(L.q_touching, m_);
+    p_.setReferenceConfiguration(y_.segment(L.q_touching, m_), y_);
     return y_;
   }
   VectorXd lambdas(const VectorXd& z) const { return z.tail(nc_); }
@@ -389,7 +389,7 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
       if (ub(k) > lb(k)) y(k) = middleBiased(rng, lb(k), ub(k));
     }
   y.segment(L.q_grasping, L.dofs) = y.segment(L.q_touching, L.dofs);
-  y.segment(L.q_reference, L.dofs) = y.segment(L.q_touching, L.dofs);
+  p.setReferenceConfiguration(y.segment(L.q_touching, L.dofs), y);
   // A hook may place joints or surface parameters outside their bounds, which the optimiser
   // refuses as a starting point: start from the nearest point inside them.
   if (hooked) return y.cwiseMax(lb).cwiseMin(ub);
@@ -620,7 +620,7 @@ void configurationsFromForces(KinestaticProblem& p, const std::vector<Vector3d>&
   qg = qg.cwiseMax(p.lowerBounds().segment(L.q_grasping, m))
            .cwiseMin(p.upperBounds().segment(L.q_grasping, m));
   y.segment(L.q_grasping, m) = qg;
-  y.segment(L.q_reference, m) = qg + tau.cwiseQuotient(P.joint_stiffness);
+  p.setReferenceConfiguration(qg + tau.cwiseQuotient(P.joint_stiffness), y);
 }
 
 }  // namespace
@@ -710,6 +710,13 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
       const bool staged = stagedGuess(formulation, *optimizer, opt, index, attempt, y, out);
       if (out.cancelled) break;
       if (!staged && attempt + 1 < attempts) continue;
+    }
+    if (formulation.layout().synergies > 0) {
+      // The stages' guess knows nothing of the synergies: its reference, projected onto them,
+      // leaves (13) far off, where SLSQP stalls within a few steps. Gauss-Newton on the
+      // constraints first brings the hand's configurations to the synergy reference.
+      projectOntoConstraints(full, y, 30, 0.1 * S.feasibility_tolerance, deadline, cancel,
+                             out.evaluations);
     }
     opt.max_seconds = remaining();
     OptimizeResult r = optimizer->minimize(full, y, opt);

@@ -25,6 +25,7 @@ KinestaticModel::KinestaticModel(std::shared_ptr<const GraspProblem> p) : proble
     throw std::invalid_argument("KinestaticProblem: problem without hand or object");
   hand = problem->hand.get();
   object = problem->object.get();
+  if (!problem->synergies.empty()) synergies = &problem->synergies;
   planar = hand->planar;
   if (planar != object->planar())
     throw std::invalid_argument(planar ? "a planar hand needs a planar object"
@@ -137,10 +138,12 @@ KinestaticModel::KinestaticModel(std::shared_ptr<const GraspProblem> p) : proble
 
 void KinestaticModel::buildLayout() {
   L.dofs = m;
+  L.synergies = synergies ? synergies->count() : 0;
+  L.reference_size = synergies ? L.synergies : m;
   L.q_reference = 0;
-  L.q_grasping = m;
-  L.q_touching = 2 * m;
-  L.palm = 3 * m;
+  L.q_grasping = L.reference_size;
+  L.q_touching = L.q_grasping + m;
+  L.palm = L.q_touching + m;
   L.palm_size = planar ? 3 : 6;
   L.gamma = L.palm + L.palm_size;
   int off = L.gamma;
@@ -344,17 +347,23 @@ void KinestaticModel::buildBounds() {
   }
   const VectorXd rest = restPosture(*problem);
   for (int k = 0; k < m; ++k) {
+    lb(L.q_grasping + k) = lb(L.q_touching + k) = qlo(k);
+    ub(L.q_grasping + k) = ub(L.q_touching + k) = qhi(k);
+    if (synergies) continue;
     const double span = std::min(tau_max(k) / kq(k), std::numbers::pi);
     lb(L.q_reference + k) = qlo(k) - span;
     ub(L.q_reference + k) = qhi(k) + span;
-    lb(L.q_grasping + k) = lb(L.q_touching + k) = qlo(k);
-    ub(L.q_grasping + k) = ub(L.q_touching + k) = qhi(k);
     if (!dof_active[k] && problem->passive_fingers == PassiveFingers::kRest) {
       // A finger without a contact stays where it rests, in all three configurations (it
-      // carries no torque, so q_r = q_g): equal bounds fix it.
+      // carries no torque, so q_r = q_g): equal bounds fix it. With synergies it follows the
+      // reference instead (q_t = q_g = q_r), which the synergy coordinates move.
       const double q = std::clamp(rest(k), qlo(k), qhi(k));
       for (const int at : {L.q_reference, L.q_grasping, L.q_touching}) lb(at + k) = ub(at + k) = q;
     }
+  }
+  for (int j = 0; j < L.synergies; ++j) {
+    lb(L.q_reference + j) = synergies->z_lower(j);
+    ub(L.q_reference + j) = synergies->z_upper(j);
   }
   // Palm position: within reach of the object unless the problem bounds it.
   const double box = object->boundingRadius() + finger_reach;

@@ -65,6 +65,8 @@ struct KinestaticModel {
   std::shared_ptr<const GraspProblem> problem;
   const HandModel* hand = nullptr;
   const ParametricSurface* object = nullptr;
+  /// The problem's synergy basis, or nullptr when q_r is free.
+  const SynergyBasis* synergies = nullptr;
   bool planar = false;
   int D = 3;      ///< positional rows per vector constraint (2 planar)
   int m = 0;      ///< dofs
@@ -95,6 +97,17 @@ struct KinestaticModel {
   /// First column of the palm rotation parameters in y.
   int rotationColumn() const { return L.palm + L.palm_size - n_rot; }
   TipGeometry tipGeometry(std::size_t contact, const Eigen::VectorXd& y) const;
+  /// Adds coef * d q_r(dof) / dy into v: column q_r(dof), or the synergy coordinates' columns
+  /// weighted by the basis (q_r = mean + S z).
+  template <class Vector>
+  void addReferenceDerivative(int dof, double coef, Vector&& v) const {
+    if (!synergies) {
+      v(L.q_reference + dof) += coef;
+      return;
+    }
+    for (int j = 0; j < L.reference_size; ++j)
+      v(L.q_reference + j) += coef * synergies->columns(dof, j);
+  }
 
  private:
   void buildLayout();

@@ -70,6 +70,9 @@ struct KinestaticProblem::Impl {
       out.eq_jac.setZero();
       out.in_jac.setZero();
     }
+    // The workspace serves both selections: what an evaluation returns is kept with its rows.
+    out.objective = ws.objective;
+    if (grad) out.objective_grad = ws.objective_grad;
     stack(M, set.equalities, out.eq, out.eq_jac, grad);
     stack(M, set.inequalities, out.in, out.in_jac, grad);
     out.y = y;
@@ -155,11 +158,23 @@ void KinestaticProblem::setPalmPose(const Eigen::Isometry3d& X_WP, VectorXd& y) 
   }
 }
 
+VectorXd KinestaticProblem::referenceConfiguration(const VectorXd& y) const {
+  const KinestaticModel& M = *impl_->model;
+  const VectorXd q = y.segment(M.L.q_reference, M.L.reference_size);
+  return M.synergies ? M.synergies->reference(q) : q;
+}
+
+void KinestaticProblem::setReferenceConfiguration(const VectorXd& q_r, VectorXd& y) const {
+  const KinestaticModel& M = *impl_->model;
+  y.segment(M.L.q_reference, M.L.reference_size) =
+      M.synergies ? M.synergies->coordinates(q_r) : q_r;
+}
+
 double KinestaticProblem::objective(const VectorXd& y, VectorXd* grad,
                                     ConstraintSelection selection) {
-  impl_->evaluate(y, grad != nullptr, selection);
-  if (grad) *grad = impl_->ws.objective_grad;
-  return impl_->ws.objective;
+  const StackedRows& r = impl_->evaluate(y, grad != nullptr, selection);
+  if (grad) *grad = r.objective_grad;
+  return r.objective;
 }
 
 void KinestaticProblem::equalities(const VectorXd& y, VectorXd& c, MatrixXd* jac,
@@ -228,10 +243,17 @@ std::vector<ConstraintViolation> KinestaticProblem::violations(const VectorXd& y
         is_gamma ? ConstraintGroup::kSurfaceRegion
                  : (is_q ? ConstraintGroup::kJointLimits : ConstraintGroup::kReachability);
     std::string name = "variable " + std::to_string(k);
-    if (is_q) {
-      const int dof = k % M.m;
-      const char* which[] = {"reference", "grasping", "touching"};
-      name = std::string(which[k / M.m]) + " " + M.hand->dof_names[dof];
+    if (k < M.L.q_grasping && M.synergies) {
+      name = "synergy " + M.synergies->names[static_cast<std::size_t>(k - M.L.q_reference)];
+    } else if (is_q) {
+      const bool reference = k < M.L.q_grasping, grasping = !reference && k < M.L.q_touching;
+      const int dof = k - (reference  ? M.L.q_reference
+                           : grasping ? M.L.q_grasping
+                                      : M.L.q_touching);
+      name = std::string(reference  ? "reference"
+                         : grasping ? "grasping"
+                                    : "touching") +
+             " " + M.hand->dof_names[dof];
     }
     consider(g, v, v, name + " outside its bounds");
   }
@@ -252,12 +274,16 @@ GraspSolution KinestaticProblem::decode(const VectorXd& y) {
   const KinestaticModel& M = *impl_->model;
   const BlockSet& set = M.set(ConstraintSelection::kAll);
   const StackedRows& rows = impl_->evaluate(y, false, ConstraintSelection::kAll);
+  // The rows may come from the cache while the workspace last served the other selection at
+  // another point: the contact states read below are computed afresh.
+  impl_->ws.prepare(M, y, false, set.needs);
   const KinestaticWorkspace& ws = impl_->ws;
   GraspSolution s;
   s.y = y;
   s.y_palm_base = ws.R_base;
   s.X_WP = palmPose(y);
-  s.q_reference = y.segment(M.L.q_reference, M.m);
+  s.q_reference = ws.qr;
+  if (M.synergies) s.synergy_z = y.segment(M.L.q_reference, M.L.synergies);
   s.q_grasping = y.segment(M.L.q_grasping, M.m);
   s.q_touching = y.segment(M.L.q_touching, M.m);
   const VectorXd dq = s.q_reference - s.q_grasping;

@@ -31,6 +31,7 @@ KinestaticWorkspace::KinestaticWorkspace(const KinestaticModel& model)
     rows.eq_jac.setZero(rows.eq.size(), n);
     rows.in_jac.setZero(rows.in.size(), n);
     rows.y.setZero(n);
+    rows.objective_grad.setZero(n);
   }
   penetration = model.penetration.makeBuffers();
   scratch_3n_a.setZero(3, n);
@@ -51,7 +52,12 @@ void KinestaticWorkspace::prepare(const KinestaticModel& model, const VectorXd& 
   const int m = model.m;
   const VariableLayout& L = model.L;
   palmFromY(model, y);
-  qr = y.segment(L.q_reference, m);
+  if (model.synergies) {
+    qr.noalias() = model.synergies->columns * y.segment(L.q_reference, L.reference_size);
+    qr += model.synergies->mean;
+  } else {
+    qr = y.segment(L.q_reference, m);
+  }
   qg = y.segment(L.q_grasping, m);
   qt = y.segment(L.q_touching, m);
   forwardKinematics(*model.hand, qt, touching);

@@ -45,6 +45,8 @@ struct ContactState {
 
 /// The residuals and Jacobians of one block set.
 struct StackedRows {
+  double objective = 0;
+  Eigen::VectorXd objective_grad;
   Eigen::VectorXd eq, in;
   Eigen::MatrixXd eq_jac, in_jac;
   Eigen::VectorXd y;  ///< where they were evaluated

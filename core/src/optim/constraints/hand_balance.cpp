@@ -83,7 +83,7 @@ class HandBalance final : public ConstraintBlock {
       c(k) = (model.kq(k) * (ws.qr(k) - ws.qg(k)) - c(k)) / ts;
       if (!grad) continue;
       J.row(k) *= -1.0 / ts;
-      J(k, L.q_reference + k) += model.kq(k) / ts;
+      model.addReferenceDerivative(k, model.kq(k) / ts, J.row(k));
       J(k, L.q_grasping + k) -= model.kq(k) / ts;
     }
   }

@@ -1,6 +1,7 @@
 // (19) The objective: the joint springs' energy (q_r - q_g)^T K_q (q_r - q_g) / 2, scaled.
 
 #include "optim/constraints/constraint_block.hpp"
+#include "optim/kinestatic_model.hpp"
 #include "optim/kinestatic_workspace.hpp"
 
 namespace prehensile::internal {
@@ -15,7 +16,7 @@ double springEnergy(const KinestaticModel& model, const KinestaticWorkspace& ws,
     const double dq = ws.qr(k) - ws.qg(k);
     e += 0.5 * model.kq(k) * dq * dq;
     if (!grad) continue;
-    (*grad)(L.q_reference + k) = model.kq(k) * dq / scale;
+    model.addReferenceDerivative(k, model.kq(k) * dq / scale, *grad);
     (*grad)(L.q_grasping + k) = -model.kq(k) * dq / scale;
   }
   return e / scale;

@@ -39,7 +39,7 @@ class TorqueLimits final : public ConstraintBlock {
       auto put = [&](double value, double dvalue_dtau) {
         c(r) = value / ts;
         if (grad) {
-          J(r, L.q_reference + k) = dvalue_dtau * kq / ts;
+          model.addReferenceDerivative(k, dvalue_dtau * kq / ts, J.row(r));
           J(r, L.q_grasping + k) = -dvalue_dtau * kq / ts;
         }
         ++r;

@@ -16,10 +16,10 @@ struct HandState {
   HandState() = default;
   explicit HandState(const HandModel& model);
 
-  Eigen::VectorXd q;                        ///< Independent dof values the state was computed at.
-  std::vector<Eigen::Isometry3d> X_PL;      ///< Pose of every link in the palm frame.
-  std::vector<Eigen::Vector3d> axis_P;      ///< Each joint's unit axis in the palm frame.
-  std::vector<Eigen::Vector3d> origin_P;    ///< Each joint's origin in the palm frame.
+  Eigen::VectorXd q;                      ///< Independent dof values the state was computed at.
+  std::vector<Eigen::Isometry3d> X_PL;    ///< Pose of every link in the palm frame.
+  std::vector<Eigen::Vector3d> axis_P;    ///< Each joint's unit axis in the palm frame.
+  std::vector<Eigen::Vector3d> origin_P;  ///< Each joint's origin in the palm frame.
 };
 
 /// Computes every link pose, joint axis and joint origin at dof values q.

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "prehensile/core/kinematics/synergies.hpp"
+
 namespace prehensile {
 
 /// A collision or visual shape attached to a link, in the link's frame.
@@ -113,6 +115,9 @@ struct HandModel {
   /// rad, in dof order: where a finger without a contact is held (GraspProblem::passive_fingers).
   /// Zero clamped into the limits unless the sidecar's `rest_posture` names a value.
   Eigen::VectorXd rest_posture;
+  /// The sidecar's postural synergies (empty when it names none); a problem may use the first
+  /// few (GraspProblem::synergies).
+  SynergyBasis synergies;
   std::vector<Finger> fingers;
   /// What loading noticed but did not refuse, one sentence each (e.g. a phalanx with no
   /// collision geometry, which the solver then cannot keep out of the object).

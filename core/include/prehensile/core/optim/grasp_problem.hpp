@@ -116,6 +116,9 @@ struct GraspProblem {
   /// rad, dof order: where passive fingers are held; empty: HandModel::rest_posture. Only the
   /// dofs of fingers without a contact are read.
   Eigen::VectorXd rest_posture;
+  /// Synergy-constrained reference hand: q_r = mean + S z, and y holds z instead of q_r.
+  /// Empty (the default): q_r free, as in the paper's examples.
+  SynergyBasis synergies;
   /// External wrench on the object (force, moment), e.g. gravity; zero in the paper.
   Eigen::Matrix<double, 6, 1> external_wrench = Eigen::Matrix<double, 6, 1>::Zero();
   bool has_palm_bounds = false;

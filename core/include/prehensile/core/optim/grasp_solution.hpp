@@ -67,6 +67,9 @@ struct GraspSolution {
   std::vector<ConstraintViolation> violations;             ///< Groups with violation > tolerance.
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  ///< Palm pose T_H.
   Eigen::VectorXd q_touching, q_grasping, q_reference;
+  /// With synergies (GraspProblem::synergies): the coordinates z, q_reference = mean + S z.
+  /// Empty when q_r is free.
+  Eigen::VectorXd synergy_z;
   Eigen::VectorXd torques;          ///< K_q (q_r - q_g)
   double clearance = 0.0;           ///< FCL, at touching, fingertip contact excluded.
   double clearance_grasping = 0.0;  ///< Same at grasping.

@@ -1,11 +1,12 @@
 #pragma once
 // The kinestatic grasp synthesis problem of the paper as a smooth nonlinear program:
-// unknowns y = (q_r, q_g, q_t, T_H, gamma), equalities (1), (2), (9), (13), inequalities
-// (2, branch), (3), (10), (15), (16), bounds (4), (14), objective (19). Every function comes
-// with its analytic gradient. Rows are scaled by the problem's length, force and torque
-// scales so that one tolerance fits all; violations are reported back in their own units.
-// The formulation (layout, scales, bounds, constraint blocks: core/src/optim/constraints/) is
-// built once and shared; each KinestaticProblem adds one thread's workspace to it.
+// unknowns y = (q_r, q_g, q_t, T_H, gamma) (with synergies, z in place of q_r = mean + S z),
+// equalities (1), (2), (9), (13), inequalities (2, branch), (3), (10), (15), (16), bounds (4),
+// (14), objective (19). Every function comes with its analytic gradient. Rows are scaled by the
+// problem's length, force and torque scales so that one tolerance fits all; violations are reported
+// back in their own units. The formulation (layout, scales, bounds, constraint blocks:
+// core/src/optim/constraints/) is built once and shared; each KinestaticProblem adds one thread's
+// workspace to it.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -21,7 +22,9 @@ namespace prehensile {
 /// Where each block of unknowns sits in y.
 struct VariableLayout {
   int dofs = 0;                   ///< m
-  int q_reference = 0;            ///< offset of q_r
+  int q_reference = 0;            ///< offset of q_r, or of z with synergies
+  int reference_size = 0;         ///< m, or k with synergies (GraspProblem::synergies)
+  int synergies = 0;              ///< k; 0: q_r free
   int q_grasping = 0;             ///< offset of q_g
   int q_touching = 0;             ///< offset of q_t
   int palm = 0;                   ///< offset of the palm pose: (x, y, theta) planar, (t, r) spatial
@@ -114,6 +117,12 @@ class KinestaticProblem {
   Eigen::Isometry3d palmPose(const Eigen::VectorXd& y) const;
   /// Writes a palm pose into y (rotation relative to the base rotation).
   void setPalmPose(const Eigen::Isometry3d& X_WP, Eigen::VectorXd& y) const;
+
+  /// The reference configuration encoded in y (q_r itself, or mean + S z with synergies).
+  Eigen::VectorXd referenceConfiguration(const Eigen::VectorXd& y) const;
+  /// Writes a reference configuration into y: with synergies, the coordinates within range
+  /// whose reference is nearest (least squares).
+  void setReferenceConfiguration(const Eigen::VectorXd& q_r, Eigen::VectorXd& y) const;
 
   /// Scaled objective (19) and its gradient (if grad != nullptr).
   double objective(const Eigen::VectorXd& y, Eigen::VectorXd* grad,
