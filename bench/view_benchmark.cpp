@@ -32,6 +32,7 @@
 
 #include "mesh_object.hpp"
 #include "picking.hpp"
+#include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/kinematics/hand_model.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
 #include "prehensile/render/gl_scene_renderer.hpp"
@@ -173,7 +174,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   GraspProblem problem = gui::withObject(
-      gui::ProblemPanel::defaultProblem(entry->hand, entry->initial_guess), loaded.object);
+      defaultProblem(entry->hand, plugin::defaultHandRegistry(), entry->initial_guess),
+      loaded.object);
   const HandModel& hand = *entry->hand;
   GraspSolution pose;  // the hand beside the object, at mid-range joints
   pose.q_touching = 0.5 * (hand.dof_lower + hand.dof_upper);

@@ -1183,8 +1183,10 @@ class GuiTests : public QObject {
     QVERIFY(window->newSession());
     QVERIFY(!window->unsavedChanges());
     QCOMPARE(window->undoStack()->count(), 0);
-    QVERIFY(!window->windowTitle().contains("example2"));
+    // Back to the hand's default problem (for the SAH, example 2 itself), as a new session.
     QVERIFY(window->sessionPath().isEmpty());
+    QCOMPARE(window->session().problem.joint_stiffness(0), 400.0);
+    QVERIFY(window->session().result.solutions.empty());
     QAction* help = menuAction(*window, "Getting started");
     QVERIFY(help);
     help->trigger();
@@ -1237,12 +1239,9 @@ class GuiTests : public QObject {
     window.setDialogsEnabled(false);
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
-    // The planar hand's defaults ask for the paper's printed minimum torque, which no grasp
-    // of the ellipse meets.
-    QComboBox* hands = window.problemPanel()->handCombo();
-    const int planar = hands->findText("planar_two_finger", Qt::MatchStartsWith);
-    QVERIFY(planar >= 0);
-    hands->setCurrentIndex(planar);
+    // Example 1 as printed asks for a minimum torque that no grasp of the ellipse meets.
+    QVERIFY(window.openProblem(
+        QStringLiteral(PREHENSILE_DATA_DIR "/resources/problems/example1_paper.json")));
     window.problemPanel()->startsSpin()->setValue(4);
     window.problemPanel()->threadsSpin()->setValue(2);
     QVERIFY(solveAndWait(window));
@@ -1252,6 +1251,46 @@ class GuiTests : public QObject {
     const QString line = window.progressLabel()->text();
     QVERIFY2(line.startsWith("None of 4 starts feasible"), qPrintable(line));
     QVERIFY2(line.contains(QString::fromStdString(why)), qPrintable(line));
+  }
+
+  void choosingAHandStartsFromItsDefaultProblem() {
+    MainWindow window;
+    window.setDialogsEnabled(false);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QComboBox* hands = window.problemPanel()->handCombo();
+    const int planar = hands->findText("planar_two_finger", Qt::MatchStartsWith);
+    QVERIFY(planar >= 0);
+    hands->setCurrentIndex(planar);
+    // The sidecar's default_problem: Example 1 with the minimum torque that solves (0.5).
+    const GraspProblem& p = window.session().problem;
+    QCOMPARE(QString::fromStdString(p.hand->name), QString("planar_two_finger"));
+    QCOMPARE(QString::fromStdString(p.object->type()), QString("ellipse"));
+    QVERIFY(std::abs(p.torque_min(0) - 0.5) < 1e-12);
+    window.problemPanel()->startsSpin()->setValue(4);
+    window.problemPanel()->threadsSpin()->setValue(2);
+    QVERIFY(solveAndWait(window));
+    QVERIFY(!window.session().result.solutions.empty());
+  }
+
+  void graspDetailsShowTheSynergyCoordinates() {
+    GraspProblem problem = readProblemFile(
+        std::filesystem::path(PREHENSILE_DATA_DIR) / "resources/problems/example2.json",
+        plugin::defaultHandRegistry(), {dataDirs()});
+    problem.synergies = problem.hand->synergies.first(2);
+    const int m = problem.hand->dofCount();
+    GraspSolution s;
+    s.q_touching = s.q_grasping = s.torques = Eigen::VectorXd::Zero(m);
+    s.synergy_z = Eigen::Vector2d(0.5, -0.25);
+    s.q_reference = problem.synergies.reference(s.synergy_z);
+    const QString html = graspDetailsHtml(problem, s);
+    QVERIFY2(html.contains("q reference = mean + S z"), qPrintable(html));
+    QVERIFY2(html.contains(QString::fromStdString(problem.synergies.names[1])), qPrintable(html));
+    QVERIFY2(html.contains("z = 0.5") && html.contains("z = -0.25"), qPrintable(html));
+    // Without synergies the line is not there.
+    problem.synergies = SynergyBasis{};
+    s.synergy_z.resize(0);
+    QVERIFY(!graspDetailsHtml(problem, s).contains("mean + S z"));
   }
 
   void theGraspIsFramedWholeAndBesideTheLegend() {

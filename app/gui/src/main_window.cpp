@@ -45,6 +45,7 @@
 #include "autosave.hpp"
 #include "grasp_view.hpp"
 #include "picking.hpp"
+#include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/kinematics/hand_model.hpp"
 #include "prehensile/core/object/mesh_surface.hpp"
@@ -421,8 +422,8 @@ MainWindow::MainWindow(const std::vector<fs::path>& plugin_dirs, QWidget* parent
   } else {
     try {
       Session s;
-      s.problem =
-          ProblemPanel::defaultProblem(catalog_.load(0), catalog_.entries()[0].initial_guess);
+      s.problem = defaultProblem(catalog_.load(0), catalog_.registry(),
+                                 catalog_.entries()[0].initial_guess);
       setSession(std::move(s), true);
     } catch (const std::exception& e) {
       problem_panel_->setEnabled(false);
@@ -1286,8 +1287,8 @@ bool MainWindow::newSession() {
     int index = session_.problem.hand ? catalog_.find(session_.problem.hand->sidecar_path) : 0;
     if (index < 0) index = 0;
     Session s;
-    s.problem =
-        ProblemPanel::defaultProblem(catalog_.load(index), catalog_.entries()[index].initial_guess);
+    s.problem = defaultProblem(catalog_.load(index), catalog_.registry(),
+                               catalog_.entries()[index].initial_guess);
     session_path_.clear();
     setSession(std::move(s), true);
   } catch (const std::exception& e) {

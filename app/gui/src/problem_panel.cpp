@@ -25,6 +25,7 @@
 #include "hand_catalog.hpp"
 #include "mesh_object.hpp"
 #include "prehensile/core/contact/contact_model.hpp"
+#include "prehensile/core/io/problem_file.hpp"
 #include "prehensile/core/kinematics/hand_model.hpp"
 #include "prehensile/core/object/mesh_surface.hpp"
 #include "prehensile/render/scene_builder.hpp"
@@ -143,12 +144,6 @@ void markCell(QTableWidget* table, int row, int column, const QString& message) 
                                                                 : QString());
 }
 
-double unitsPerMetre(const std::string& unit) {
-  if (unit == "mm") return 1000.0;
-  if (unit == "cm") return 100.0;
-  return 1.0;
-}
-
 QLabel* errorLabel() {
   auto* label = new QLabel;
   label->setStyleSheet("color: #b00020;");
@@ -158,32 +153,6 @@ QLabel* errorLabel() {
 }
 
 }  // namespace
-
-GraspProblem ProblemPanel::defaultProblem(std::shared_ptr<const HandModel> hand,
-                                          InitialGuessFunction initial_guess) {
-  GraspProblem p;
-  p.initial_guess = std::move(initial_guess);
-  p.name = hand->name + (hand->planar ? "-ellipse" : "-ellipsoid");
-  const double k = unitsPerMetre(hand->length_unit);
-  // The paper's objects, scaled to the hand's unit: a planar hand gets Example 1's ellipse
-  // (0.8 x 0.7 cm), a spatial one Example 2's ellipsoid (60 x 40 x 20 mm).
-  p.object =
-      hand->planar
-          ? makeParametricSurface("ellipse", {{"semi_axes", {0.008 * k, 0.007 * k}}})
-          : makeParametricSurface("ellipsoid", {{"semi_axes", {0.06 * k, 0.04 * k, 0.02 * k}}});
-  for (int f = 0; f < hand->fingerCount(); ++f) {
-    ContactSpec c;
-    c.finger = f;
-    c.region = p.object->domain(0);
-    c.stiffness = Eigen::VectorXd::Ones(springCount(c.model, hand->planar));
-    p.contacts.push_back(c);
-  }
-  p.joint_stiffness = hand->default_joint_stiffness;
-  p.torque_min = hand->default_torque_min;
-  p.torque_max = hand->default_torque_max;
-  p.hand = std::move(hand);
-  return p;
-}
 
 ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
     : QWidget(parent), catalog_(catalog) {
@@ -555,7 +524,13 @@ void ProblemPanel::handChosen() {
     return;
   }
   const GraspProblem before = problem_;
-  GraspProblem after = defaultProblem(hand, guess);
+  GraspProblem after;
+  try {
+    after = defaultProblem(hand, catalog_.registry(), guess);
+  } catch (const std::exception& e) {
+    setFieldErrors(problem_error_, {QString::fromStdString(e.what())});
+    return;
+  }
   after.solver = before.solver;
   setProblem(after);
   emit edited(tr("Choose hand %1").arg(QString::fromStdString(hand->name)), before, problem_);

@@ -38,9 +38,6 @@ class ProblemPanel : public QWidget {
   bool hasErrors() const { return !errors_.isEmpty(); }
   /// Every current field message, one per line.
   QString errorText() const { return errors_.join('\n'); }
-  /// A problem for this hand with its defaults and an object that suits it.
-  static GraspProblem defaultProblem(std::shared_ptr<const HandModel> hand,
-                                     InitialGuessFunction initial_guess = {});
 
   /// The finger whose region a click on the object sets, or -1 (picking off).
   int pickFinger() const;

@@ -3,6 +3,9 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QHBoxLayout>
@@ -82,6 +85,30 @@ QString graspDetailsHtml(const GraspProblem& problem, const GraspSolution& s) {
               .arg(s.start_index)
               .arg(s.iterations);
   html += QString("Palm at %1 %2<br>").arg(vec3(s.X_WP.translation())).arg(unit);
+  if (s.synergy_z.size() && s.synergy_z.size() == problem.synergies.count()) {
+    // What the controller commands: each coordinate with a bar across its range.
+    const SynergyBasis& b = problem.synergies;
+    html +=
+        "Reference on synergies (q reference = mean + S z):<table border=0 cellspacing=0 "
+        "cellpadding=1>";
+    for (int j = 0; j < b.count(); ++j) {
+      const double span = b.z_upper(j) - b.z_lower(j);
+      const int filled = static_cast<int>(
+          std::lround(80.0 * std::clamp((s.synergy_z(j) - b.z_lower(j)) / span, 0.0, 1.0)));
+      html += QString(
+                  "<tr><td>%1</td><td align=right>z = %2</td><td>[%3</td>"
+                  "<td><table border=0 cellspacing=0 cellpadding=0><tr>"
+                  "<td width=%4 bgcolor='#2e7d32'></td><td width=%5 bgcolor='#d0d0d0'>"
+                  "</td></tr></table></td><td>%6]</td></tr>")
+                  .arg(QString::fromStdString(b.names[static_cast<std::size_t>(j)]).toHtmlEscaped())
+                  .arg(num(s.synergy_z(j)))
+                  .arg(num(b.z_lower(j)))
+                  .arg(std::max(filled, 1))
+                  .arg(std::max(80 - filled, 1))
+                  .arg(num(b.z_upper(j)));
+    }
+    html += "</table>";
+  }
 
   html += QString(
               "<table border=0 cellspacing=0 cellpadding=2><tr><th align=left>joint</th>"

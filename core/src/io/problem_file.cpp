@@ -583,4 +583,53 @@ std::string serializeProblem(const GraspProblem& p, const plugin::HandRegistry& 
   return internal::prettyJson(root);
 }
 
+namespace {
+
+double unitsPerMetre(const std::string& unit) {
+  if (unit == "mm") return 1000.0;
+  if (unit == "cm") return 100.0;
+  return 1.0;
+}
+
+}  // namespace
+
+GraspProblem defaultProblem(std::shared_ptr<const HandModel> hand,
+                            const plugin::HandRegistry& hands, InitialGuessFunction initial_guess) {
+  if (!hand) throw std::invalid_argument("defaultProblem: no hand");
+  GraspProblem p;
+  if (!hand->default_problem.empty()) {
+    // The sidecar sits in <data>/hands/<name>/: its data folder resolves the problem's paths.
+    const fs::path data = hand->sidecar_path.parent_path().parent_path().parent_path();
+    ProblemSearchPaths search;
+    search.data_dirs = {data};
+    p = readProblemFile(hand->default_problem, hands, search);
+    if (p.hand->sidecar_path != hand->sidecar_path)
+      throw std::runtime_error(hand->default_problem.string() + ": the default problem of hand '" +
+                               hand->name + "' uses another hand (" +
+                               p.hand->sidecar_path.string() + ")");
+  } else {
+    p.name = hand->name + (hand->planar ? "-ellipse" : "-ellipsoid");
+    const double k = unitsPerMetre(hand->length_unit);
+    // The paper's objects, scaled to the hand's unit: a planar hand gets Example 1's ellipse
+    // (0.8 x 0.7 cm), a spatial one Example 2's ellipsoid (60 x 40 x 20 mm).
+    p.object =
+        hand->planar
+            ? makeParametricSurface("ellipse", {{"semi_axes", {0.008 * k, 0.007 * k}}})
+            : makeParametricSurface("ellipsoid", {{"semi_axes", {0.06 * k, 0.04 * k, 0.02 * k}}});
+    for (int f = 0; f < hand->fingerCount(); ++f) {
+      ContactSpec c;
+      c.finger = f;
+      c.region = p.object->domain(0);
+      c.stiffness = Eigen::VectorXd::Ones(springCount(c.model, hand->planar));
+      p.contacts.push_back(c);
+    }
+    p.joint_stiffness = hand->default_joint_stiffness;
+    p.torque_min = hand->default_torque_min;
+    p.torque_max = hand->default_torque_max;
+  }
+  p.hand = std::move(hand);
+  p.initial_guess = std::move(initial_guess);
+  return p;
+}
+
 }  // namespace prehensile

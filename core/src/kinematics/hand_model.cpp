@@ -249,7 +249,7 @@ HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
   }
   sc.checkKeys(doc,
                {"format", "name", "description", "urdf", "length_unit", "planar", "fingers",
-                "joint_stiffness", "torque_limits", "rest_posture", "synergies"},
+                "joint_stiffness", "torque_limits", "rest_posture", "synergies", "default_problem"},
                "");
   const std::string format = sc.string(sc.member(doc, "format", "format"), "format");
   if (format != kFormat) {
@@ -258,6 +258,18 @@ HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
 
   HandModel hand;
   hand.sidecar_path = fs::absolute(sidecar_path).lexically_normal();
+  if (doc.contains("default_problem")) {
+    // A copied sidecar may leave its problem behind: the hand still loads, and starts from the
+    // generic problem, with a warning.
+    const std::string rel = sc.string(doc["default_problem"], "default_problem");
+    const fs::path path = (hand.sidecar_path.parent_path() / rel).lexically_normal();
+    std::error_code ec;
+    if (!rel.empty() && fs::is_regular_file(path, ec))
+      hand.default_problem = path;
+    else
+      hand.warnings.push_back("default_problem \"" + rel + "\" is not a file beside the sidecar (" +
+                              path.string() + "): the hand starts from the generic problem");
+  }
   hand.name = sc.string(sc.member(doc, "name", "name"), "name");
   if (hand.name.empty()) sc.fail("name", "must not be empty");
   if (const auto it = doc.find("description"); it != doc.end()) sc.string(*it, "description");

@@ -40,4 +40,14 @@ GraspProblem parseProblem(const std::string& json_text, const std::filesystem::p
 /// sidecar path.
 std::string serializeProblem(const GraspProblem& problem, const plugin::HandRegistry& hands);
 
+/// A problem to start from with `hand`: the sidecar's default_problem (a shipped problem known
+/// to solve; its hand must be this sidecar's), read against `hands` and the data folder the
+/// sidecar sits in, else the paper's object for the hand's kind (Example 1's ellipse for a
+/// planar hand, Example 2's ellipsoid otherwise, in the hand's unit) with one contact per
+/// finger on the whole surface and the hand's springs and limits. The problem holds `hand`
+/// itself and `initial_guess`. @throws std::runtime_error naming the default problem file.
+GraspProblem defaultProblem(std::shared_ptr<const HandModel> hand,
+                            const plugin::HandRegistry& hands,
+                            InitialGuessFunction initial_guess = {});
+
 }  // namespace prehensile

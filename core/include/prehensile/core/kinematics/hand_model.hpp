@@ -104,6 +104,9 @@ struct HandModel {
   std::string name;
   std::filesystem::path urdf_path;     ///< As given in the sidecar, resolved to absolute.
   std::filesystem::path sidecar_path;  ///< Absolute.
+  /// A problem file known to solve with this hand (sidecar key `default_problem`), absolute;
+  /// empty when the sidecar names none. What the workbench starts from (defaultProblem()).
+  std::filesystem::path default_problem;
   std::string length_unit = "m";
   bool planar = false;  ///< Planar hands move in the palm's x-y plane, joint axes along z.
   std::vector<Link> links;
