@@ -79,9 +79,10 @@ if ((build)); then
     exit 2
   }
   mkdir -p "$out"
-  # -O1 without NDEBUG: asserts (ours and Eigen's bounds checks) stay on.
+  # -O1 without NDEBUG: asserts (ours and Eigen's bounds checks) stay on. Line tables only: stack
+  # traces keep their files and lines, at a fraction of full debug information's compile time.
   CC=clang CXX=clang++ cmake -S "$root" -B "$out" -G Ninja \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DPREHENSILE_BUILD_FUZZ=ON -DPREHENSILE_BUILD_TESTS=OFF \
     -DPREHENSILE_BUILD_BENCH=OFF -DPREHENSILE_BUILD_GUI=OFF >"$out/configure.log" 2>&1 || {
     cat "$out/configure.log" >&2

@@ -34,7 +34,9 @@ case "$kind" in
     # the full diagnosis of the printed Example 1, the shipped-mesh solves but the box's, the
     # second and third pad solves, the CLI and import solves of the package-mesh hand, the
     # clearance-versus-exact-check sweeps, which the gradient tests on the same objects cover
-    # here, the large-object geometry checks but the large box's), and the solver property runs (label "property", the corpus replay included): here
+    # here, the large-object geometry checks but the large box's, the shipped hands' default
+    # problems and the two-synergy solve, whose paths the example solves and the synergy
+    # gradient test take here), and the solver property runs (label "property", the corpus replay included): here
     # a few random problems, each in its own process.
     slow='^Shipped/ShippedProblemsGeometry|^MeshGrasp.EllipsoidMeshMatchesParametricEnergies$'
     slow+='|^GraspSynthesis.Example1WithLineThinPhalanges'
@@ -51,6 +53,8 @@ case "$kind" in
     slow+='|^Sah/LargeObjectGeometry\.FeasibleGraspsDoNotPenetrate/sah_(bottle|cylinder|m_meshes_)'
     slow+='|^BatchCommand.KilledAndResumedGivesTheSameFilesAsOneRun$'
     slow+='|^KinestaticProblem.FourFingerPadGradientsMatchFiniteDifferences$'
+    slow+='|^DefaultProblem.EveryShippedHandStartsFromAProblemThatSolves$'
+    slow+='|^Synergies.Example2OnTwoSynergiesFindsVerifiedGrasps$'
     slow+='|^property_'
     ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 1500 \
       -E "^gui_tests\$|$slow" "$@"
