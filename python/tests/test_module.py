@@ -26,6 +26,18 @@ class ModuleTest(unittest.TestCase):
         self.assertEqual(self.problem.contacts, 2)
         self.assertEqual(self.problem.starts, 64)
 
+    def test_synergy_coordinates_come_with_each_solution(self):
+        doc = json.loads(EXAMPLE1.read_text())
+        doc["synergies"] = {"count": 2}
+        problem = prehensile.problem_from_dict(doc, EXAMPLE1.parent)
+        self.assertEqual(problem.dof_names, ["f1_j1", "f1_j2", "f2_j1", "f2_j2"])
+        result = prehensile.solve(problem, starts=4, threads=2, seed=1, diagnose=False)
+        self.assertGreater(len(result.solutions), 0)
+        for s in result.solutions:
+            self.assertEqual(np.asarray(s.z).shape, (2,))
+        # Without synergies the coordinates are empty.
+        self.assertEqual(np.asarray(self.result.solutions[0].z).size, 0)
+
     def test_bad_problem_names_file_and_field(self):
         with tempfile.TemporaryDirectory() as d:
             bad = pathlib.Path(d) / "bad.json"
