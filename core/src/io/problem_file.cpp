@@ -9,6 +9,7 @@
 #include "internal/json_helpers.hpp"
 #include "internal/object_json.hpp"
 #include "internal/synergy_json.hpp"
+#include "prehensile/core/object/mesh.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
 
 namespace prehensile {
@@ -583,16 +584,6 @@ std::string serializeProblem(const GraspProblem& p, const plugin::HandRegistry& 
   return internal::prettyJson(root);
 }
 
-namespace {
-
-double unitsPerMetre(const std::string& unit) {
-  if (unit == "mm") return 1000.0;
-  if (unit == "cm") return 100.0;
-  return 1.0;
-}
-
-}  // namespace
-
 GraspProblem defaultProblem(std::shared_ptr<const HandModel> hand,
                             const plugin::HandRegistry& hands, InitialGuessFunction initial_guess) {
   if (!hand) throw std::invalid_argument("defaultProblem: no hand");
@@ -609,7 +600,8 @@ GraspProblem defaultProblem(std::shared_ptr<const HandModel> hand,
                                p.hand->sidecar_path.string() + ")");
   } else {
     p.name = hand->name + (hand->planar ? "-ellipse" : "-ellipsoid");
-    const double k = unitsPerMetre(hand->length_unit);
+    // Hand units are m, cm or mm (checked on load).
+    const double k = 1.0 / lengthUnitInMetres(hand->length_unit).value_or(1.0);
     // The paper's objects, scaled to the hand's unit: a planar hand gets Example 1's ellipse
     // (0.8 x 0.7 cm), a spatial one Example 2's ellipsoid (60 x 40 x 20 mm).
     p.object =

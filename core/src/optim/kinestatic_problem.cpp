@@ -71,8 +71,7 @@ struct KinestaticProblem::Impl {
       out.in_jac.setZero();
     }
     // The workspace serves both selections: what an evaluation returns is kept with its rows.
-    out.objective = ws.objective;
-    if (grad) out.objective_grad = ws.objective_grad;
+    out.objective = internal::springEnergy(M, ws, grad ? &out.objective_grad : nullptr);
     stack(M, set.equalities, out.eq, out.eq_jac, grad);
     stack(M, set.inequalities, out.in, out.in_jac, grad);
     out.y = y;

@@ -15,7 +15,6 @@ KinestaticWorkspace::KinestaticWorkspace(const KinestaticModel& model)
   qr.setZero(m);
   qg.setZero(m);
   qt.setZero(m);
-  objective_grad.setZero(n);
   contacts.resize(model.contacts.size());
   for (ContactState& c : contacts) {
     for (PointEval* e : {&c.touching, &c.grasping}) e->J.setZero(3, m);
@@ -73,7 +72,6 @@ void KinestaticWorkspace::prepare(const KinestaticModel& model, const VectorXd& 
     }
     if (needs.forces) contactForces(model, ci, grad);
   }
-  objective = springEnergy(model, *this, grad ? &objective_grad : nullptr);
 }
 
 void KinestaticWorkspace::palmFromY(const KinestaticModel& model, const VectorXd& y) {

@@ -62,8 +62,6 @@ struct KinestaticWorkspace {
   Eigen::VectorXd qr, qg, qt;
   HandState touching, grasping;
   std::vector<ContactState> contacts;
-  double objective = 0;
-  Eigen::VectorXd objective_grad;
   std::array<StackedRows, 2> stacked;  ///< per ConstraintSelection, as KinestaticModel::sets
   PenetrationConstraints::Buffers penetration;
   /// Scratch matrices of the blocks (sized n or m once, then reused).
@@ -72,7 +70,7 @@ struct KinestaticWorkspace {
   std::vector<Eigen::Vector3d> scratch_c, scratch_a;
   PointEval scratch_point;
 
-  /// Computes what `needs` asks for at y (palm pose, kinematics, contact states, objective).
+  /// Computes what `needs` asks for at y (palm pose, kinematics, contact states).
   void prepare(const KinestaticModel& model, const Eigen::VectorXd& y, bool grad,
                const EvaluationNeeds& needs);
   /// The world position of a point of `link` in `state` and, with grad, its derivatives.
