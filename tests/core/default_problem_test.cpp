@@ -9,6 +9,7 @@
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
+#include "support/geometry_checker.hpp"
 #include "support/solution_checker.hpp"
 #include "support/untimed_problem.hpp"
 
@@ -54,6 +55,9 @@ TEST(DefaultProblem, EveryShippedHandStartsFromAProblemThatSolves) {
     writeFileAtomically(path, serializeSolution(p, r, kRoot));
     const auto failures = checker::checkSolutionFile(path, kRoot);
     EXPECT_TRUE(failures.empty()) << checker::formatFailures(failures);
+    // Nothing of the hand inside the object or inside itself (FCL on the URDF's shapes).
+    const checker::GeometryReport geometry = checker::checkSolutionGeometry(path, kRoot);
+    EXPECT_TRUE(geometry.failures.empty()) << checker::formatGeometryReport(geometry);
     fs::remove(path);
   }
 }
