@@ -90,16 +90,16 @@ QString graspDetailsHtml(const GraspProblem& problem, const GraspSolution& s) {
     const SynergyBasis& b = problem.synergies;
     html +=
         "Reference on synergies (q reference = mean + S z):<table border=0 cellspacing=0 "
-        "cellpadding=1>";
+        "cellpadding=2>";
     for (int j = 0; j < b.count(); ++j) {
       const double span = b.z_upper(j) - b.z_lower(j);
       const int filled = static_cast<int>(
           std::lround(80.0 * std::clamp((s.synergy_z(j) - b.z_lower(j)) / span, 0.0, 1.0)));
       html += QString(
-                  "<tr><td>%1</td><td align=right>z = %2</td><td>[%3</td>"
+                  "<tr><td>%1</td><td align=right>z = %2</td><td align=right>&nbsp;&nbsp;%3</td>"
                   "<td><table border=0 cellspacing=0 cellpadding=0><tr>"
                   "<td width=%4 bgcolor='#2e7d32'></td><td width=%5 bgcolor='#d0d0d0'>"
-                  "</td></tr></table></td><td>%6]</td></tr>")
+                  "</td></tr></table></td><td>%6</td></tr>")
                   .arg(QString::fromStdString(b.names[static_cast<std::size_t>(j)]).toHtmlEscaped())
                   .arg(num(s.synergy_z(j)))
                   .arg(num(b.z_lower(j)))
@@ -107,7 +107,7 @@ QString graspDetailsHtml(const GraspProblem& problem, const GraspSolution& s) {
                   .arg(std::max(80 - filled, 1))
                   .arg(num(b.z_upper(j)));
     }
-    html += "</table>";
+    html += "</table><br>";
   }
 
   html += QString(
