@@ -330,7 +330,8 @@ void clearanceBench(int starts) {
       feasible += o.solution.feasible;
       ClearanceRequest request;  // as synthesizeGrasps builds it
       for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
-      for (const SolvedContact& c : o.solution.contacts) request.p_T_contacts[c.finger] = c.p_T;
+      for (const SolvedContact& c : o.solution.contacts)
+        if (c.site < 0) request.p_T_contacts[static_cast<std::size_t>(c.finger)] = c.p_T;
       configs.push_back({o.solution.q_touching, o.solution.X_WP, request});
       configs.push_back({o.solution.q_grasping, o.solution.X_WP, request});
     }

@@ -47,10 +47,9 @@ bool sahInitialGuess(const GraspProblem& problem, std::mt19937_64& rng, InitialG
   prehensile::HandState state(hand);
   prehensile::forwardKinematics(hand, guess.q_touching, state);
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& c : problem.contacts) {
-    const auto& f = hand.fingers[c.finger];
-    centroid += state.X_PL[f.tip_link] * f.contact.p_T;
-  }
+  for (const auto& c : problem.contacts)
+    centroid +=
+        state.X_PL[prehensile::contactLink(hand, c)] * prehensile::contactGeometry(hand, c).p_T;
   centroid /= std::max<double>(1.0, static_cast<double>(problem.contacts.size()));
 
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -63,10 +62,10 @@ bool sahInitialGuess(const GraspProblem& problem, std::mt19937_64& rng, InitialG
   const int dims = problem.object->parameterCount();
   guess.gamma.clear();
   for (const auto& c : problem.contacts) {
-    const auto& f = hand.fingers[c.finger];
-    const Eigen::Isometry3d X_WT = guess.X_WP * state.X_PL[f.tip_link];
-    const Eigen::Vector3d tip = X_WT * f.contact.p_T;
-    const Eigen::Vector3d ray = X_WT.linear() * f.contact.n_T;
+    const prehensile::FingertipContact& at = prehensile::contactGeometry(hand, c);
+    const Eigen::Isometry3d X_WT = guess.X_WP * state.X_PL[prehensile::contactLink(hand, c)];
+    const Eigen::Vector3d tip = X_WT * at.p_T;
+    const Eigen::Vector3d ray = X_WT.linear() * at.n_T;
     double best = std::numeric_limits<double>::infinity();
     Eigen::Vector2d best_gamma = 0.5 * (c.region.lower + c.region.upper);
     for (int s = 0; s < 64; ++s) {

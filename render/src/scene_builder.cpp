@@ -472,10 +472,10 @@ Scene buildGraspScene(const GraspProblem& problem, const GraspSolution& solution
     instance.mesh = scene.addMesh(regionMesh(object, spec.patch, spec.region, 0.006 * r, 0.03 * r));
     instance.color = regionColor(static_cast<int>(c));
     instance.color.a = options.region_alpha;
-    const int finger = spec.finger;
-    const std::string name = finger >= 0 && finger < problem.hand->fingerCount()
-                                 ? problem.hand->fingers[finger].name
-                                 : std::to_string(c);
+    const bool named = spec.site >= 0
+                           ? spec.site < static_cast<int>(problem.hand->sites.size())
+                           : spec.finger >= 0 && spec.finger < problem.hand->fingerCount();
+    const std::string name = named ? contactName(*problem.hand, spec) : std::to_string(c);
     instance.group = "region " + name;
     scene.instances.push_back(instance);
     scene.legend.push_back({"region " + name, instance.color});

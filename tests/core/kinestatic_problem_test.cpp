@@ -160,6 +160,38 @@ TEST(KinestaticProblem, FourFingerPadGradientsMatchFiniteDifferences) {
   }
 }
 
+// A power grasp: a palm site (its force an unknown of y, its point sliding over the face) and
+// phalanx sites (sliding along the phalanx), at random points and near the solver's grasps.
+TEST(KinestaticProblem, PowerGraspGradientsMatchFiniteDifferences) {
+  GraspProblem problem = *loadExample("sah_cylinder_power.json");
+  const auto shared = std::make_shared<const GraspProblem>(problem);
+  {
+    KinestaticProblem p(shared);
+    // The palm's force: 3 unknowns; palm slide 2, phalanx slides 1 each, pads 2 each.
+    EXPECT_EQ(p.layout().force_size[0], 3);
+    EXPECT_EQ(p.layout().beta_size[0], 2);
+    EXPECT_EQ(p.layout().beta_size[1], 1);
+    EXPECT_EQ(p.layout().force_size[1], 0);
+  }
+  checkGradients(shared, 3);
+  problem.solver.starts = 4;
+  problem.solver.threads = 1;
+  problem = test_support::untimed(problem);
+  const SynthesisResult result = synthesizeGrasps(problem, SynthesisOptions{});
+  std::vector<GraspSolution> grasps = result.solutions;
+  if (result.has_best_infeasible) grasps.push_back(result.best_infeasible);
+  ASSERT_FALSE(grasps.empty());
+  KinestaticProblem p(std::make_shared<const GraspProblem>(problem));
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 1e-3);
+  for (const GraspSolution& s : grasps) {
+    p.setPalmBaseRotation(s.y_palm_base);
+    Eigen::VectorXd y = s.y;
+    for (int k = 0; k < y.size(); ++k) y(k) += n(rng) * (p.upperBounds()(k) - p.lowerBounds()(k));
+    checkGradientsAt(p, y.cwiseMax(p.lowerBounds()).cwiseMin(p.upperBounds()));
+  }
+}
+
 TEST(KinestaticProblem, SoftFingerAndFrictionlessGradientsMatchFiniteDifferences) {
   for (const char* file : {"example1.json", "example2.json"}) {
     GraspProblem sf = *loadExample(file);

@@ -1070,6 +1070,7 @@ struct Contact {
   std::string link;
   Vector3d local_point = Vector3d::Zero();
   bool pad = false;
+  bool site = false;  ///< at a contact site (inner phalanx, palm), not a fingertip
 };
 
 class Checker {
@@ -1172,6 +1173,12 @@ class Checker {
     std::vector<Solid> shapes = hand_->shapes(link);
     for (const Contact& c : contacts) {
       if (c.link != link) continue;
+      if (c.site) {
+        // A site (inner phalanx, palm) touches with its side, tangent to the object: at q_t the
+        // whole link must be outside; at q_g a phalanx's spring pushes it in, the palm stays.
+        if (!touching && !hand_->isPalm(link)) return {};
+        continue;
+      }
       // At q_g the contact spring pushes the whole tip link in: it stands for the pad's
       // deformation (kinestatic-model.md, (3): "every other phalanx stays outside").
       if (!touching) return {};
@@ -1208,6 +1215,7 @@ class Checker {
       if (!hand_->kin().hasLink(c.link)) throw FileError(cat + "/link: not a URDF link");
       c.local_point = numbers(field(cs[i], "local_point", cat), cat + "/local_point", 3);
       c.pad = cs[i].contains("beta");
+      c.site = cs[i].contains("site");
       contacts.push_back(c);
     }
 

@@ -39,7 +39,7 @@ constexpr std::size_t of() {
 static_assert(field_count::of<GraspSolution>() == 22,
               "GraspSolution changed: write and read the field in core/src/io/solution_file.cpp, "
               "then compare it in resultDifferences()");
-static_assert(field_count::of<SolvedContact>() == 14,
+static_assert(field_count::of<SolvedContact>() == 15,
               "SolvedContact changed: write and read the field in core/src/io/solution_file.cpp, "
               "then compare it in resultDifferences()");
 static_assert(field_count::of<ConstraintViolation>() == 3, "ConstraintViolation changed");
@@ -81,6 +81,7 @@ class Differences {
 inline void compare(Differences& d, const std::string& at, const SolvedContact& a,
                     const SolvedContact& b) {
   d.check(at + "finger", a.finger, b.finger);
+  d.check(at + "site", a.site, b.site);
   d.check(at + "link", a.link, b.link);
   d.check(at + "p_T", a.p_T, b.p_T);
   d.check(at + "n_T", a.n_T, b.n_T);

@@ -315,12 +315,19 @@ class Checker {
     Vector3d sum_f = external_.head<3>(), sum_m = external_.tail<3>();
     VectorXd tau_contacts = VectorXd::Zero(m);
     std::vector<bool> moves_contact(static_cast<std::size_t>(m), false);
+    // A grasp that also touches at a contact site (a phalanx, the palm) wraps the object: the
+    // paper's tangent-plane test (3) is for fingertip grasps (docs/problem-format.md).
+    bool wrapping = false;
+    for (const json& c : contacts) wrapping = wrapping || c.contains("site");
     for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
       const json& c = contacts[ci];
       const int ic = static_cast<int>(ci);
       const std::string cat = at + "/contacts/" + std::to_string(ci);
+      const bool at_site = c.contains("site");
       const std::string who =
-          "contact " + std::to_string(ci) + " (" + c.value("finger", std::string("?")) + ")";
+          "contact " + std::to_string(ci) + " (" +
+          (at_site ? c["site"].get<std::string>() : c.value("finger", std::string("?"))) + ")";
+      const bool plane_test = !wrapping;
       const std::string link = field(c, "link", cat).get<std::string>();
       if (!kin_->hasLink(link)) throw FileError(cat + "/link: " + link + " is not a URDF link");
       const Vector3d p_L = vec3(c, "local_point", cat);
@@ -364,8 +371,8 @@ class Checker {
       }
       expect("surface normal", std::abs(normal.norm() - 1.0), kTolUnit, who + ": |normal| - 1");
 
-      // (2) normal alignment.
-      if (align_[ci]) {
+      // (2) normal alignment; a site touches with its link's side and always aligns.
+      if (align_[ci] || at_site) {
         expect("normal alignment (2)", (X_t.linear() * n_L + normal).norm(), kTolUnit,
                who + ": |R(q_t) local_normal + normal|");
       }
@@ -374,7 +381,7 @@ class Checker {
       // plane at q_t; at q_g outside the object except the distal joint(s), which the contact
       // spring may push in.
       const auto chain = kin_->chain(link);
-      for (std::size_t k = 0; k < origins_t.size(); ++k) {
+      for (std::size_t k = 0; k < origins_t.size() && plane_test; ++k) {
         const std::string jn = who + ", joint " + chain[k]->name;
         expect("interpenetration (3)", -object_.outside(origins_t[k]), tol_L,
                jn + " origin inside the object at q_t");
@@ -387,7 +394,7 @@ class Checker {
       for (std::size_t k = 0; k < chain.size(); ++k) {
         if (chain[k]->type != UJoint::Type::kFixed) distal = k;
       }
-      for (std::size_t k = 0; k < std::min(distal, origins_g.size()); ++k) {
+      for (std::size_t k = 0; k < std::min(distal, origins_g.size()) && plane_test; ++k) {
         expect("interpenetration (3)", -object_.outside(X_WP_ * origins_g[k]), tol_L,
                who + ", joint " + chain[k]->name + " origin inside the object at q_g");
       }
@@ -402,8 +409,15 @@ class Checker {
       const std::string& model = models_[ci];
       const double k_t = (model == "PC" || k.size() < 2) ? 0.0 : k[1];
       const Matrix3d K = k[0] * n_in * n_in.transpose() + k_t * tangent;
-      expect("contact spring", (force - K * (x_g - x_t)).norm(), tol_F,
-             who + ": |force - K (x_g - x_t)|");
+      // A link no revolute joint moves (the palm) is held by the wrist: its force is whatever
+      // balances the object, within its cone, and no spring's.
+      bool rigid = true;
+      for (const auto* joint : chain) rigid = rigid && joint->type == UJoint::Type::kFixed;
+      if (rigid)
+        expect("contact spring", (x_g - x_t).norm(), tol_L, who + ": a palm point moved");
+      else
+        expect("contact spring", (force - K * (x_g - x_t)).norm(), tol_F,
+               who + ": |force - K (x_g - x_t)|");
       // Moments: none for PC/PCWF. For SF only the direction (about the normal) is checked;
       // its magnitude depends on how the solver measures the twist angle. A planar hand's
       // fingertip turns about the plane's normal z only, so its soft finger's torsion is

@@ -165,8 +165,10 @@ GraspProblem withObject(const GraspProblem& problem,
   const auto* mesh = dynamic_cast<const MeshSurface*>(p.object.get());
   for (ContactSpec& c : p.contacts) {
     int patch = c.patch;
-    if (mesh && p.hand && c.finger >= 0 && c.finger < p.hand->fingerCount()) {
-      const int own = regionIndex(mesh->spec(), fingerRegionName(p.hand->fingers[c.finger].name));
+    const bool named = p.hand && (c.site >= 0 ? c.site < static_cast<int>(p.hand->sites.size())
+                                              : c.finger >= 0 && c.finger < p.hand->fingerCount());
+    if (mesh && named) {
+      const int own = regionIndex(mesh->spec(), fingerRegionName(contactName(*p.hand, c)));
       if (own >= 0) patch = own;
     }
     if (patch < 0 || patch >= p.object->patchCount()) patch = 0;

@@ -235,10 +235,10 @@ void addMeshPatchRegions(render::Scene& scene, const GraspProblem& problem, floa
     instance.mesh = scene.addMesh(std::move(sheet));
     instance.color = render::regionColor(static_cast<int>(c));
     instance.color.a = alpha;
-    const int finger = spec.finger;
-    const std::string name = finger >= 0 && finger < problem.hand->fingerCount()
-                                 ? problem.hand->fingers[static_cast<std::size_t>(finger)].name
-                                 : std::to_string(c);
+    const bool named = spec.site >= 0
+                           ? spec.site < static_cast<int>(problem.hand->sites.size())
+                           : spec.finger >= 0 && spec.finger < problem.hand->fingerCount();
+    const std::string name = named ? contactName(*problem.hand, spec) : std::to_string(c);
     instance.group = "region " + name;
     scene.instances.push_back(instance);
     scene.legend.push_back({"region " + name, instance.color});

@@ -448,7 +448,7 @@ void ProblemPanel::fillContacts() {
   row_base_.assign(hand.fingerCount(), ContactSpec{});
   for (int f = 0; f < hand.fingerCount(); ++f) {
     const ContactSpec* used = nullptr;
-    for (const ContactSpec& c : problem_.contacts) used = c.finger == f ? &c : used;
+    for (const ContactSpec& c : problem_.contacts) used = c.finger == f && c.site < 0 ? &c : used;
     ContactSpec spec;
     if (used) {
       spec = *used;
@@ -634,7 +634,7 @@ bool ProblemPanel::applyPick(int finger, const SurfaceHit& hit) {
   GraspProblem after = problem_;
   std::size_t index = after.contacts.size();
   for (std::size_t i = 0; i < after.contacts.size(); ++i) {
-    if (after.contacts[i].finger == finger) index = i;
+    if (after.contacts[i].finger == finger && after.contacts[i].site < 0) index = i;
   }
   if (index == after.contacts.size()) {
     // The finger was not used: it starts from its row's settings, in finger order.
@@ -714,6 +714,11 @@ void ProblemPanel::rebuild(const QString& what) {
   const int pdims = p.object->parameterCount();
 
   // Contacts.
+  // The table edits fingertip contacts; contacts at the hand's sites (inner phalanges, the
+  // palm) come from the problem file and are kept as they are, after the fingertips.
+  std::vector<ContactSpec> site_contacts;
+  for (const ContactSpec& c : problem_.contacts)
+    if (c.site >= 0) site_contacts.push_back(c);
   p.contacts.clear();
   for (int f = 0; f < contacts_->rowCount(); ++f) {
     const QString finger = QString::fromStdString(hand.fingers[f].name);
@@ -783,6 +788,7 @@ void ProblemPanel::rebuild(const QString& what) {
     }
     if (checked(contacts_, f, kUse)) p.contacts.push_back(c);
   }
+  p.contacts.insert(p.contacts.end(), site_contacts.begin(), site_contacts.end());
   if (p.contacts.empty()) contact_errors << tr("at least one finger must make a contact");
 
   // Joints.

@@ -162,7 +162,7 @@ QString graspDetailsHtml(const GraspProblem& problem, const GraspSolution& s) {
   for (const SolvedContact& c : s.contacts) {
     double mu = 0.0;
     for (const ContactSpec& spec : problem.contacts)
-      mu = spec.finger == c.finger ? spec.friction : mu;
+      mu = spec.finger == c.finger && spec.site == c.site ? spec.friction : mu;
     const Eigen::Vector3d n = c.normal.normalized();
     const double fn = -c.force.dot(n);  // the finger pushes into the object
     const double ft = (c.force + fn * n).norm();
@@ -175,9 +175,12 @@ QString graspDetailsHtml(const GraspProblem& problem, const GraspSolution& s) {
       note = QString(kTight) + "tight: on the cone's edge</span>";
       ++tight_count;
     }
-    const QString finger = c.finger >= 0 && c.finger < hand.fingerCount()
-                               ? QString::fromStdString(hand.fingers[c.finger].name)
-                               : QString::number(c.finger);
+    const QString finger =
+        c.site >= 0 && c.site < static_cast<int>(hand.sites.size())
+            ? QString::fromStdString(hand.sites[static_cast<std::size_t>(c.site)].name)
+        : c.finger >= 0 && c.finger < hand.fingerCount()
+            ? QString::fromStdString(hand.fingers[c.finger].name)
+            : QString::number(c.finger);
     html += QString(
                 "<tr><td>%1</td><td>%2</td><td align=right>%3</td><td align=right>%4</td>"
                 "<td align=right>%5</td><td>%6</td></tr>")

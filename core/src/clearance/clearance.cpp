@@ -1262,6 +1262,9 @@ ClearanceResult ClearanceChecker::compute(const HandState& state, const Eigen::I
   std::vector<PlacedShape> cut;
   for (std::size_t l = 0; l < impl.link_shapes.size(); ++l) {
     if (l == 0 && !request.include_palm) continue;
+    if (std::find(request.site_links.begin(), request.site_links.end(), static_cast<int>(l)) !=
+        request.site_links.end())
+      continue;
     const std::vector<PlacedShape>* shapes = &impl.link_shapes[l];
     if (const int f = impl.tip_finger[l];
         f >= 0 && (request.in_contact.empty() || request.in_contact[static_cast<std::size_t>(f)])) {
@@ -1272,7 +1275,19 @@ ClearanceResult ClearanceChecker::compute(const HandState& state, const Eigen::I
       const double radius = request.tip_exclusion_radius < 0.0
                                 ? defaultTipExclusion(length, impl.link_radius[l])
                                 : request.tip_exclusion_radius;
-      if (radius > 0.0) {
+      const bool pad = static_cast<std::size_t>(f) < request.pad_normals.size() &&
+                       request.pad_normals[static_cast<std::size_t>(f)].squaredNorm() > 0.0 &&
+                       request.tip_exclusion_radius < 0.0;
+      if (pad) {
+        cut.clear();
+        const Eigen::Vector3d n = request.pad_normals[static_cast<std::size_t>(f)].normalized();
+        for (const LinkShape& shape :
+             internal::cutShapesAtPlane(impl.link_collisions[l], n, n.dot(p_T) - request.pad_cut)) {
+          if (PlacedShape placed = placeShape(shape); placed.geometry)
+            cut.push_back(std::move(placed));
+        }
+        shapes = &cut;
+      } else if (radius > 0.0) {
         cut.clear();
         // Phalanx direction: from the joint (link origin) to the contact point. A contact at
         // the origin has none; then cut by the plane through it normal to the link's x.

@@ -256,8 +256,8 @@ class ProblemParser {
                          bool is_contact) {
     if (is_contact) {
       r_.requireObject(value, at,
-                       {"finger", "region", "model", "friction", "torsional_friction", "stiffness",
-                        "align_normal", "fingertip"});
+                       {"finger", "site", "region", "model", "friction", "torsional_friction",
+                        "stiffness", "align_normal", "fingertip"});
     } else {
       r_.requireObject(
           value, at,
@@ -323,6 +323,29 @@ class ProblemParser {
     ContactDefaults d = defaults;
     readContactFields(value, at, d, true);
     const HandModel& hand = *p.hand;
+    if (value.contains("site")) {
+      // A contact on an inner phalanx or the palm: a site the hand's sidecar names.
+      if (value.contains("finger"))
+        r_.failMessage(at / "finger",
+                       "a contact names a \"finger\" (its fingertip) or a "
+                       "\"site\", not both");
+      std::string names;
+      for (const ContactSite& site : hand.sites) names += (names.empty() ? "" : ", ") + site.name;
+      const Json& site_json = value["site"];
+      const int site = site_json.is_string() ? hand.findSite(site_json.get<std::string>()) : -1;
+      if (site < 0)
+        r_.failValue(at / "site",
+                     "a contact site of hand '" + hand.name + "' (" +
+                         (names.empty() ? std::string("it names none") : names) + ")",
+                     site_json);
+      ContactSpec s = makeContact(d, hand.sites[static_cast<std::size_t>(site)].finger, p);
+      s.site = site;
+      // contact_defaults' "fingertip" is the fingertips' choice; a site uses a pad of its own
+      // only when its contact asks for one.
+      if (!value.contains("fingertip")) s.use_pad = false;
+      if (value.contains("region")) readRegion(value["region"], at / "region", *p.object, s);
+      return s;
+    }
     const Json& finger_json = r_.member(value, at, "finger", "a finger name");
     std::string names;
     for (const auto& f : hand.fingers) names += (names.empty() ? "" : ", ") + f.name;
@@ -537,8 +560,12 @@ std::string serializeProblem(const GraspProblem& p, const plugin::HandRegistry& 
   const int dims = p.object->parameterCount();
   for (const ContactSpec& s : p.contacts) {
     Json c;
-    c["finger"] = s.finger >= 0 && s.finger < hand.fingerCount() ? Json(hand.fingers[s.finger].name)
-                                                                 : Json(s.finger);
+    if (s.site >= 0 && s.site < static_cast<int>(hand.sites.size()))
+      c["site"] = hand.sites[static_cast<std::size_t>(s.site)].name;
+    else
+      c["finger"] = s.finger >= 0 && s.finger < hand.fingerCount()
+                        ? Json(hand.fingers[s.finger].name)
+                        : Json(s.finger);
     c["region"] = regionJson(s, dims);
     c["model"] = std::string(toString(s.model));
     c["friction"] = s.friction;

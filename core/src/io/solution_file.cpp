@@ -61,6 +61,8 @@ Json contactJson(const HandModel& hand, const SolvedContact& c) {
   };
   Json j;
   j["finger"] = fingerName(hand, c.finger);
+  if (c.site >= 0 && c.site < static_cast<int>(hand.sites.size()))
+    j["site"] = hand.sites[static_cast<std::size_t>(c.site)].name;
   j["link"] = linkName(hand, c.link);
   j["local_point"] = internal::vector3Json(c.p_T);
   j["local_normal"] = internal::vector3Json(c.n_T);
@@ -204,7 +206,10 @@ Json problemJson(const GraspProblem& p) {
   Json fingers = Json::array(), friction = Json::array(), torsional = Json::array(),
        stiffness = Json::array(), align = Json::array(), regions = Json::array();
   for (const ContactSpec& c : p.contacts) {
-    fingers.push_back(fingerName(hand, c.finger));
+    // A contact site by its own name (finger and site names never coincide).
+    fingers.push_back(c.site >= 0 && c.site < static_cast<int>(hand.sites.size())
+                          ? hand.sites[static_cast<std::size_t>(c.site)].name
+                          : fingerName(hand, c.finger));
     friction.push_back(internal::numberJson(c.friction));
     torsional.push_back(internal::numberJson(c.torsional_friction));
     stiffness.push_back(internal::vectorJson(c.stiffness));
@@ -578,8 +583,14 @@ class SolutionReader {
       if (j.contains("fingers")) {
         const Pointer fat = at / "fingers" / c;
         const Json& names = perContact("fingers");
-        s.finger = hand.findFinger(r_.string(names[c], fat));
-        if (s.finger < 0) r_.failValue(fat, "a finger of hand '" + hand.name + "'", names[c]);
+        const std::string name = r_.string(names[c], fat);
+        s.finger = hand.findFinger(name);
+        if (s.finger < 0) {
+          s.site = hand.findSite(name);
+          if (s.site < 0)
+            r_.failValue(fat, "a finger or contact site of hand '" + hand.name + "'", names[c]);
+          s.finger = hand.sites[static_cast<std::size_t>(s.site)].finger;
+        }
       }
       if (model.is_array() && model.size() != n) {
         r_.failValue(at / "contact_model",
@@ -685,9 +696,15 @@ class SolutionReader {
       const Pointer cat = at / "contacts" / c;
       if (!cj.is_object()) r_.failValue(cat, "a contact object", cj);
       SolvedContact sc;
-      const Json& finger = r_.member(cj, cat, "finger", "a finger name");
-      sc.finger = hand.findFinger(r_.string(finger, cat / "finger"));
-      if (sc.finger < 0) r_.failValue(cat / "finger", "a finger of the hand", finger);
+      if (cj.contains("site")) {
+        sc.site = hand.findSite(r_.string(cj["site"], cat / "site"));
+        if (sc.site < 0) r_.failValue(cat / "site", "a contact site of the hand", cj["site"]);
+        sc.finger = hand.sites[static_cast<std::size_t>(sc.site)].finger;
+      } else {
+        const Json& finger = r_.member(cj, cat, "finger", "a finger name");
+        sc.finger = hand.findFinger(r_.string(finger, cat / "finger"));
+        if (sc.finger < 0) r_.failValue(cat / "finger", "a finger of the hand", finger);
+      }
       const Json& link = r_.member(cj, cat, "link", "a link name");
       sc.link = hand.findLink(r_.string(link, cat / "link"));
       if (sc.link < 0) r_.failValue(cat / "link", "a link of the hand", link);

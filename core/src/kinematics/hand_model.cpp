@@ -42,6 +42,13 @@ int HandModel::findFinger(const std::string& finger_name) const {
   return -1;
 }
 
+int HandModel::findSite(const std::string& site_name) const {
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    if (sites[i].name == site_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
 bool HandModel::movesOnPalm(int link) const {
   for (int l = link; l > 0;) {
     const int j = links[static_cast<std::size_t>(l)].parent_joint;
@@ -229,6 +236,48 @@ void checkPlanar(const Sidecar& sc, const HandModel& hand) {
   }
 }
 
+/// A contact point, its outward normal and optional pad (a finger's "contact" or a
+/// contact site), in its link's frame.
+FingertipContact readContactGeometry(const Sidecar& sc, const json& cj, const std::string& prefix,
+                                     bool planar) {
+  FingertipContact contact;
+  sc.requireObject(cj, prefix);
+  sc.checkKeys(cj, {"point", "normal", "pad"}, prefix + ".");
+  contact.p_T = sc.vector3(sc.member(cj, "point", prefix + ".point"), prefix + ".point");
+  const Eigen::Vector3d n =
+      sc.vector3(sc.member(cj, "normal", prefix + ".normal"), prefix + ".normal");
+  // Stable norms: a component near 1e308 must not overflow the length to infinity.
+  if (n.stableNorm() < 1e-12) sc.fail(prefix + ".normal", "has zero length");
+  contact.n_T = n.stableNormalized();
+  if (cj.contains("pad")) {
+    const std::string at = prefix + ".pad";
+    const json& pj = cj["pad"];
+    sc.requireObject(pj, at);
+    sc.checkKeys(pj, {"center", "radius", "axis", "max_angle_deg"}, at + ".");
+    FingertipPad& pad = contact.pad;
+    pad.enabled = true;
+    pad.center_T = sc.vector3(sc.member(pj, "center", at + ".center"), at + ".center");
+    pad.radius = sc.number(sc.member(pj, "radius", at + ".radius"), at + ".radius");
+    if (!(pad.radius > 0)) sc.fail(at + ".radius", "must be positive");
+    pad.axis_T = pj.contains("axis") ? sc.vector3(pj["axis"], at + ".axis") : contact.n_T;
+    if (pad.axis_T.stableNorm() < 1e-12) sc.fail(at + ".axis", "has zero length");
+    pad.axis_T.stableNormalize();
+    const double max_deg =
+        sc.number(sc.member(pj, "max_angle_deg", at + ".max_angle_deg"), at + ".max_angle_deg");
+    if (!(max_deg >= 0 && max_deg < 90)) sc.fail(at + ".max_angle_deg", "must lie in [0, 90)");
+    pad.max_angle = max_deg * std::numbers::pi / 180.0;
+    // Tilt directions: in the plane for planar hands (v is the plane normal, unused).
+    if (planar) {
+      pad.u_T = Eigen::Vector3d::UnitZ().cross(pad.axis_T).normalized();
+      pad.v_T = Eigen::Vector3d::UnitZ();
+    } else {
+      pad.u_T = pad.axis_T.unitOrthogonal();
+      pad.v_T = pad.axis_T.cross(pad.u_T).normalized();
+    }
+  }
+  return contact;
+}
+
 }  // namespace
 
 HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
@@ -249,7 +298,8 @@ HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
   }
   sc.checkKeys(doc,
                {"format", "name", "description", "urdf", "length_unit", "planar", "fingers",
-                "joint_stiffness", "torque_limits", "rest_posture", "synergies", "default_problem"},
+                "joint_stiffness", "torque_limits", "rest_posture", "synergies", "default_problem",
+                "contact_sites"},
                "");
   const std::string format = sc.string(sc.member(doc, "format", "format"), "format");
   if (format != kFormat) {
@@ -340,43 +390,8 @@ HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
     if (std::find(tips.begin(), tips.end(), tip_it->second) != tips.end()) {
       sc.fail(prefix + ".tip_link", "link '" + tip + "' is already another finger's tip");
     }
-    const json& cj = sc.member(fj, "contact", prefix + ".contact");
-    sc.requireObject(cj, prefix + ".contact");
-    sc.checkKeys(cj, {"point", "normal", "pad"}, prefix + ".contact.");
-    finger.contact.p_T =
-        sc.vector3(sc.member(cj, "point", prefix + ".contact.point"), prefix + ".contact.point");
-    const Eigen::Vector3d n =
-        sc.vector3(sc.member(cj, "normal", prefix + ".contact.normal"), prefix + ".contact.normal");
-    // Stable norms: a component near 1e308 must not overflow the length to infinity.
-    if (n.stableNorm() < 1e-12) sc.fail(prefix + ".contact.normal", "has zero length");
-    finger.contact.n_T = n.stableNormalized();
-    if (cj.contains("pad")) {
-      const std::string at = prefix + ".contact.pad";
-      const json& pj = cj["pad"];
-      sc.requireObject(pj, at);
-      sc.checkKeys(pj, {"center", "radius", "axis", "max_angle_deg"}, at + ".");
-      FingertipPad& pad = finger.contact.pad;
-      pad.enabled = true;
-      pad.center_T = sc.vector3(sc.member(pj, "center", at + ".center"), at + ".center");
-      pad.radius = sc.number(sc.member(pj, "radius", at + ".radius"), at + ".radius");
-      if (!(pad.radius > 0)) sc.fail(at + ".radius", "must be positive");
-      pad.axis_T = pj.contains("axis") ? sc.vector3(pj["axis"], at + ".axis") : finger.contact.n_T;
-      if (pad.axis_T.stableNorm() < 1e-12) sc.fail(at + ".axis", "has zero length");
-      pad.axis_T.stableNormalize();
-      const double max_deg =
-          sc.number(sc.member(pj, "max_angle_deg", at + ".max_angle_deg"), at + ".max_angle_deg");
-      if (!(max_deg >= 0 && max_deg < 90)) sc.fail(at + ".max_angle_deg", "must lie in [0, 90)");
-      pad.max_angle = max_deg * std::numbers::pi / 180.0;
-      // Tilt directions: in the plane for planar hands (v is the plane normal, unused).
-      if (hand.planar) {
-        pad.u_T = Eigen::Vector3d::UnitZ().cross(pad.axis_T).normalized();
-        pad.v_T = Eigen::Vector3d::UnitZ();
-      } else {
-        pad.u_T = pad.axis_T.unitOrthogonal();
-        pad.v_T = pad.axis_T.cross(pad.u_T).normalized();
-      }
-    }
-
+    finger.contact = readContactGeometry(sc, sc.member(fj, "contact", prefix + ".contact"),
+                                         prefix + ".contact", hand.planar);
     std::vector<int> chain;
     for (int l = tip_it->second; tree.links[static_cast<std::size_t>(l)].parent_joint >= 0;) {
       const int j = tree.links[static_cast<std::size_t>(l)].parent_joint;
@@ -472,6 +487,75 @@ HandModel loadHand(const fs::path& sidecar_path, const PackagePaths& packages) {
     }
     std::sort(finger.dofs.begin(), finger.dofs.end());
     finger.tip_link = new_link[static_cast<std::size_t>(tips[f])];
+  }
+
+  if (doc.contains("contact_sites")) {
+    const json& sites = doc["contact_sites"];
+    if (!sites.is_array()) sc.fail("contact_sites", "expected an array");
+    for (std::size_t k = 0; k < sites.size(); ++k) {
+      const std::string prefix = "contact_sites[" + std::to_string(k) + "]";
+      const json& sj = sites[k];
+      sc.requireObject(sj, prefix);
+      sc.checkKeys(sj, {"name", "link", "point", "normal", "pad", "slide"}, prefix + ".");
+      ContactSite site;
+      site.name = sc.string(sc.member(sj, "name", prefix + ".name"), prefix + ".name");
+      if (site.name.empty()) sc.fail(prefix + ".name", "must not be empty");
+      if (hand.findSite(site.name) >= 0 || hand.findFinger(site.name) >= 0)
+        sc.fail(prefix + ".name", "'" + site.name + "' already names a finger or a site");
+      const std::string link = sc.string(sc.member(sj, "link", prefix + ".link"), prefix + ".link");
+      const auto it = tree_link_index.find(link);
+      if (it == tree_link_index.end())
+        sc.fail(prefix + ".link", "link '" + link + "' is not in " + urdf_name);
+      site.link = new_link[static_cast<std::size_t>(it->second)];
+      json geometry = json::object();
+      for (const char* key : {"point", "normal", "pad"})
+        if (sj.contains(key)) geometry[key] = sj[key];
+      site.contact = readContactGeometry(sc, geometry, prefix, hand.planar);
+      if (sj.contains("slide")) {
+        const std::string at = prefix + ".slide";
+        const json& slide = sj["slide"];
+        if (!slide.is_array() || slide.empty() || slide.size() > (hand.planar ? 1u : 2u))
+          sc.fail(at, hand.planar ? "expected an array of one direction"
+                                  : "expected an array of one or two directions");
+        ContactSlide& out = site.contact.slide;
+        for (std::size_t i = 0; i < slide.size(); ++i) {
+          const std::string ai = at + "[" + std::to_string(i) + "]";
+          sc.requireObject(slide[i], ai);
+          sc.checkKeys(slide[i], {"direction", "range"}, ai + ".");
+          Eigen::Vector3d d =
+              sc.vector3(sc.member(slide[i], "direction", ai + ".direction"), ai + ".direction");
+          if (d.stableNorm() < 1e-12) sc.fail(ai + ".direction", "has zero length");
+          d.stableNormalize();
+          if (std::abs(d.dot(site.contact.n_T)) > 1e-6)
+            sc.fail(ai + ".direction", "must be perpendicular to the normal");
+          const json& range = sc.member(slide[i], "range", ai + ".range");
+          if (!range.is_array() || range.size() != 2)
+            sc.fail(ai + ".range", "expected [lower, upper]");
+          const double lo = sc.number(range[0], ai + ".range[0]");
+          const double hi = sc.number(range[1], ai + ".range[1]");
+          if (!(lo <= hi)) sc.fail(ai + ".range", "lower must not exceed upper");
+          out.direction[i] = d;
+          out.lower[i] = lo;
+          out.upper[i] = hi;
+        }
+        out.count = static_cast<int>(slide.size());
+      }
+      // The finger that moves the link: the one whose chain holds it or an ancestor of it.
+      if (hand.movesOnPalm(site.link)) {
+        for (int l = site.link; l > 0 && site.finger < 0;) {
+          for (std::size_t f = 0; f < hand.fingers.size() && site.finger < 0; ++f) {
+            const std::vector<int>& fl = hand.fingers[f].links;
+            if (std::find(fl.begin(), fl.end(), l) != fl.end()) site.finger = static_cast<int>(f);
+          }
+          l = hand.joints[static_cast<std::size_t>(
+                              hand.links[static_cast<std::size_t>(l)].parent_joint)]
+                  .parent_link;
+        }
+        if (site.finger < 0)
+          sc.fail(prefix + ".link", "link '" + link + "' moves but is on no finger's chain");
+      }
+      hand.sites.push_back(std::move(site));
+    }
   }
 
   hand.default_joint_stiffness =

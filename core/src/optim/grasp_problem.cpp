@@ -29,6 +29,29 @@ void requireFinite(const std::string& field, const Eigen::VectorXd& v) {
   }
 }
 
+}  // namespace
+
+int contactLink(const HandModel& hand, const ContactSpec& contact) {
+  return contact.site >= 0 ? hand.sites[static_cast<std::size_t>(contact.site)].link
+                           : hand.fingers[static_cast<std::size_t>(contact.finger)].tip_link;
+}
+
+const FingertipContact& contactGeometry(const HandModel& hand, const ContactSpec& contact) {
+  return contact.site >= 0 ? hand.sites[static_cast<std::size_t>(contact.site)].contact
+                           : hand.fingers[static_cast<std::size_t>(contact.finger)].contact;
+}
+
+std::string contactName(const HandModel& hand, const ContactSpec& contact) {
+  return contact.site >= 0 ? hand.sites[static_cast<std::size_t>(contact.site)].name
+                           : hand.fingers[static_cast<std::size_t>(contact.finger)].name;
+}
+
+bool isRigidContact(const HandModel& hand, const ContactSpec& contact) {
+  return !hand.movesOnPalm(contactLink(hand, contact));
+}
+
+namespace {
+
 void requireSize(const std::string& field, const Eigen::VectorXd& v, Eigen::Index n,
                  const std::string& of) {
   if (v.size() != n) {
@@ -47,19 +70,35 @@ void validateContact(const GraspProblem& p, int c, std::vector<int>& finger_use)
   const ContactSpec& spec = p.contacts[c];
   const std::string base = "/contacts/" + std::to_string(c);
 
-  if (spec.finger < 0 || spec.finger >= hand.fingerCount()) {
-    fail(base + "/finger", "finger index " + std::to_string(spec.finger) +
-                               " is not a finger of hand '" + hand.name + "'");
+  if (spec.site >= 0) {
+    if (spec.site >= static_cast<int>(hand.sites.size()))
+      fail(base + "/site", "site index " + std::to_string(spec.site) +
+                               " is not a contact site of hand '" + hand.name + "'");
+    if (spec.finger != hand.sites[spec.site].finger)
+      fail(base + "/finger", "contact site '" + hand.sites[spec.site].name +
+                                 "' is not on the finger the contact names");
+    for (int other = 0; other < c; ++other)
+      if (p.contacts[other].site == spec.site)
+        fail(base + "/site", "site '" + hand.sites[spec.site].name +
+                                 "' is already used by contact " + std::to_string(other));
+  } else {
+    if (spec.finger < 0 || spec.finger >= hand.fingerCount()) {
+      fail(base + "/finger", "finger index " + std::to_string(spec.finger) +
+                                 " is not a finger of hand '" + hand.name + "'");
+    }
+    if (finger_use[spec.finger] >= 0) {
+      fail(base + "/finger", "finger '" + hand.fingers[spec.finger].name +
+                                 "' is already used by contact " +
+                                 std::to_string(finger_use[spec.finger]));
+    }
+    finger_use[spec.finger] = c;
   }
-  if (finger_use[spec.finger] >= 0) {
-    fail(base + "/finger", "finger '" + hand.fingers[spec.finger].name +
-                               "' is already used by contact " +
-                               std::to_string(finger_use[spec.finger]));
+  if (spec.use_pad && !contactGeometry(hand, spec).pad.enabled) {
+    fail(base + "/fingertip", "'" + contactName(hand, spec) + "' of hand '" + hand.name +
+                                  "' has no pad (see contact.pad in its sidecar)");
   }
-  finger_use[spec.finger] = c;
-  if (spec.use_pad && !hand.fingers[spec.finger].contact.pad.enabled) {
-    fail(base + "/fingertip", "finger '" + hand.fingers[spec.finger].name + "' of hand '" +
-                                  hand.name + "' has no pad (see contact.pad in its sidecar)");
+  if (isRigidContact(hand, spec) && spec.model == ContactModel::kSF) {
+    fail(base + "/model", "a palm site carries no torsion spring: use PC or PCWF");
   }
 
   if (spec.patch < 0 || spec.patch >= object.patchCount()) {

@@ -342,10 +342,8 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
   HandState st(hand);
   forwardKinematics(hand, y.segment(L.q_touching, L.dofs), st);
   Vector3d centroid = Vector3d::Zero();
-  for (const ContactSpec& c : P.contacts) {
-    const Finger& f = hand.fingers[c.finger];
-    centroid += st.X_PL[f.tip_link] * f.contact.p_T;
-  }
+  for (const ContactSpec& c : P.contacts)
+    centroid += st.X_PL[contactLink(hand, c)] * contactGeometry(hand, c).p_T;
   centroid /= std::max<std::size_t>(P.contacts.size(), 1);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -358,12 +356,34 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
   Vector3d noise(u(rng), u(rng), hand.planar ? 0.0 : u(rng));
   X.translation() = -(X.linear() * centroid) + jitter * noise;
   if (hooked) X = hook.X_WP;
+  // A palm site touches the object flat: the palm goes where that contact is (its point on a
+  // random point of its region, its normal against the surface's, turned at random about
+  // it), and the fingers reach from there. Drawn only for such problems, so that the others
+  // keep their guesses.
+  int palm_contact = -1;
+  Eigen::Vector2d palm_gamma = Eigen::Vector2d::Zero();
+  for (std::size_t c = 0; c < P.contacts.size() && !hooked && palm_contact < 0; ++c)
+    if (isRigidContact(hand, P.contacts[c])) palm_contact = static_cast<int>(c);
+  if (palm_contact >= 0) {
+    const ContactSpec& cs = P.contacts[static_cast<std::size_t>(palm_contact)];
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    for (int i = 0; i < L.gamma_size[static_cast<std::size_t>(palm_contact)]; ++i)
+      palm_gamma(i) = cs.region.lower(i) + (cs.region.upper(i) - cs.region.lower(i)) * u01(rng);
+    const SurfacePoint sp = P.object->evaluate(cs.patch, palm_gamma);
+    const Eigen::Isometry3d& X_PL = st.X_PL[contactLink(hand, cs)];
+    const FingertipContact& at = contactGeometry(hand, cs);
+    Matrix3d R =
+        Eigen::Quaterniond::FromTwoVectors(X_PL.linear() * at.n_T, -sp.n).toRotationMatrix();
+    if (!hand.planar) R = Eigen::AngleAxisd(2.0 * std::numbers::pi * u01(rng), sp.n) * R;
+    X.linear() = R;
+    X.translation() = sp.p - R * (X_PL * at.p_T);
+  }
   if (!hand.planar) p.setPalmBaseRotation(X.linear());
   p.setPalmPose(X, y);
   // Contact parameters: nearest of a few samples of the region.
   for (std::size_t c = 0; c < P.contacts.size(); ++c) {
-    const Finger& f = hand.fingers[P.contacts[c].finger];
-    const Vector3d tip = X * (st.X_PL[f.tip_link] * f.contact.p_T);
+    const Vector3d tip =
+        X * (st.X_PL[contactLink(hand, P.contacts[c])] * contactGeometry(hand, P.contacts[c]).p_T);
     const ParameterBox& box = P.contacts[c].region;
     const int a = L.gamma_size[c];
     double best = std::numeric_limits<double>::infinity();
@@ -379,6 +399,7 @@ VectorXd randomGuess(KinestaticProblem& p, std::mt19937_64& rng) {
       }
     }
     if (hooked && c < hook.gamma.size()) best_g = hook.gamma[c];
+    if (static_cast<int>(c) == palm_contact) best_g = palm_gamma;
     for (int i = 0; i < a; ++i) y(L.gamma_offset[c] + i) = best_g(i);
   }
   // Pad parameters last, and only for pads of some extent, so that a problem without pads
@@ -417,7 +438,7 @@ class StaticsStage final : public SmoothProgram {
     int off = 0;
     for (int c = 0; c < nc_; ++c) {
       const ContactSpec& cs = P.contacts[c];
-      const Finger& f = hand.fingers[cs.finger];
+      const int link = contactLink(hand, cs);
       Contact ct;
       ct.offset = off;
       ct.h = cs.model == ContactModel::kPC ? 1 : (planar_ ? 2 : 3);
@@ -433,9 +454,9 @@ class StaticsStage final : public SmoothProgram {
       if (ct.h > 1) ct.B.col(1) = t1.normalized();
       if (ct.h > 2) ct.B.col(2) = n_in.cross(t1).normalized();
       const Vector3d p_T = p.contactPointInTip(y, c);
-      ct.x = X * (st.X_PL[f.tip_link] * p_T);
+      ct.x = X * (st.X_PL[link] * p_T);
       MatrixXd J(3, m_);
-      pointJacobian(hand, st, f.tip_link, p_T, J);
+      pointJacobian(hand, st, link, p_T, J);
       ct.J = X.linear() * J;
       for (int k = 0; k < m_; ++k)
         if (ct.J.col(k).squaredNorm() > 0) active_[k] = true;
@@ -601,8 +622,13 @@ void configurationsFromForces(KinestaticProblem& p, const std::vector<Vector3d>&
   MatrixXd J(3, m);
   for (std::size_t c = 0; c < P.contacts.size(); ++c) {
     const ContactSpec& cs = P.contacts[c];
-    const Finger& f = hand.fingers[cs.finger];
-    pointJacobian(hand, st, f.tip_link, p.contactPointInTip(y, static_cast<int>(c)), J);
+    if (L.force_size[c] > 0) {
+      // A palm site: its force is an unknown of its own, in force-scale units.
+      for (int k = 0; k < L.force_size[c]; ++k)
+        y(L.force_offset[c] + k) = forces[c](k) / p.scales().force;
+      continue;
+    }
+    pointJacobian(hand, st, contactLink(hand, cs), p.contactPointInTip(y, static_cast<int>(c)), J);
     J = X.linear() * J;
     Eigen::Vector2d g = Eigen::Vector2d::Zero();
     for (int a = 0; a < L.gamma_size[c]; ++a) g(a) = y(L.gamma_offset[c] + a);
@@ -816,20 +842,32 @@ bool fillClearance(const GraspProblem& problem, const ClearanceChecker& checker,
   for (const Finger& f : problem.hand->fingers) request.p_T_contacts.push_back(f.contact.p_T);
   // Only the fingers in contact have a tip region left out; a free finger counts whole.
   request.in_contact.assign(problem.hand->fingers.size(), false);
-  // The same fingertip region as the solver's rows: a pad contact's is measured from the
-  // pad's pole, wherever on the pad the contact lies.
+  // A site's link (an inner phalanx, the palm) touches with its side, tangent to the object:
+  // at touching it counts whole, and the exact distance must read about zero; at grasping a
+  // phalanx's contact spring pushes it in, as a fingertip's.
+  std::vector<int> site_links;
   for (const SolvedContact& c : s.contacts) {
-    const FingertipPad& pad = problem.hand->fingers[c.finger].contact.pad;
-    request.p_T_contacts[c.finger] =
-        c.beta_size > 0 ? Eigen::Vector3d(pad.center_T + pad.radius * pad.axis_T) : c.p_T;
+    if (c.site >= 0) {
+      if (problem.hand->movesOnPalm(c.link)) site_links.push_back(c.link);
+      continue;
+    }
+    // A pad of some extent touches tangentially: only a thin cap at the contact point is left
+    // out, so that a concave object cannot meet the rest of the pad unseen.
+    request.p_T_contacts[c.finger] = c.p_T;
+    if (c.beta_size > 0) {
+      request.pad_normals.resize(problem.hand->fingers.size(), Eigen::Vector3d::Zero());
+      request.pad_normals[static_cast<std::size_t>(c.finger)] = c.n_T;
+    }
     request.in_contact[static_cast<std::size_t>(c.finger)] = true;
   }
+  request.pad_cut = clearanceTolerance(*problem.hand);
   forwardKinematics(*problem.hand, s.q_touching, state);
   const ClearanceResult touching = checker.compute(state, s.X_WP, request);
   forwardKinematics(*problem.hand, s.q_grasping, state);
   // At grasping the contact springs push the tip links in (kinestatic-model.md, (3)): only the
   // other links count.
   request.tip_exclusion_radius = 1e30;
+  request.site_links = std::move(site_links);
   const ClearanceResult grasping = checker.compute(state, s.X_WP, request);
   s.clearance = touching.min_distance;
   s.clearance_grasping = grasping.min_distance;
@@ -1084,10 +1122,13 @@ InfeasibilityDiagnosis diagnoseInfeasibility(const GraspProblem& problem,
       // The joint furthest below its minimum, among those the minimum binds (16): the
       // fingers in contact (a finger without one carries no torque).
       std::vector<bool> in_contact(static_cast<std::size_t>(problem.hand->dofCount()), false);
+      const HandModel& hand = *problem.hand;
       for (const ContactSpec& c : problem.contacts)
-        for (const int j : problem.hand->fingers[static_cast<std::size_t>(c.finger)].joints)
-          if (const int k = problem.hand->joints[static_cast<std::size_t>(j)].dof; k >= 0)
-            in_contact[static_cast<std::size_t>(k)] = true;
+        for (int l = contactLink(hand, c); l > 0;) {  // the joints between palm and contact
+          const Joint& j = hand.joints[static_cast<std::size_t>(hand.links[l].parent_joint)];
+          if (j.dof >= 0) in_contact[static_cast<std::size_t>(j.dof)] = true;
+          l = j.parent_link;
+        }
       double worst = std::numeric_limits<double>::infinity();
       for (Eigen::Index k = 0; k < at_lo.torques.size(); ++k) {
         const double tmin = problem.torque_min(k);

@@ -54,15 +54,18 @@ KinestaticModel::KinestaticModel(std::shared_ptr<const GraspProblem> p) : proble
 
   dof_active.assign(m, false);
   for (const ContactSpec& cs : problem->contacts) {
-    const Finger& f = hand->fingers.at(cs.finger);
+    const FingertipContact& geometry = contactGeometry(*hand, cs);
     ContactData c;
+    c.name = contactName(*hand, cs);
     c.finger = cs.finger;
-    c.tip_link = f.tip_link;
+    c.site = cs.site;
+    c.tip_link = contactLink(*hand, cs);
+    c.rigid = isRigidContact(*hand, cs);
     c.patch = cs.patch;
-    c.p_T = f.contact.p_T;
-    c.n_T = f.contact.n_T.normalized();
+    c.p_T = geometry.p_T;
+    c.n_T = geometry.n_T.normalized();
     // Tangents of the fixed normal (the pad's axis for a pad, its normal at the pole).
-    const Vector3d n0 = cs.use_pad && f.contact.pad.enabled ? f.contact.pad.axis_T : c.n_T;
+    const Vector3d n0 = cs.use_pad && geometry.pad.enabled ? geometry.pad.axis_T : c.n_T;
     if (planar) {
       c.u_T[0] = Vector3d::UnitZ().cross(n0).normalized();
       c.u_T[1] = Vector3d::UnitZ();
@@ -78,12 +81,17 @@ KinestaticModel::KinestaticModel(std::shared_ptr<const GraspProblem> p) : proble
     c.mu = cs.friction;
     c.nu = cs.torsional_friction;
     c.align = cs.align_normal;
-    c.use_pad = cs.use_pad && f.contact.pad.enabled;
+    c.use_pad = cs.use_pad && geometry.pad.enabled;
     // A rounded pad that touches a smooth surface shares its tangent plane there: without (2)
     // the pad sphere would cut into the object beside the contact point. (A pad of no extent
     // is the fixed point at its pole and keeps the problem's choice.)
-    c.pad = f.contact.pad;
+    c.pad = geometry.pad;
     if (c.use_pad && c.pad.max_angle > 0) c.align = true;
+    // A site on a phalanx or the palm touches with the side of its link, whose collision
+    // geometry the rows leave out (buildPenetration): sharing the object's tangent plane there
+    // is what keeps that link outside a convex object.
+    if (c.site >= 0) c.align = true;
+    if (c.site >= 0) c.slide = geometry.slide;
     c.path = link_path[c.tip_link];
     for (const PathJoint& pj : c.path) dof_active[pj.dof] = true;
     contacts.push_back(c);
@@ -156,10 +164,17 @@ void KinestaticModel::buildLayout() {
   L.beta = off;
   for (const ContactData& c : contacts) {
     // A pad of no extent is a fixed point at its pole: no unknowns.
-    const int b = c.use_pad && c.pad.max_angle > 0 ? (planar ? 1 : 2) : 0;
+    const int b = c.use_pad && c.pad.max_angle > 0 ? (planar ? 1 : 2) : c.slide.count;
     L.beta_offset.push_back(off);
     L.beta_size.push_back(b);
     off += b;
+  }
+  // Last, so that a problem without palm sites keeps its layout.
+  for (const ContactData& c : contacts) {
+    const int f = c.rigid ? D : 0;
+    L.force_offset.push_back(off);
+    L.force_size.push_back(f);
+    off += f;
   }
   L.size = off;
 }
@@ -178,6 +193,11 @@ void KinestaticModel::buildPlaneTests() {
       *hand, 0.5 * (hand->dof_lower + hand->dof_upper) + 0.1 * (hand->dof_upper - hand->dof_lower),
       st_b);
   const double same = 1e-9 * S.length;
+  // Only for fingertip grasps: a grasp that also touches with a phalanx or the palm wraps
+  // the object, and the joints then lie on the object's side of a fingertip's tangent plane
+  // by design (the whole-hand rows keep them outside).
+  for (const ContactData& c : contacts)
+    if (c.site >= 0) return;
   for (std::size_t ci = 0; ci < contacts.size(); ++ci) {
     const Finger& f = hand->fingers[contacts[ci].finger];
     for (const int link : f.links) {
@@ -217,7 +237,14 @@ void KinestaticModel::buildPenetration() {
     double keep_below;
   };
   std::vector<std::optional<Exclusion>> exclusion(hand->links.size());
+  // A site's link touches the object with its side: it is left out whole, in both
+  // configurations (its contact aligns its normal, (2)).
+  std::vector<bool> site_link(hand->links.size(), false);
   for (const ContactData& c : contacts) {
+    if (c.site >= 0) {
+      site_link[static_cast<std::size_t>(c.tip_link)] = true;
+      continue;
+    }
     const Vector3d p_ref =
         c.use_pad ? Vector3d(c.pad.center_T + c.pad.radius * c.pad.axis_T) : c.p_T;
     const double len = p_ref.norm();
@@ -229,7 +256,7 @@ void KinestaticModel::buildPenetration() {
   std::vector<LinkCollision> cut_links;
   cut_links.reserve(hand->links.size());  // rows point into it: no reallocation
   for (std::size_t l = 0; l < links.size(); ++l) {
-    if (links[l].empty()) continue;
+    if (links[l].empty() || site_link[l]) continue;
     const bool moves = !link_path[l].empty();
     for (const bool touching : {true, false}) {
       if (!touching && !moves) continue;  // the palm and what is fixed to it: one pose
@@ -377,8 +404,15 @@ void KinestaticModel::buildBounds() {
   }
   for (std::size_t c = 0; c < contacts.size(); ++c)
     for (int b = 0; b < L.beta_size[c]; ++b) {
-      lb(L.beta_offset[c] + b) = -contacts[c].pad.max_angle;
-      ub(L.beta_offset[c] + b) = contacts[c].pad.max_angle;
+      const ContactSlide& slide = contacts[c].slide;
+      lb(L.beta_offset[c] + b) = slide.count ? slide.lower[b] : -contacts[c].pad.max_angle;
+      ub(L.beta_offset[c] + b) = slide.count ? slide.upper[b] : contacts[c].pad.max_angle;
+    }
+  // A palm site's force, in force-scale units: as far as the stage-2 search may go.
+  for (std::size_t c = 0; c < contacts.size(); ++c)
+    for (int k = 0; k < L.force_size[c]; ++k) {
+      lb(L.force_offset[c] + k) = -1e3;
+      ub(L.force_offset[c] + k) = 1e3;
     }
   for (std::size_t c = 0; c < contacts.size(); ++c) {
     const ParameterBox& box_c = problem->contacts[c].region;
@@ -392,6 +426,17 @@ void KinestaticModel::buildBounds() {
 TipGeometry KinestaticModel::tipGeometry(std::size_t ci, const VectorXd& y) const {
   const ContactData& c = contacts[ci];
   TipGeometry g;
+  if (c.slide.count > 0) {
+    // A flat stretch: the point slides, the normal and tangents stay.
+    g.p = c.p_T;
+    for (int b = 0; b < c.slide.count; ++b) {
+      g.p += y(L.beta_offset[ci] + b) * c.slide.direction[b];
+      g.dp.col(b) = c.slide.direction[b];
+    }
+    g.n = c.n_T;
+    g.t = c.u_T;
+    return g;
+  }
   if (!c.use_pad) {
     g.p = c.p_T;
     g.n = c.n_T;

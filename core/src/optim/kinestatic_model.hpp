@@ -30,8 +30,14 @@ struct PlaneTest {
 
 /// One contact of the problem as the program uses it: finger, springs, friction, fingertip.
 struct ContactData {
-  int finger = -1;
+  std::string name;  ///< contactName(): the finger's, or the contact site's
+  int finger = -1;   ///< -1 for a palm site
+  int site = -1;     ///< -1 for a fingertip
+  /// The link that touches: the fingertip link, or the site's link.
   int tip_link = -1;
+  /// A palm site: its link moves with no joint, so x_g = x_t and the contact force is an
+  /// unknown of its own (VariableLayout::force_offset) instead of a spring's.
+  bool rigid = false;
   int patch = 0;
   Eigen::Vector3d p_T, n_T;
   std::array<Eigen::Vector3d, 2> u_T;  ///< tip tangent axes, perpendicular to n_T
@@ -40,6 +46,7 @@ struct ContactData {
   bool align = false;
   bool use_pad = false;
   FingertipPad pad;
+  ContactSlide slide;           ///< A site's sliding stretch (count 0: a fixed point).
   std::vector<PathJoint> path;  ///< revolute joints root -> tip
 };
 

@@ -311,6 +311,7 @@ GraspSolution KinestaticProblem::decode(const VectorXd& y) {
     const internal::ContactState& cs = ws.contacts[ci];
     SolvedContact sc;
     sc.finger = c.finger;
+    sc.site = c.site;
     sc.link = c.tip_link;
     sc.p_T = cs.tip.p;
     sc.n_T = cs.tip.n;

@@ -70,7 +70,7 @@ void KinestaticWorkspace::prepare(const KinestaticModel& model, const VectorXd& 
       c.R_grasping = palm.R * grasping.X_PL[tip].linear();
       c.B_grasping = c.R_grasping * c.tip.dp;
     }
-    if (needs.forces) contactForces(model, ci, grad);
+    if (needs.forces) contactForces(model, ci, y, grad);
   }
 }
 
@@ -135,7 +135,8 @@ void KinestaticWorkspace::contactGeometry(const KinestaticModel& model, std::siz
   }
 }
 
-void KinestaticWorkspace::contactForces(const KinestaticModel& model, std::size_t ci, bool grad) {
+void KinestaticWorkspace::contactForces(const KinestaticModel& model, std::size_t ci,
+                                        const VectorXd& y, bool grad) {
   const ContactData& cd = model.contacts[ci];
   ContactState& c = contacts[ci];
   const VariableLayout& L = model.L;
@@ -146,6 +147,19 @@ void KinestaticWorkspace::contactForces(const KinestaticModel& model, std::size_
   const PointEval& et = c.touching;
   const PointEval& eg = c.grasping;
 
+  if (cd.rigid) {
+    // A palm site: the wrist holds the palm, so its force is an unknown (no spring, no torque).
+    const int fo = L.force_offset[ci], fs = L.force_size[ci];
+    c.force.setZero();
+    for (int k = 0; k < fs; ++k) c.force(k) = model.S.force * y(fo + k);
+    c.moment.setZero();
+    if (grad) {
+      c.dforce.setZero();
+      c.dmoment.setZero();
+      for (int k = 0; k < fs; ++k) c.dforce(k, fo + k) = model.S.force;
+    }
+    return;
+  }
   // Spring law: f = K(n_in) (x_g - x_t), K = kt I + (kn - kt) n n^T (kinestatic-model.md).
   const Vector3d n_in = -sp.n;
   const Vector3d d = eg.x - et.x;

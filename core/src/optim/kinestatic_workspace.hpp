@@ -88,7 +88,8 @@ struct KinestaticWorkspace {
   void palmFromY(const KinestaticModel& model, const Eigen::VectorXd& y);
   void contactGeometry(const KinestaticModel& model, std::size_t ci, const Eigen::VectorXd& y,
                        bool grad);
-  void contactForces(const KinestaticModel& model, std::size_t ci, bool grad);
+  void contactForces(const KinestaticModel& model, std::size_t ci, const Eigen::VectorXd& y,
+                     bool grad);
 };
 
 }  // namespace prehensile::internal

@@ -15,7 +15,7 @@ class FrictionCone final : public ConstraintBlock {
   explicit FrictionCone(const KinestaticModel& model)
       : ConstraintBlock(RowSense::kInequality, /*touching_only=*/false) {
     for (const ContactData& c : model.contacts) {
-      const std::string fname = model.hand->fingers[c.finger].name;
+      const std::string fname = c.name;
       addRow(ConstraintGroup::kFrictionCone, model.S.force, "N",
              "contact " + fname + ": normal force must push");
       if (c.model != ContactModel::kPC)

@@ -37,8 +37,7 @@ class NormalAlignment final : public ConstraintBlock {
       if (c.align)
         for (int d = 0; d < model.D - 1; ++d)
           addRow(ConstraintGroup::kAlignment, 1.0, "",
-                 "contact " + model.hand->fingers[c.finger].name + ", tangent " +
-                     std::to_string(d + 1));
+                 "contact " + c.name + ", tangent " + std::to_string(d + 1));
   }
   EvaluationNeeds needs() const override { return {}; }
 
@@ -62,8 +61,7 @@ class NormalOpposition final : public ConstraintBlock {
     for (const ContactData& c : model.contacts)
       if (c.align)
         addRow(ConstraintGroup::kAlignment, 1.0, "",
-               "contact " + model.hand->fingers[c.finger].name +
-                   ": fingertip normal must oppose the object's");
+               "contact " + c.name + ": fingertip normal must oppose the object's");
   }
   EvaluationNeeds needs() const override { return {}; }
 

@@ -14,7 +14,7 @@ class Reachability final : public ConstraintBlock {
     for (const ContactData& c : model.contacts)
       for (int d = 0; d < model.D; ++d)
         addRow(ConstraintGroup::kReachability, model.S.length, model.hand->length_unit,
-               "contact " + model.hand->fingers[c.finger].name + ", " + axes[d]);
+               "contact " + c.name + ", " + axes[d]);
   }
   EvaluationNeeds needs() const override { return {}; }
 

@@ -44,6 +44,16 @@ struct ClearanceRequest {
   /// same region the solver's in-loop test leaves out.
   double tip_exclusion_radius = -1.0;
   bool include_palm = true;
+  /// Per finger (hand.fingers order; empty or zero: none): the outward normal, tip frame, of a
+  /// contact on a rounded pad. That tip link is cut by the plane normal to it `pad_cut` below
+  /// the contact point instead of across the phalanx: a pad touches tangentially, so the rest
+  /// of it must stay outside too (a concave object can meet it away from the contact).
+  std::vector<Eigen::Vector3d> pad_normals;
+  double pad_cut = 0.0;
+  /// Links left out of the hand-vs-object distances whole (hand pairs still count them): the
+  /// solver passes the phalanges that touch at a contact site when it measures the grasping
+  /// hand, whose contact springs push them in.
+  std::vector<int> site_links;
   /// Also measure finger-finger and finger-palm pairs (ClearanceResult::hand_pairs).
   bool include_hand_pairs = true;
 };

@@ -4,6 +4,7 @@
 // so one HandModel can be shared read-only by many solver threads.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -78,12 +79,22 @@ struct FingertipPad {
   Eigen::Vector3d v_T = Eigen::Vector3d::UnitZ();
 };
 
+/// A flat stretch of a link's surface a contact point may slide over, normal fixed: along a
+/// phalanx's side (one direction) or over the palm's face (two). p = point + sum_i b_i d_i,
+/// b_i in [lower_i, upper_i] (sidecar key `slide` of a contact site).
+struct ContactSlide {
+  int count = 0;  ///< 0: none; 1 or 2 directions.
+  std::array<Eigen::Vector3d, 2> direction{Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
+  std::array<double, 2> lower{0.0, 0.0}, upper{0.0, 0.0};  ///< Hand length unit.
+};
+
 /// The contact point and outward normal on a fingertip, in the tip link's frame
 /// (the paper's fixed contact point x_c), and optionally a pad around it.
 struct FingertipContact {
   Eigen::Vector3d p_T = Eigen::Vector3d::Zero();
   Eigen::Vector3d n_T = Eigen::Vector3d::UnitX();  ///< Unit outward normal.
   FingertipPad pad;                                ///< Used by contacts that ask for it.
+  ContactSlide slide;                              ///< Contact sites only.
 };
 
 /// One finger: a chain of joints from the palm to the tip link.
@@ -93,6 +104,16 @@ struct Finger {
   std::vector<int> links;   ///< Child link of each joint in `joints`, in the same order.
   std::vector<int> dofs;    ///< Independent dofs that move this finger, ascending.
   int tip_link = -1;
+  FingertipContact contact;
+};
+
+/// A contact point on a link other than a fingertip: an inner phalanx, or the palm and what is
+/// fixed to it (sidecar key `contact_sites`). Power grasps touch the object with these besides
+/// the fingertips. The point and normal lie on the link's collision surface, in its frame.
+struct ContactSite {
+  std::string name;
+  int link = -1;    ///< Index into HandModel::links.
+  int finger = -1;  ///< The finger whose chain holds the link; -1 for the palm (rigid).
   FingertipContact contact;
 };
 
@@ -122,6 +143,7 @@ struct HandModel {
   /// few (GraspProblem::synergies).
   SynergyBasis synergies;
   std::vector<Finger> fingers;
+  std::vector<ContactSite> sites;
   /// What loading noticed but did not refuse, one sentence each (e.g. a phalanx with no
   /// collision geometry, which the solver then cannot keep out of the object).
   std::vector<std::string> warnings;
@@ -132,6 +154,7 @@ struct HandModel {
   int findLink(const std::string& link_name) const;
   int findJoint(const std::string& joint_name) const;
   int findFinger(const std::string& finger_name) const;
+  int findSite(const std::string& site_name) const;
   /// Whether a revolute joint lies between the palm and the link (else it is fixed to it).
   bool movesOnPalm(int link) const;
   /// Whether the link is mounted on the palm: its parent joint's parent is fixed to the palm

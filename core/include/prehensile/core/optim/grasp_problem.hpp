@@ -22,9 +22,12 @@
 
 namespace prehensile {
 
-/// One contact: the finger that makes it and the object region S_c it must reach.
+/// One contact: the finger (fingertip) or contact site that makes it and the object region S_c
+/// it must reach.
 struct ContactSpec {
-  int finger = -1;      ///< Index into hand->fingers.
+  /// Index into hand->fingers: the fingertip's finger, or the site's (-1 for a palm site).
+  int finger = -1;
+  int site = -1;        ///< Index into hand->sites; -1: the finger's fingertip contact.
   int patch = 0;        ///< Object patch the region lies on.
   ParameterBox region;  ///< Sub-box of the patch domain (the whole patch by default).
   ContactModel model = ContactModel::kPCWF;
@@ -38,6 +41,16 @@ struct ContactSpec {
   /// at the fixed fingertip point. Needs a hand whose finger has a pad.
   bool use_pad = false;
 };
+
+/// The link a contact touches with: the finger's tip link, or the site's link.
+int contactLink(const HandModel& hand, const ContactSpec& contact);
+/// The contact's point, normal and pad in that link's frame.
+const FingertipContact& contactGeometry(const HandModel& hand, const ContactSpec& contact);
+/// The finger's name for a fingertip contact, the site's for a site (as files name them).
+std::string contactName(const HandModel& hand, const ContactSpec& contact);
+/// Whether the contact's link is fixed to the palm (a palm site): it moves with no joint, so
+/// its force is an unknown of its own rather than a spring's (kinestatic-model.md).
+bool isRigidContact(const HandModel& hand, const ContactSpec& contact);
 
 /// Optional bounds of the palm position (world frame, hand length unit).
 struct PalmBounds {

@@ -13,10 +13,11 @@ namespace prehensile {
 /// One contact of a solved grasp. Every vector is in the world (object) frame unless the
 /// name says otherwise.
 struct SolvedContact {
-  int finger = -1;
-  int link = -1;                                  ///< Tip link index in the hand.
-  Eigen::Vector3d p_T = Eigen::Vector3d::Zero();  ///< Contact point in the tip frame.
-  Eigen::Vector3d n_T = Eigen::Vector3d::Zero();  ///< Outward fingertip normal, tip frame.
+  int finger = -1;  ///< -1 for a palm site
+  int site = -1;    ///< Index into hand.sites; -1 for a fingertip contact.
+  int link = -1;    ///< The touching link's index in the hand (tip link, or the site's).
+  Eigen::Vector3d p_T = Eigen::Vector3d::Zero();  ///< Contact point in that link's frame.
+  Eigen::Vector3d n_T = Eigen::Vector3d::Zero();  ///< Outward normal, in that link's frame.
   Eigen::Vector2d gamma = Eigen::Vector2d::Zero();
   int gamma_size = 0;
   Eigen::Vector2d beta = Eigen::Vector2d::Zero();  ///< Pad parameters (pad contacts only).
