@@ -1,9 +1,8 @@
 // prehensile-view-bench: frame time of the workbench's 3D view on a big mesh object. Builds the
 // scene the window shows (the mesh object with its contact regions and the hand in its three
-// configurations) and draws N frames of a camera orbiting it with the view's own renderer
-// (ViewRenderer, geometry kept in GPU buffers) into a multisampled framebuffer like the
-// widget's, waiting for each frame to finish. For comparison it also times the same frames
-// through render::GlSceneRenderer::draw, which uploads the scene on every frame.
+// configurations) and draws N frames of a camera orbiting it with the view's renderer
+// (render::GlSceneRenderer, geometry kept in GPU buffers) into a multisampled framebuffer like
+// the widget's, waiting for each frame to finish.
 //
 //   prehensile-view-bench [--triangles N] [--frames N] [--size WxH] [--mesh FILE]
 //
@@ -38,7 +37,6 @@
 #include "prehensile/render/gl_scene_renderer.hpp"
 #include "prehensile/render/scene_builder.hpp"
 #include "problem_panel.hpp"
-#include "view_renderer.hpp"
 
 using namespace prehensile;
 using Clock = std::chrono::steady_clock;
@@ -223,17 +221,16 @@ int main(int argc, char** argv) {
       loaded.object->field()->mesh().triangles.size(), scene_triangles, width, height, frames);
   std::printf("  mesh load and repair %.0f ms, scene build %.0f ms\n", load_ms, scene_ms);
 
-  // The two renderers draw alternate frames, so that a change of the machine's load during
-  // the run weighs on both alike.
-  std::vector<double> view_ms, view_cpu_ms, immediate_ms, coarse_ms;
+  std::vector<double> view_ms, view_cpu_ms, coarse_ms;
   double upload_ms = 0.0;
   bool uploads_each_frame = false;
   std::string description;
   {
-    gui::ViewRenderer view(gl);
-    render::GlSceneRenderer immediate([&context](const char* name) {
+    render::GlSceneRenderer view([&context](const char* name) {
       return reinterpret_cast<void*>(context.getProcAddress(name));
     });
+    if (std::getenv("PREHENSILE_VIEW_UPLOAD_EACH_FRAME")) view.setUploadEachFrame(true);
+    if (std::getenv("PREHENSILE_VIEW_KEEP_BUFFERS")) view.setUploadEachFrame(false);
     description = view.description();
     uploads_each_frame = view.uploadsEachFrame();
     const auto t0 = Clock::now();
@@ -242,13 +239,6 @@ int main(int argc, char** argv) {
     upload_ms = ms(Clock::now() - t0);
     for (int f = -2; f < frames; ++f) {  // two warm-up frames
       const render::Camera camera = orbit(target, distance, f, frames);
-      if (f % 2 == 0) {  // the slow path on every other frame
-        scene.camera.pose = camera;
-        const auto start = Clock::now();
-        immediate.draw(scene, width, height, fbo.handle());
-        gl->glFinish();
-        if (f >= 0) immediate_ms.push_back(ms(Clock::now() - start));
-      }
       const auto start = Clock::now();
       view.draw(camera, width, height, fbo.handle());
       const auto issued = Clock::now();
@@ -267,9 +257,8 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("  GL: %s\n", description.c_str());
-  const Stats v = stats(view_ms), vc = stats(view_cpu_ms), im = stats(immediate_ms),
-              co = stats(coarse_ms);
-  std::printf("  view (ViewRenderer, %s): scene upload %.1f ms\n",
+  const Stats v = stats(view_ms), vc = stats(view_cpu_ms), co = stats(coarse_ms);
+  std::printf("  view (GlSceneRenderer, %s): scene upload %.1f ms\n",
               uploads_each_frame ? "meshes uploaded again each frame on this software GL"
                                  : "buffers kept between frames",
               upload_ms);
@@ -279,10 +268,6 @@ int main(int argc, char** argv) {
       v.median, v.p90, 1000.0 / v.median, vc.median);
   std::printf("    orbiting (coarse copy):  median %.1f ms, p90 %.1f ms, %.1f fps\n", co.median,
               co.p90, 1000.0 / co.median);
-  std::printf(
-      "  GlSceneRenderer::draw (uploads every frame): median %.1f ms, p90 %.1f ms, "
-      "%.1f fps (%zu frames)\n",
-      im.median, im.p90, 1000.0 / im.median, immediate_ms.size());
   context.doneCurrent();
   return 0;
 }

@@ -1,6 +1,6 @@
 # prehensile_render: grasp scenes drawn with OpenGL 3.3 core, headless through OSMesa.
-# No Qt: every GL function comes through a get-proc-address callback, so the GUI can reuse
-# GlSceneRenderer with QOpenGLContext::getProcAddress.
+# No Qt: every GL function comes through a get-proc-address callback, so the workbench's view
+# draws with the same GlSceneRenderer, given QOpenGLContext::getProcAddress.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
@@ -28,6 +28,7 @@ add_library(prehensile_render SHARED
   src/legend.cpp
   src/osmesa_renderer.cpp
   src/primitives.cpp
+  src/raycast.cpp
   src/renderer.cpp
   src/scene.cpp
   src/scene_builder.cpp

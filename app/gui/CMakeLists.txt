@@ -10,7 +10,6 @@ add_library(prehensile_gui STATIC
   src/picking.cpp
   src/session.cpp
   src/solve_controller.cpp
-  src/view_renderer.cpp
   src/grasp_view.cpp
   src/problem_panel.cpp
   src/results_panel.cpp

@@ -1,6 +1,8 @@
 #include "prehensile/render/primitives.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace prehensile::render {
 
@@ -166,6 +168,52 @@ Mesh toMesh(const TriangleMesh& in) {
                                         : Eigen::Vector3f::UnitZ());
   }
   return mesh;
+}
+
+Mesh coarseMesh(const Mesh& mesh, std::size_t target_triangles) {
+  if (mesh.positions.empty() || mesh.normals.size() != mesh.positions.size()) return mesh;
+  Eigen::Vector3f lo = mesh.positions.front(), hi = lo;
+  for (const auto& p : mesh.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  // A closed surface has about twice as many faces as vertices, and crosses about 4 g^2 of
+  // the g^3 cells.
+  const int g = std::max(4, static_cast<int>(std::sqrt(target_triangles / 8.0)));
+  const Eigen::Vector3f cell = ((hi - lo) / static_cast<float>(g)).cwiseMax(1e-20f);
+  std::vector<std::int64_t> keys(mesh.positions.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const Eigen::Vector3f q = (mesh.positions[i] - lo).cwiseQuotient(cell);
+    const auto c = [&](float v) { return std::clamp<std::int64_t>(std::int64_t(v), 0, g - 1); };
+    keys[i] = (c(q.x()) * g + c(q.y())) * g + c(q.z());
+  }
+  std::vector<std::int64_t> sorted = keys;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  Mesh out;
+  out.positions.assign(sorted.size(), Eigen::Vector3f::Zero());
+  out.normals.assign(sorted.size(), Eigen::Vector3f::Zero());
+  std::vector<int> count(sorted.size(), 0);
+  std::vector<std::uint32_t> cluster(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto k = static_cast<std::uint32_t>(
+        std::lower_bound(sorted.begin(), sorted.end(), keys[i]) - sorted.begin());
+    cluster[i] = k;
+    out.positions[k] += mesh.positions[i];
+    out.normals[k] += mesh.normals[i];
+    ++count[k];
+  }
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    out.positions[k] /= static_cast<float>(count[k]);
+    const float n = out.normals[k].norm();
+    out.normals[k] = n > 0.0f ? Eigen::Vector3f(out.normals[k] / n) : Eigen::Vector3f::UnitZ();
+  }
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const std::uint32_t a = cluster[mesh.indices[t]], b = cluster[mesh.indices[t + 1]],
+                        c = cluster[mesh.indices[t + 2]];
+    if (a != b && b != c && a != c) out.indices.insert(out.indices.end(), {a, b, c});
+  }
+  return out;
 }
 
 }  // namespace prehensile::render

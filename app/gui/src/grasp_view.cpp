@@ -5,18 +5,18 @@
 #include <QFontMetrics>
 #include <QMouseEvent>
 #include <QOpenGLContext>
-#include <QOpenGLFramebufferObject>
-#include <QOpenGLVersionFunctionsFactory>
 #include <QPainter>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 
-#include "view_renderer.hpp"
+#include "prehensile/render/gl_scene_renderer.hpp"
 
 namespace prehensile::gui {
 
@@ -209,14 +209,19 @@ void GraspView::userMoved() {
 
 void GraspView::initializeGL() {
   try {
-    auto* gl = QOpenGLVersionFunctionsFactory::get<QOpenGLFunctions_3_3_Core>(context());
-    if (!gl || !gl->initializeOpenGLFunctions()) {
-      throw std::runtime_error("no OpenGL 3.3 core functions in this context");
-    }
-    renderer_ = std::make_unique<ViewRenderer>(gl);
+    QOpenGLContext* gl_context = context();
+    if (!gl_context) throw std::runtime_error("no OpenGL context");
+    renderer_ = std::make_unique<render::GlSceneRenderer>([gl_context](const char* name) {
+      return reinterpret_cast<void*>(gl_context->getProcAddress(name));
+    });
+    // The renderer uploads meshes before each frame on software rasterisers (faster there,
+    // docs/workbench.md); these override its choice.
+    if (std::getenv("PREHENSILE_VIEW_UPLOAD_EACH_FRAME")) renderer_->setUploadEachFrame(true);
+    if (std::getenv("PREHENSILE_VIEW_KEEP_BUFFERS")) renderer_->setUploadEachFrame(false);
     description_ = QString::fromStdString(renderer_->description());
     scene_uploaded_ = false;
   } catch (const std::exception& e) {
+    renderer_.reset();
     description_ = QString::fromStdString(e.what());
     emit rendererFailed(tr("The 3D view cannot draw: %1").arg(description_));
   }
@@ -277,11 +282,6 @@ QImage GraspView::renderOffscreen(QSize size) {
   makeCurrent();
   QImage image;
   try {
-    QOpenGLFramebufferObjectFormat format;
-    format.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
-    format.setSamples(4);
-    QOpenGLFramebufferObject fbo(size, format);
-    if (!fbo.isValid()) throw std::runtime_error("no framebuffer of that size");
     if (!scene_uploaded_) {
       renderer_->setScene(scene_);
       scene_uploaded_ = true;
@@ -294,11 +294,12 @@ QImage GraspView::renderOffscreen(QSize size) {
       c.fov_y_deg =
           2.0 * std::atan(std::tan(0.5 * c.fov_y_deg * kDeg) * view_aspect / aspect) / kDeg;
     }
-    const bool was_interactive = renderer_->interactive();
-    renderer_->setInteractive(false);  // the full meshes, never the coarse copies
-    renderer_->draw(c, size.width(), size.height(), fbo.handle());
-    renderer_->setInteractive(was_interactive);
-    image = fbo.toImage(false);
+    // The renderer's own 4x multisampled framebuffer, resolved and read back.
+    const render::Image picture = renderer_->renderToImage(c, size.width(), size.height());
+    image = QImage(picture.width, picture.height, QImage::Format_RGBA8888);
+    for (int y = 0; y < picture.height; ++y) {
+      std::memcpy(image.scanLine(y), picture.pixel(0, y), 4 * std::size_t(picture.width));
+    }
   } catch (const std::exception& e) {
     emit rendererFailed(tr("Cannot draw the picture: %1").arg(QString::fromStdString(e.what())));
     image = {};

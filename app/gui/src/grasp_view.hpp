@@ -1,8 +1,9 @@
 #pragma once
-// The 3D view: a ViewRenderer (GlSceneRenderer's shading, with the scene kept in GPU buffers)
-// drawing into a QOpenGLWidget, an orbit camera about a target (left drag orbits, right or
-// middle drag pans, wheel zooms), fit-to-scene, the view presets, and clicks on the
-// picture reported for picking.
+// The 3D view: render::GlSceneRenderer (the drawing of `prehensile-cli render`, with the
+// scene kept in GPU buffers) drawing into a QOpenGLWidget's framebuffer; Qt supplies only the
+// context and its get-proc-address function. On top of it: an orbit camera about a target (left
+// drag orbits, right or middle drag pans, wheel zooms), fit-to-scene, the view presets, and clicks
+// on the picture reported for picking.
 
 #include <QImage>
 #include <QOpenGLWidget>
@@ -14,9 +15,11 @@ class QTimer;
 #include "prehensile/render/camera.hpp"
 #include "prehensile/render/scene.hpp"
 
-namespace prehensile::gui {
+namespace prehensile::render {
+class GlSceneRenderer;
+}
 
-class ViewRenderer;
+namespace prehensile::gui {
 
 class GraspView : public QOpenGLWidget {
   Q_OBJECT
@@ -77,7 +80,7 @@ class GraspView : public QOpenGLWidget {
   void userMoved();
 
   render::Scene scene_;
-  std::unique_ptr<ViewRenderer> renderer_;
+  std::unique_ptr<render::GlSceneRenderer> renderer_;
   bool scene_uploaded_ = false;  // renderer_ holds scene_'s geometry
   QString description_;
   double last_frame_ms_ = 0.0;

@@ -10,49 +10,6 @@
 
 namespace prehensile::gui {
 
-Ray pixelRay(const render::Camera& camera, int width, int height, const Eigen::Vector2d& pixel) {
-  const double aspect = static_cast<double>(std::max(1, width)) / std::max(1, height);
-  const double f = 1.0 / std::tan(0.5 * camera.fov_y_deg * std::numbers::pi / 180.0);
-  const double x_ndc = 2.0 * pixel.x() / std::max(1, width) - 1.0;
-  const double y_ndc = 1.0 - 2.0 * pixel.y() / std::max(1, height);
-  const Eigen::Vector3d d_C((x_ndc - camera.lens_shift.x()) * aspect / f,
-                            (y_ndc - camera.lens_shift.y()) / f, -1.0);
-  const Eigen::Matrix3d R = render::viewMatrix(camera).topLeftCorner<3, 3>();
-  Ray ray;
-  ray.origin = camera.eye;
-  ray.direction = (R.transpose() * d_C).normalized();
-  return ray;
-}
-
-std::optional<TriangleHit> intersectTriangles(const Ray& ray,
-                                              const std::vector<Eigen::Vector3d>& vertices,
-                                              const std::vector<Eigen::Vector3i>& triangles) {
-  // Moller-Trumbore; brute force is about a millisecond for 100k triangles, once per click.
-  std::optional<TriangleHit> best;
-  const Eigen::Vector3d& d = ray.direction;
-  for (std::size_t i = 0; i < triangles.size(); ++i) {
-    const Eigen::Vector3i& tri = triangles[i];
-    const Eigen::Vector3d& a = vertices[static_cast<std::size_t>(tri[0])];
-    const Eigen::Vector3d e1 = vertices[static_cast<std::size_t>(tri[1])] - a;
-    const Eigen::Vector3d e2 = vertices[static_cast<std::size_t>(tri[2])] - a;
-    const Eigen::Vector3d p = d.cross(e2);
-    const double det = e1.dot(p);
-    const double scale = e1.squaredNorm() * e2.squaredNorm();
-    if (!(det * det > 1e-24 * scale)) continue;  // parallel or degenerate
-    const double inv = 1.0 / det;
-    const Eigen::Vector3d s = ray.origin - a;
-    const double u = s.dot(p) * inv;
-    if (u < 0.0 || u > 1.0) continue;
-    const Eigen::Vector3d q = s.cross(e1);
-    const double v = d.dot(q) * inv;
-    if (v < 0.0 || u + v > 1.0) continue;
-    const double t = e2.dot(q) * inv;
-    if (t <= 0.0 || (best && t >= best->t)) continue;
-    best = TriangleHit{t, static_cast<int>(i), Eigen::Vector2d(u, v)};
-  }
-  return best;
-}
-
 namespace {
 
 constexpr int kGrid = 48;  // parameter grid per patch for the first guess

@@ -1,6 +1,6 @@
 #pragma once
-// Pure geometry for picking contact regions in the 3D view: the ray through a pixel, its
-// first hit on an object (mesh triangles, or a parametric surface found on a parameter grid
+// Pure geometry for picking contact regions in the 3D view: the first hit of a pixel's ray on
+// an object (mesh triangles, or a parametric surface found on a parameter grid
 // and refined by Newton's method on the surface itself), and the region a hit stands for.
 // No Qt and no GL, so tests call it directly.
 
@@ -11,30 +11,16 @@
 #include "prehensile/core/object/parametric_surface.hpp"
 #include "prehensile/core/optim/grasp_problem.hpp"
 #include "prehensile/render/camera.hpp"
+#include "prehensile/render/raycast.hpp"
 #include "prehensile/render/scene.hpp"
 
 namespace prehensile::gui {
 
-struct Ray {
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  ///< Unit.
-};
-
-/// The ray from the camera's eye through pixel (x, y) of a width x height picture (x right,
-/// y down from the top-left corner, pixel centres at +0.5), the inverse of
-/// render::projectToPixel for the same camera (lens shift included).
-Ray pixelRay(const render::Camera& camera, int width, int height, const Eigen::Vector2d& pixel);
-
-struct TriangleHit {
-  double t = 0.0;  ///< Distance along the ray.
-  int triangle = -1;
-  Eigen::Vector2d barycentric = Eigen::Vector2d::Zero();  ///< Weights of vertices 1 and 2.
-};
-
-/// The nearest triangle the ray crosses in front of its origin (both sides count), or nullopt.
-std::optional<TriangleHit> intersectTriangles(const Ray& ray,
-                                              const std::vector<Eigen::Vector3d>& vertices,
-                                              const std::vector<Eigen::Vector3i>& triangles);
+// The pixel ray and the triangle test are the render library's (render/raycast.hpp).
+using render::intersectTriangles;
+using render::pixelRay;
+using render::Ray;
+using render::TriangleHit;
 
 /// Where a ray meets an object.
 struct SurfaceHit {

@@ -3,6 +3,7 @@
 // Shapes follow LinkShape's conventions: centred on the origin, axis along z.
 
 #include <Eigen/Core>
+#include <cstddef>
 
 #include "prehensile/core/object/parametric_surface.hpp"
 #include "prehensile/render/scene.hpp"
@@ -21,5 +22,9 @@ Mesh makeCapsule(double radius, double length, int segments = 32);
 Mesh makeCone(double radius, double height, int segments = 32);
 /// Copies a core mesh; computes area-weighted vertex normals when it has none.
 Mesh toMesh(const TriangleMesh& mesh);
+/// A coarser copy of `mesh` with about `target_triangles` faces: vertices clustered on a grid
+/// over its box (positions averaged, normals summed), collapsed faces dropped. The mesh itself
+/// when its normals do not match its positions.
+Mesh coarseMesh(const Mesh& mesh, std::size_t target_triangles);
 
 }  // namespace prehensile::render

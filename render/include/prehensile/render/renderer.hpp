@@ -51,6 +51,28 @@ struct OsMesaRendererOptions {
 /// @throws std::runtime_error when OSMesa cannot create a 3.3 core context.
 std::unique_ptr<Renderer> makeOsMesaRenderer(const OsMesaRendererOptions& options = {});
 
+/// An OpenGL 3.3 core context from OSMesa (software, llvmpipe), for drawing with
+/// GlSceneRenderer without a display: the one makeOsMesaRenderer() draws with.
+class OsMesaContext {
+ public:
+  /// Creates the context and makes it current on this thread.
+  /// @throws std::runtime_error when OSMesa cannot create a 3.3 core context.
+  OsMesaContext();
+  ~OsMesaContext();
+  OsMesaContext(const OsMesaContext&) = delete;
+  OsMesaContext& operator=(const OsMesaContext&) = delete;
+
+  /// Makes it current on this thread (drawing goes to framebuffer objects; the context's own
+  /// buffer is a 16x16 stand-in). @throws std::runtime_error when OSMesa refuses.
+  void makeCurrent();
+  /// The address of a GL function by name, for GlSceneRenderer (OSMesaGetProcAddress).
+  static void* procAddress(const char* name);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Draws the legend of `scene` into the top-left corner of `image` (render() does this).
 void drawLegend(const Scene& scene, Image& image);
 
