@@ -32,6 +32,7 @@ add_library(prehensile_render SHARED
   src/renderer.cpp
   src/scene.cpp
   src/scene_builder.cpp
+  src/view_choice.cpp
   "${PREHENSILE_EMBEDDED_SHADERS}")
 add_library(Prehensile::render ALIAS prehensile_render)
 target_include_directories(prehensile_render

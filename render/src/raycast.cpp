@@ -87,50 +87,58 @@ TriangleTree::TriangleTree(std::vector<Eigen::Vector3d> vertices,
                            std::vector<Eigen::Vector3i> triangles)
     : vertices_(std::move(vertices)), triangles_(std::move(triangles)) {
   if (triangles_.empty()) return;
-  std::vector<Eigen::Vector3d> centres(triangles_.size());
-  order_.resize(triangles_.size());
+  BuildData data;
+  data.items.resize(triangles_.size());
+  data.boxes.resize(triangles_.size());
   for (std::size_t i = 0; i < triangles_.size(); ++i) {
     const Eigen::Vector3i& t = triangles_[i];
-    centres[i] =
-        (vertices_[static_cast<std::size_t>(t[0])] + vertices_[static_cast<std::size_t>(t[1])] +
-         vertices_[static_cast<std::size_t>(t[2])]) /
-        3.0;
-    order_[i] = static_cast<int>(i);
+    Bounds& box = data.boxes[i];
+    for (int k = 0; k < 3; ++k) box.extend(vertices_[static_cast<std::size_t>(t[k])]);
+    data.items[i] = {box.center(), static_cast<int>(i)};
   }
-  nodes_.reserve(2 * triangles_.size() / 4 + 1);
-  build(0, static_cast<int>(triangles_.size()), centres);
+  nodes_.reserve(triangles_.size());
+  build(0, static_cast<int>(triangles_.size()), data);
+  order_.resize(triangles_.size());
+  for (std::size_t i = 0; i < triangles_.size(); ++i) order_[i] = data.items[i].triangle;
 }
 
-int TriangleTree::build(int first, int count, const std::vector<Eigen::Vector3d>& centres) {
+int TriangleTree::build(int first, int count, BuildData& data) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.push_back(Node{});
-  Bounds box, centre_box;
-  for (int i = first; i < first + count; ++i) {
-    const auto triangle = static_cast<std::size_t>(order_[static_cast<std::size_t>(i)]);
-    for (int k = 0; k < 3; ++k) {
-      box.extend(vertices_[static_cast<std::size_t>(triangles_[triangle][k])]);
-    }
-    centre_box.extend(centres[triangle]);
-  }
-  nodes_[static_cast<std::size_t>(index)].lower = box.lower;
-  nodes_[static_cast<std::size_t>(index)].upper = box.upper;
   constexpr int kLeafSize = 4;
+  const auto items = data.items.begin() + first;
+  Bounds box;
   if (count <= kLeafSize) {
-    nodes_[static_cast<std::size_t>(index)].first = first;
-    nodes_[static_cast<std::size_t>(index)].count = count;
+    for (int i = 0; i < count; ++i) {
+      box.extend(data.boxes[static_cast<std::size_t>(items[i].triangle)]);
+    }
+    Node& leaf = nodes_[static_cast<std::size_t>(index)];
+    leaf.lower = box.lower;
+    leaf.upper = box.upper;
+    leaf.first = first;
+    leaf.count = count;
     return index;
   }
-  // Split at the median centre along the box's longest side.
+  // Split at the median centre along the longest side of the centres' box (the items carry
+  // their centres, so the partition reads them in place); the node's box is its children's.
+  Bounds centre_box;
+  for (int i = 0; i < count; ++i) centre_box.extend(items[i].centre);
   int axis = 0;
   (centre_box.upper - centre_box.lower).maxCoeff(&axis);
   const int half = count / 2;
-  const auto begin = order_.begin() + first;
-  std::nth_element(begin, begin + half, begin + count, [&](int a, int b) {
-    return centres[static_cast<std::size_t>(a)][axis] < centres[static_cast<std::size_t>(b)][axis];
-  });
-  build(first, half, centres);
-  const int right = build(first + half, count - half, centres);
-  nodes_[static_cast<std::size_t>(index)].right = right;
+  std::nth_element(
+      items, items + half, items + count,
+      [axis](const BuildItem& a, const BuildItem& b) { return a.centre[axis] < b.centre[axis]; });
+  const int left = build(first, half, data);
+  const int right = build(first + half, count - half, data);
+  for (int child : {left, right}) {
+    box.extend(nodes_[static_cast<std::size_t>(child)].lower);
+    box.extend(nodes_[static_cast<std::size_t>(child)].upper);
+  }
+  Node& node = nodes_[static_cast<std::size_t>(index)];
+  node.lower = box.lower;
+  node.upper = box.upper;
+  node.right = right;
   return index;
 }
 
@@ -156,6 +164,14 @@ TriangleTree TriangleTree::fromInstances(const Scene& scene, const std::vector<i
 }
 
 std::optional<TriangleHit> TriangleTree::firstHit(const Ray& ray, double t_max) const {
+  return search(ray, t_max, false);
+}
+
+bool TriangleTree::anyHit(const Ray& ray, double t_max) const {
+  return search(ray, t_max, true).has_value();
+}
+
+std::optional<TriangleHit> TriangleTree::search(const Ray& ray, double t_max, bool any) const {
   std::optional<TriangleHit> best;
   if (nodes_.empty()) return best;
   const Eigen::Vector3d inverse = ray.direction.cwiseInverse();
@@ -176,6 +192,7 @@ std::optional<TriangleHit> TriangleTree::firstHit(const Ray& ray, double t_max) 
         hit->triangle = triangle;
         t_max = hit->t;
         best = hit;
+        if (any) return best;
       }
     } else {
       stack.push_back(node.right);

@@ -10,10 +10,14 @@
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 #include "prehensile/core/object/mesh.hpp"
 #include "prehensile/render/primitives.hpp"
+#include "prehensile/render/view_choice.hpp"
 
 namespace prehensile::render {
 
 namespace {
+
+// Radius of the contact markers, times the object's bounding radius.
+constexpr double kContactMarkerRadius = 0.035;
 
 constexpr std::array<std::string_view, 3> kConfigurationNames = {"touching", "grasping",
                                                                  "reference"};
@@ -118,10 +122,13 @@ std::vector<Eigen::Isometry3d> linkPoses(const HandModel& hand, const Eigen::Iso
 // centres.
 void placeHand(Scene& scene, const HandGeometry& geometry,
                const std::vector<Eigen::Isometry3d>& X_WL, const std::vector<bool>& skip,
-               const Color& color, const std::string& group,
-               const std::vector<double>& shrink = {}) {
+               const Color& color, const std::string& group, const std::vector<double>& shrink = {},
+               std::vector<int>* palm_instances = nullptr) {
   for (const auto& part : geometry.parts) {
     if (!skip.empty() && skip[part.link]) continue;
+    if (palm_instances && part.link == 0) {
+      palm_instances->push_back(static_cast<int>(scene.instances.size()));
+    }
     MeshInstance instance;
     instance.mesh = part.mesh;
     instance.X_WM = (X_WL[part.link] * part.X_LS).matrix();
@@ -138,6 +145,7 @@ void placeHand(Scene& scene, const HandGeometry& geometry,
     }
     instance.color = color;
     instance.group = group;
+    instance.link = part.link;
     scene.instances.push_back(std::move(instance));
   }
 }
@@ -231,6 +239,46 @@ Eigen::Vector3d graspCentre(const GraspSolution& solution) {
   return sum / double(solution.contacts.size());
 }
 
+/// The centre of a link's shapes in its own frame (its origin when it has none).
+Eigen::Vector3d linkShapeCentre(const Link& link) {
+  const auto& shapes = link.visuals.empty() ? link.collisions : link.visuals;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const LinkShape& shape : shapes) sum += shape.X_LS.translation();
+  return shapes.empty() ? sum : Eigen::Vector3d(sum / double(shapes.size()));
+}
+
+/// What frames the scene, coarsely and on the safe side: the corners of each instance's box
+/// and the arrows' and markers' extents. Cheap for big meshes, for scoring many directions.
+std::vector<Eigen::Vector3d> framingCorners(const Scene& scene) {
+  std::vector<Bounds> boxes(scene.meshes.size());
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    for (const Eigen::Vector3f& p : scene.meshes[m].positions) boxes[m].extend(p.cast<double>());
+  }
+  std::vector<Eigen::Vector3d> points;
+  for (const MeshInstance& instance : scene.instances) {
+    if (instance.mesh < 0 || instance.mesh >= static_cast<int>(boxes.size())) continue;
+    const Bounds& box = boxes[static_cast<std::size_t>(instance.mesh)];
+    if (box.empty()) continue;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d corner((i & 1) ? box.upper.x() : box.lower.x(),
+                                   (i & 2) ? box.upper.y() : box.lower.y(),
+                                   (i & 4) ? box.upper.z() : box.lower.z());
+      points.push_back(instance.X_WM * corner);
+    }
+  }
+  for (const Arrow& arrow : scene.arrows) {
+    points.push_back(arrow.from);
+    points.push_back(arrow.to);
+  }
+  for (const PointMarker& point : scene.points) {
+    for (int k = 0; k < 3; ++k) {
+      points.push_back(point.position + point.radius * Eigen::Vector3d::Unit(k));
+      points.push_back(point.position - point.radius * Eigen::Vector3d::Unit(k));
+    }
+  }
+  return points;
+}
+
 }  // namespace
 
 Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
@@ -242,6 +290,8 @@ Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
   // Hands first: their extent sets the scale when there is no object.
   const HandGeometry geometry = makeHandGeometry(scene, hand, options.shape_segments);
   std::array<bool, 3> shown = {false, false, false};
+  // For the grasp view: the fingertips of the first configuration drawn.
+  std::vector<Eigen::Vector3d> fingertips;
   // Links that do not move between configurations (the palm, fingers out of contact) are
   // drawn once, in the first configuration's colour, instead of as a muddle of blended copies.
   std::vector<std::vector<Eigen::Isometry3d>> drawn(hand.links.size());
@@ -286,6 +336,14 @@ Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
     placeHand(
         scene, geometry, X_WL, skip, color, group,
         configuration == HandConfiguration::kTouching ? touching_shrink : std::vector<double>{});
+    if (fingertips.empty()) {
+      for (const Finger& finger : hand.fingers) {
+        if (finger.tip_link < 0 || finger.tip_link >= static_cast<int>(X_WL.size())) continue;
+        fingertips.push_back(
+            X_WL[static_cast<std::size_t>(finger.tip_link)] *
+            linkShapeCentre(hand.links[static_cast<std::size_t>(finger.tip_link)]));
+      }
+    }
     scene.legend.push_back({group, color});
   }
 
@@ -310,7 +368,7 @@ Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
 
   if (options.show_contacts && !solution.contacts.empty()) {
     for (const auto& contact : solution.contacts) {
-      scene.points.push_back({contact.point, 0.035 * scale, contact_color});
+      scene.points.push_back({contact.point, kContactMarkerRadius * scale, contact_color});
       if (contact.normal.norm() > 0.0) {
         scene.arrows.push_back({contact.point,
                                 contact.point + 1.3 * cone_height * contact.normal.normalized(),
@@ -388,12 +446,45 @@ Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
   }
   if (!options.show_legend) scene.legend.clear();
   if (!options.configurations.empty()) {
-    // A planar hand's grasp is seen best in its plane: from above, as the top preset.
-    scene.camera.grasp_forward =
-        hand.planar ? Eigen::Vector3d(-Eigen::Vector3d::UnitZ())
-                    : graspViewDirection(palmCentre(hand, solution.X_WP), graspCentre(solution));
+    if (hand.planar) {
+      // A planar hand's grasp is seen best in its plane: from above, as the top preset.
+      scene.camera.grasp_forward = Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
+    } else {
+      const Eigen::Vector3d preferred =
+          graspViewDirection(palmCentre(hand, solution.X_WP), graspCentre(solution));
+      scene.camera.grasp_forward = preferred;
+      if (options.choose_grasp_view) {
+        // A contact (its marker) counts more than all the fingertips together.
+        std::vector<ViewTarget> targets;
+        const double contact_weight = 1.0 + static_cast<double>(fingertips.size());
+        for (const auto& contact : solution.contacts) {
+          targets.push_back({contact.point, contact_weight, kContactMarkerRadius * scale});
+        }
+        for (const Eigen::Vector3d& tip : fingertips) targets.push_back({tip, 1.0, 0.0});
+        const std::vector<Eigen::Vector3d> framing = framingCorners(scene);
+        if (!targets.empty() && !framing.empty()) {
+          ViewChoiceOptions choice;
+          choice.fov_y_deg = scene.camera.fov_y_deg;
+          choice.margin = scene.camera.margin;
+          scene.camera.grasp_forward =
+              chooseViewDirection(targets,
+                                  TriangleTree::fromInstances(scene, graspOccluders(scene)),
+                                  framing, preferred, choice)
+                  .forward;
+        }
+      }
+    }
   }
   return scene;
+}
+
+std::vector<int> graspOccluders(const Scene& scene) {
+  std::vector<int> instances;
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const MeshInstance& instance = scene.instances[i];
+    if (instance.link == 0 || instance.group == "object") instances.push_back(static_cast<int>(i));
+  }
+  return instances;
 }
 
 Color regionColor(int contact) {

@@ -45,6 +45,8 @@
 #include "picking.hpp"
 #include "prehensile/core/object/mesh_surface.hpp"
 #include "prehensile/render/image.hpp"
+#include "prehensile/render/raycast.hpp"
+#include "prehensile/render/scene_builder.hpp"
 #include "problem_panel.hpp"
 #include "results_panel.hpp"
 #include "session.hpp"
@@ -353,8 +355,15 @@ class GuiTests : public QObject {
     QCoreApplication::sendEvent(view, &wheel);
     QVERIFY(!view->followsGrasp());
     const Eigen::Vector3d kept = direction();
-    results->select(0);
-    QVERIFY2((faced() - kept).norm() > 1e-3, "grasps 1 and 2 are seen from different sides");
+    // Another grasp that is faced from elsewhere (neighbouring grasps may share the direction
+    // the view choice finds): the view stays.
+    bool elsewhere = false;
+    for (int k = 0; k < results->count() && !elsewhere; ++k) {
+      if (k == 1) continue;
+      results->select(k);
+      elsewhere = (faced() - kept).norm() > 1e-3;
+    }
+    QVERIFY2(elsewhere, "every grasp is faced from the same side");
     QVERIFY((direction() - kept).norm() < 1e-9);
     // The grasp preset (key 5) faces it again and follows.
     view->setViewPreset(render::ViewPreset::kGrasp);
@@ -1319,6 +1328,41 @@ class GuiTests : public QObject {
     QVERIFY(points > 100);
     QCOMPARE(inside, points);   // the whole hand and object in the picture
     QCOMPARE(under_legend, 0);  // none of it under the legend
+  }
+
+  // The grasp view (the default) is chosen to show every contact: each contact marker
+  // projects into the view and the ray from it to the eye passes neither the palm nor the
+  // object, and the whole scene is in the picture.
+  void theGraspViewShowsEveryContact() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    QVERIFY(solveAndWait(*window));
+    GraspView* view = window->view();
+    view->setViewPreset(render::ViewPreset::kGrasp);
+    QVERIFY(view->followsGrasp());
+    const render::Scene& scene = view->scene();
+    QVERIFY(scene.camera.grasp_forward.has_value());
+    const render::Camera camera = view->camera();
+    const Eigen::Vector3d forward = (camera.target - camera.eye).normalized();
+    QVERIFY(forward.isApprox(scene.camera.grasp_forward->normalized(), 1e-9));
+    const render::TriangleTree occluders =
+        render::TriangleTree::fromInstances(scene, render::graspOccluders(scene));
+    QVERIFY(occluders.triangleCount() > 1000);
+    QVERIFY(scene.points.size() >= 3);
+    for (const render::PointMarker& contact : scene.points) {
+      const auto pixel = viewPixel(*view, contact.position);
+      QVERIFY(pixel);
+      QVERIFY2(view->rect().contains(*pixel), "a contact outside the view");
+      const Eigen::Vector3d to_eye = camera.eye - contact.position;
+      const render::Ray ray{contact.position + contact.radius * to_eye.normalized(),
+                            to_eye.normalized()};
+      QVERIFY2(!occluders.firstHit(ray, to_eye.norm()), "a contact hidden by the palm or object");
+    }
+    for (const Eigen::Vector3d& p : render::framingPoints(scene)) {
+      const auto pixel = viewPixel(*view, p);
+      QVERIFY(pixel);
+      QVERIFY(QRect(-1, -1, view->width() + 2, view->height() + 2).contains(*pixel));
+    }
   }
 
   void screenshotAfterASolveMatchesTheGolden() {

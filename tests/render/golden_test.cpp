@@ -39,36 +39,41 @@ TEST(Golden, Primitives) {
 }
 
 // Frozen solver output (tests/render/data), read through the solution file reader, so the
-// pictures do not change when the solver does.
-SolutionDocument readFixture(const std::string& name) {
-  return readSolutionFile(std::filesystem::path(PREHENSILE_RENDER_TEST_DATA) / name);
+// pictures do not change when the solver does: the fixture's first solution drawn with
+// `options` at width x height, against golden `name`.
+void expectGraspGolden(const std::string& fixture, const GraspSceneOptions& options, int width,
+                       int height, const std::string& name) {
+  const SolutionDocument document =
+      readSolutionFile(std::filesystem::path(PREHENSILE_RENDER_TEST_DATA) / fixture);
+  const Scene scene = buildGraspScene(document.problem, document.result.solutions.at(0), options);
+  test::expectMatchesGolden(test::sharedRenderer().render(scene, width, height), name, kThreshold,
+                            kMaxFraction);
 }
 
 TEST(Golden, Example1PlanarTop) {
-  const SolutionDocument document = readFixture("example1_solution.json");
   GraspSceneOptions options;
   options.camera.preset = ViewPreset::kTop;
-  const Scene scene = buildGraspScene(document.problem, document.result.solutions.at(0), options);
-  test::expectMatchesGolden(test::sharedRenderer().render(scene, 400, 300), "example1_top",
-                            kThreshold, kMaxFraction);
+  expectGraspGolden("example1_solution.json", options, 400, 300, "example1_top");
 }
 
 TEST(Golden, Example2SahIso) {
-  const SolutionDocument document = readFixture("example2_solution.json");
-  const Scene scene = buildGraspScene(document.problem, document.result.solutions.at(0));
-  test::expectMatchesGolden(test::sharedRenderer().render(scene, 400, 300), "example2_iso",
-                            kThreshold, kMaxFraction);
+  expectGraspGolden("example2_solution.json", {}, 400, 300, "example2_iso");
+}
+
+// The grasp view, as `prehensile-cli render` draws by default: from the side, where all three
+// contacts (two under the ellipsoid, the thumb's on top) show past the palm and the object.
+TEST(Golden, Example2SahGraspView) {
+  GraspSceneOptions options;
+  options.camera.preset = ViewPreset::kGrasp;
+  expectGraspGolden("example2_solution.json", options, 400, 300, "example2_grasp");
 }
 
 TEST(Golden, Example2OnlyReferenceNoCones) {
-  const SolutionDocument document = readFixture("example2_solution.json");
   GraspSceneOptions options;
   options.configurations = {HandConfiguration::kReference};
   options.show_cones = false;
   options.camera.preset = ViewPreset::kSide;
-  const Scene scene = buildGraspScene(document.problem, document.result.solutions.at(0), options);
-  test::expectMatchesGolden(test::sharedRenderer().render(scene, 320, 240),
-                            "example2_side_reference", kThreshold, kMaxFraction);
+  expectGraspGolden("example2_solution.json", options, 320, 240, "example2_side_reference");
 }
 
 }  // namespace

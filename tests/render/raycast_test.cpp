@@ -37,11 +37,16 @@ TEST(TriangleTree, FindsTheSameFirstHitAsBruteForce) {
     const auto brute = intersectTriangles(ray, vertices, triangles);
     const auto fast = tree.firstHit(ray);
     ASSERT_EQ(brute.has_value(), fast.has_value()) << "ray " << i;
-    if (!brute) continue;
+    if (!brute) {
+      EXPECT_FALSE(tree.anyHit(ray)) << "ray " << i;
+      continue;
+    }
     ++hits;
     EXPECT_NEAR(brute->t, fast->t, 1e-9) << "ray " << i;
+    EXPECT_TRUE(tree.anyHit(ray)) << "ray " << i;
     // Closer than the first hit: nothing.
     EXPECT_FALSE(tree.firstHit(ray, 0.999 * brute->t).has_value()) << "ray " << i;
+    EXPECT_FALSE(tree.anyHit(ray, 0.999 * brute->t)) << "ray " << i;
   }
   EXPECT_GT(hits, 100);
 }

@@ -51,6 +51,9 @@ class TriangleTree {
   std::optional<TriangleHit> firstHit(const Ray& ray,
                                       double t_max = std::numeric_limits<double>::infinity()) const;
 
+  /// Whether the ray crosses any triangle with 0 < t < t_max (stops at the first found).
+  bool anyHit(const Ray& ray, double t_max = std::numeric_limits<double>::infinity()) const;
+
   std::size_t triangleCount() const { return triangles_.size(); }
 
  private:
@@ -59,7 +62,16 @@ class TriangleTree {
     int first = 0, count = 0;  ///< Leaves: triangles order_[first, first + count).
     int right = -1;            ///< Inner nodes: the left child is the next node.
   };
-  int build(int first, int count, const std::vector<Eigen::Vector3d>& centres);
+  struct BuildItem {
+    Eigen::Vector3d centre;  ///< Of the triangle's box.
+    int triangle = -1;
+  };
+  struct BuildData {
+    std::vector<BuildItem> items;  ///< Reordered into the leaves' order.
+    std::vector<Bounds> boxes;     ///< By triangle.
+  };
+  int build(int first, int count, BuildData& data);
+  std::optional<TriangleHit> search(const Ray& ray, double t_max, bool any) const;
 
   std::vector<Eigen::Vector3d> vertices_;
   std::vector<Eigen::Vector3i> triangles_;

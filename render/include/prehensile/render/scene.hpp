@@ -48,6 +48,7 @@ struct MeshInstance {
   Color color;
   bool lit = true;    ///< false: flat colour, no shading (for markers and tests).
   std::string group;  ///< What it shows ("touching", "object", ...), for callers and tests.
+  int link = -1;      ///< The hand link it draws (0: the palm), or -1.
 };
 
 /// Thin line segments of one colour (grids, outlines), drawn with depth test.

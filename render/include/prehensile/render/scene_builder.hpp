@@ -65,6 +65,11 @@ struct GraspSceneOptions {
   double max_force_length = 0.0;
   /// Height of the friction cones; 0: 0.45 x the object's bounding radius.
   double cone_height = 0.0;
+  /// The grasp preset's direction (CameraSpec::grasp_forward, non-planar hands): true, the
+  /// candidate direction (view_choice.hpp; near graspViewDirection() preferred) from which the
+  /// most contact points and fingertips are in the picture and not hidden by the palm or the
+  /// object; false, graspViewDirection() itself.
+  bool choose_grasp_view = true;
   CameraSpec camera;
 };
 
@@ -84,6 +89,10 @@ int addHand(Scene& scene, const HandModel& hand, const Eigen::Isometry3d& X_WP,
 Scene buildGraspScene(const HandModel& hand, const ParametricSurface* object,
                       const GraspSolution& solution, const std::vector<double>& friction,
                       const GraspSceneOptions& options = {});
+
+/// The instances that may hide a contact from the grasp view: the palm's (link 0) and the
+/// object's.
+std::vector<int> graspOccluders(const Scene& scene);
 
 /// The colour of contact region c (a fixed palette, distinct from the configurations').
 Color regionColor(int contact);
