@@ -31,9 +31,6 @@ std::vector<const plugin::HandEntry*> shippedHands() {
   return out;
 }
 
-// barrett_bh_inner is the data-only example of docs/hand-format.md (contacts on the inner face
-// of the distal phalanges): no default of ours solves with it yet, so it has none and starts
-// from the generic ellipsoid, which the test only builds.
 TEST(DefaultProblem, EveryShippedHandStartsFromAProblemThatSolves) {
   const std::vector<const plugin::HandEntry*> hands = shippedHands();
   ASSERT_GE(hands.size(), 4u);
@@ -42,10 +39,7 @@ TEST(DefaultProblem, EveryShippedHandStartsFromAProblemThatSolves) {
     GraspProblem p = defaultProblem(e->hand, plugin::defaultHandRegistry(), e->initial_guess);
     EXPECT_EQ(p.hand, e->hand);
     validate(p);
-    if (e->hand->default_problem.empty()) {
-      EXPECT_EQ(e->id, "barrett_bh_inner") << "a shipped hand without a default problem";
-      continue;
-    }
+    ASSERT_FALSE(e->hand->default_problem.empty()) << "a shipped hand without a default problem";
     p = test_support::untimed(p);
     p.solver.starts = 4;
     p.solver.threads = 2;
