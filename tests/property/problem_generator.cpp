@@ -106,6 +106,23 @@ struct HandInfo {
   double share = 0;
 };
 
+/// The contact sites of a hand's sidecar (docs/hand-format.md), the palm's first; none for
+/// the others.
+std::vector<std::string> siteNames(const std::string& key) {
+  if (key == "sah")
+    return {"palm",         "thumb_proximal",  "thumb_middle", "index_proximal",
+            "index_middle", "middle_proximal", "middle_middle"};
+  if (key == "barrett_inner") return {"f1_inner", "f2_inner", "f3_inner"};
+  return {};
+}
+
+/// How many synergies the hand's sidecar ships.
+int synergyCount(const std::string& key) {
+  if (key == "sah") return 3;
+  if (key == "planar") return 2;
+  return 0;
+}
+
 const std::vector<HandInfo>& hands() {
   static const std::vector<HandInfo> table = {
       {"planar",
@@ -304,6 +321,16 @@ std::string metreSidecar(const std::string& text, const std::string& urdf_name, 
       c["pad"]["radius"] = scaleNumbers(c["pad"]["radius"], f);
     }
   }
+  if (j.contains("contact_sites"))
+    for (auto& site : j["contact_sites"]) {
+      site["point"] = scaleNumbers(site["point"], f);
+      if (site.contains("pad")) {
+        site["pad"]["center"] = scaleNumbers(site["pad"]["center"], f);
+        site["pad"]["radius"] = scaleNumbers(site["pad"]["radius"], f);
+      }
+      if (site.contains("slide"))
+        for (auto& slide : site["slide"]) slide["range"] = scaleNumbers(slide["range"], f);
+    }
   j["joint_stiffness"] = scaleNumbers(j["joint_stiffness"], f);  // N unit / rad
   j["torque_limits"] = scaleNumbers(j["torque_limits"], f);      // N unit
   return j.dump(2) + "\n";
@@ -475,9 +502,11 @@ class Generator {
         // The salt is one under which none of the problems docs/fuzzing.md, the corpus and
         // the tests name by seed and index (s100-i3904, ...) draws a hand by share.
         own_(seed * 0xD1B54A32D192ED03ull ^ (index + 0x8CB92BA72F3D8DDBull)),
+        extra_(seed * 0x9FB21C651E98DF25ull ^ (index + 0xC13FA9A902A6328Full)),
         options_(options) {
     rng_.next();
     own_.next();
+    extra_.next();
     out_.name = "s" + std::to_string(seed) + "-i" + std::to_string(index);
   }
 
@@ -512,6 +541,7 @@ class Generator {
     summary_ =
         std::string(hand_->key) + " " + unit + " | " + object_summary_ + (large_ ? " (large)" : "");
     contacts(p);
+    sitesAndSynergies(p);
     jointStiffness(p);
     torqueLimits(p);
     wrench(p);
@@ -864,6 +894,37 @@ class Generator {
     }
   }
 
+  /// Contacts at the hand's sites (phalanges, palm) and a reference hand on synergies, each
+  /// now and then, from a stream of their own so that every other draw stays as it was.
+  void sitesAndSynergies(Json& p) {
+    std::vector<std::string> sites = siteNames(hand_->key);
+    if (!sites.empty() && p.contains("contacts") && extra_.chance(0.25)) {
+      extra_.shuffle(sites);
+      sites.resize(static_cast<std::size_t>(extra_.integer(1, std::min<int>(3, sites.size()))));
+      std::string s;
+      for (const std::string& site : sites) {
+        Json c = {{"site", site}};
+        // A palm site carries no torsion spring: PC or PCWF of its own there.
+        if (site == "palm" || extra_.chance(0.3)) {
+          const bool pc = extra_.chance(0.2);
+          const double kn = extra_.logUniform(hand_->contact_k_lo, hand_->contact_k_hi);
+          c["model"] = pc ? "PC" : "PCWF";
+          c["stiffness"] = pc ? Json::array({K(kn)}) : Json::array({K(kn), K(kn), K(kn)});
+          c["friction"] = round(extra_.logUniform(0.2, 1.2), 3);
+        }
+        p["contacts"].push_back(c);
+        s += (s.empty() ? "" : ",") + site;
+      }
+      summary_ += " | sites " + s;
+    }
+    const int k = synergyCount(hand_->key);
+    if (k > 0 && extra_.chance(0.12)) {
+      const int count = extra_.integer(1, k);
+      p["synergies"] = {{"count", count}};
+      summary_ += " | " + std::to_string(count) + " synergies";
+    }
+  }
+
   Json dofValues(const std::vector<double>& values, double unit) {
     const int form = rng_.weighted({0.3, 0.35, 0.35});
     if (form == 0) return T(values[0] * unit);
@@ -972,7 +1033,8 @@ class Generator {
   }
 
   Rng rng_;
-  Rng own_;  ///< The stream of the hands drawn by share (HandInfo::share).
+  Rng own_;    ///< The stream of the hands drawn by share (HandInfo::share).
+  Rng extra_;  ///< The stream of site contacts and synergies (sitesAndSynergies).
   GeneratorOptions options_;
   GeneratedProblem out_;
   const HandInfo* hand_ = nullptr;

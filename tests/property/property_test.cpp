@@ -45,6 +45,7 @@ TEST(ProblemGenerator, ProblemsAreAcceptedAndCoverTheFormat) {
   const fs::path dir =
       fs::temp_directory_path() / ("prehensile_generator_" + std::to_string(::getpid()));
   std::set<std::string> hands, objects, models, fingertips, units;
+  int site_problems = 0, synergy_problems = 0;
   for (std::uint64_t i = 0; i < 300; ++i) {
     const GeneratedProblem g = generateProblem(1, i, options());
     const fs::path file = writeProblem(g, dir / g.name);
@@ -55,10 +56,14 @@ TEST(ProblemGenerator, ProblemsAreAcceptedAndCoverTheFormat) {
     hands.insert(p.hand->name);
     objects.insert(p.object->type());
     units.insert(p.hand->length_unit);
+    bool site = false;
     for (const ContactSpec& c : p.contacts) {
       models.insert(std::string(toString(c.model)));
       fingertips.insert(c.use_pad ? "pad" : "point");
+      site = site || c.site >= 0;
     }
+    site_problems += site;
+    synergy_problems += !p.synergies.empty();
   }
   // Bent tubes whose regions crossed the tube's flat end or sat on a tight saddle inside the
   // bend, refused by the reader until the generator kept them clear (docs/fuzzing.md, F10).
@@ -78,6 +83,9 @@ TEST(ProblemGenerator, ProblemsAreAcceptedAndCoverTheFormat) {
   EXPECT_EQ(fingertips, (std::set<std::string>{"pad", "point"}));
   EXPECT_TRUE(units.count("m"));
   EXPECT_TRUE(units.count("mm"));
+  // Contacts at sites (phalanges, palm) and synergy references, from their own stream.
+  EXPECT_GE(site_problems, 5);
+  EXPECT_GE(synergy_problems, 5);
 }
 
 // The 16-dof hand is drawn from a stream of its own: adding it left the other problems of a
