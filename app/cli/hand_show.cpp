@@ -1,5 +1,5 @@
-// prehensile-cli hand show: the hand alone, with its link frames, fingertip contacts, normals
-// and pads, so that a sidecar is checked by eye.
+// prehensile-cli hand show: the hand alone, with its link frames, fingertip contacts, normals,
+// pads and contact sites, so that a sidecar is checked by eye.
 
 #include "hand_show.hpp"
 
@@ -155,11 +155,32 @@ int runHandShow(const std::vector<std::string>& args) {
         scene.instances.push_back(i);
       }
     }
+    // Contact sites (phalanges, palm): the point, its normal and the stretch it slides over.
+    const pr::Color site{0.95f, 0.5f, 0.1f, 1.0f};
+    pr::LineSet slides;
+    slides.color = site;
+    slides.width_px = 4.0f;
+    for (const ContactSite& cs : hand->sites) {
+      const Eigen::Isometry3d& X = state.X_PL[static_cast<std::size_t>(cs.link)];
+      const Eigen::Vector3d p = X * cs.contact.p_T;
+      scene.points.push_back({p, 0.01 * L, site});
+      scene.arrows.push_back({p, p + 0.08 * L * (X.linear() * cs.contact.n_T), 0.003 * L, site});
+      const ContactSlide& slide = cs.contact.slide;
+      for (int d = 0; d < slide.count; ++d) {
+        const Eigen::Vector3d dir = X.linear() * slide.direction[static_cast<std::size_t>(d)];
+        slides.points.push_back(p + slide.lower[static_cast<std::size_t>(d)] * dir);
+        slides.points.push_back(p + slide.upper[static_cast<std::size_t>(d)] * dir);
+      }
+    }
+    if (!slides.points.empty()) scene.lines.push_back(std::move(slides));
     scene.legend = {
         {"links (" + std::to_string(hand->links.size()) + ")", {0.62f, 0.64f, 0.68f, 1}},
         {"frames x / y / z (tips longer)", axis_colors[0]},
         {"contact point, normal", contact},
         {"pad", {pad.r, pad.g, pad.b, 1}}};
+    if (!hand->sites.empty())
+      scene.legend.push_back(
+          {"contact sites (" + std::to_string(hand->sites.size()) + "), slide", site});
     scene.camera.preset = pr::parseViewPreset(view);
     auto renderer = pr::makeOsMesaRenderer();
     pr::writePng(renderer->render(scene, width, height), out);
