@@ -299,6 +299,7 @@ struct GlSceneRenderer::Impl {
     scene.arrows = next.arrows;
     scene.points = next.points;
     scene.legend = next.legend;
+    scene.legend_bars = next.legend_bars;
     scene.background = next.background;
     scene.camera = next.camera;
     has_scene = true;

@@ -127,19 +127,25 @@ namespace {
 // Text about 1/50 of the picture height, never below the font's own size.
 int legendScale(int height) { return std::clamp(height / 420, 1, 6); }
 
+// Width of a legend bar's track, in units of the text scale (eight glyphs).
+constexpr int kBarTrack = 48;
+
 }  // namespace
 
 PixelBox legendBox(const Scene& scene, int width, int height) {
-  if (scene.legend.empty() || width <= 0 || height <= 0) return {};
+  if ((scene.legend.empty() && scene.legend_bars.empty()) || width <= 0 || height <= 0) return {};
   const int s = legendScale(height);
-  std::size_t longest = 0;
-  for (const auto& entry : scene.legend) longest = std::max(longest, entry.label.size());
-  return {8 * s, 8 * s, 2 * 5 * s + 8 * s + 4 * s + static_cast<int>(longest) * 6 * s,
-          2 * 5 * s + static_cast<int>(scene.legend.size()) * 12 * s - 3 * s};
+  int inner = 0;  // widest row inside the padding
+  for (const auto& entry : scene.legend)
+    inner = std::max(inner, 8 * s + 4 * s + static_cast<int>(entry.label.size()) * 6 * s);
+  for (const auto& bar : scene.legend_bars)
+    inner = std::max(inner, kBarTrack * s + 4 * s + static_cast<int>(bar.label.size()) * 6 * s);
+  const int rows = static_cast<int>(scene.legend.size() + scene.legend_bars.size());
+  return {8 * s, 8 * s, 2 * 5 * s + inner, 2 * 5 * s + rows * 12 * s - 3 * s};
 }
 
 void drawLegend(const Scene& scene, Image& image) {
-  if (scene.legend.empty() || image.empty()) return;
+  if ((scene.legend.empty() && scene.legend_bars.empty()) || image.empty()) return;
   const int s = legendScale(image.height);
   const int margin = 8 * s, pad = 5 * s, line = 12 * s, swatch = 8 * s;
   const PixelBox box = legendBox(scene, image.width, image.height);
@@ -151,8 +157,8 @@ void drawLegend(const Scene& scene, Image& image) {
   fillRect(image, margin, margin, 1, panel_h, border, 1.0f);
   fillRect(image, margin + panel_w - 1, margin, 1, panel_h, border, 1.0f);
   int y = margin + pad;
+  const int x = margin + pad;
   for (const auto& entry : scene.legend) {
-    const int x = margin + pad;
     // Translucent things show their colour at their alpha over white, as in the picture,
     // but never so faint that the swatch disappears.
     const float alpha = std::max(entry.color.a, 0.5f);
@@ -161,6 +167,25 @@ void drawLegend(const Scene& scene, Image& image) {
     fillRect(image, x + 1, y + 1, swatch - 2, swatch - 2,
              {toByte(entry.color.r), toByte(entry.color.g), toByte(entry.color.b)}, alpha);
     drawText(image, entry.label, x + swatch + 4 * s, y - s, s, {40, 40, 40});
+    y += line;
+  }
+  for (const auto& bar : scene.legend_bars) {
+    // The track is the range; the fill runs from zero (clamped into the range) to the value.
+    const int track = kBarTrack * s, inside = track - 2;
+    fillRect(image, x, y, track, swatch, {60, 60, 60}, 1.0f);
+    fillRect(image, x + 1, y + 1, inside, swatch - 2, {255, 255, 255}, 1.0f);
+    const double span = bar.upper - bar.lower;
+    const auto at = [&](double v) {
+      const double f = span > 0.0 ? std::clamp((v - bar.lower) / span, 0.0, 1.0) : 0.5;
+      return x + 1 + static_cast<int>(std::lround(f * (inside - 1)));
+    };
+    const int zero = at(0.0), value = std::isfinite(bar.value) ? at(bar.value) : zero;
+    const int from = std::min(zero, value), to = std::max(zero, value);
+    fillRect(image, from, y + 1, to - from + 1, swatch - 2,
+             {toByte(bar.color.r), toByte(bar.color.g), toByte(bar.color.b)},
+             std::max(bar.color.a, 0.5f));
+    if (zero > x + 1 && zero < x + inside) fillRect(image, zero, y, 1, swatch, {60, 60, 60}, 1.0f);
+    drawText(image, bar.label, x + track + 4 * s, y - s, s, {40, 40, 40});
     y += line;
   }
 }

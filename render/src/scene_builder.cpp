@@ -538,6 +538,35 @@ Mesh regionMesh(const ParametricSurface& object, int patch, const ParameterBox& 
   return mesh;
 }
 
+// The legend bars of a grasp's synergy coordinates: named and ranged by the problem's basis,
+// else (a solution file, whose problem records no basis) by the first synergies of the
+// hand's sidecar, which a problem's {"count": k} takes; else "z1", "z2"... over +-max |z|.
+void addSynergyBars(Scene& scene, const GraspProblem& problem, const GraspSolution& solution) {
+  const auto k = static_cast<int>(solution.synergy_z.size());
+  const auto fits = [k](const SynergyBasis& b) {
+    return b.count() == k && b.z_lower.size() == k && b.z_upper.size() == k;
+  };
+  SynergyBasis basis = problem.synergies;
+  if (!fits(basis) && problem.hand->synergies.count() >= k)
+    basis = problem.hand->synergies.first(k);
+  const double largest = std::max(solution.synergy_z.cwiseAbs().maxCoeff(), 1e-12);
+  for (int i = 0; i < k; ++i) {
+    const bool named = fits(basis);
+    const double z = solution.synergy_z[i];
+    const double lo = named ? basis.z_lower[i] : -largest, hi = named ? basis.z_upper[i] : largest;
+    char label[160];
+    if (named) {
+      std::snprintf(label, sizeof label, "%s = %.3g (%.3g to %.3g)",
+                    basis.names[static_cast<std::size_t>(i)].c_str(), z, lo, hi);
+    } else {
+      std::snprintf(label, sizeof label, "z%d = %.3g (%.3g to %.3g)", i + 1, z, lo, hi);
+    }
+    // In the reference hand's colour: the synergies move it.
+    scene.legend_bars.push_back(
+        {label, z, lo, hi, configurationColor(HandConfiguration::kReference)});
+  }
+}
+
 }  // namespace
 
 Scene buildGraspScene(const GraspProblem& problem, const GraspSolution& solution,
@@ -546,6 +575,8 @@ Scene buildGraspScene(const GraspProblem& problem, const GraspSolution& solution
   std::vector<double> friction;
   for (const auto& contact : problem.contacts) friction.push_back(contact.friction);
   Scene scene = buildGraspScene(*problem.hand, problem.object.get(), solution, friction, options);
+  if (options.show_legend && solution.synergy_z.size() > 0)
+    addSynergyBars(scene, problem, solution);
   if (!options.show_regions || !problem.object) return scene;
   const ParametricSurface& object = *problem.object;
   const double r = object.boundingRadius();

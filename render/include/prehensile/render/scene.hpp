@@ -81,13 +81,24 @@ struct LegendEntry {
   Color color;
 };
 
+/// A value within its range, drawn as a bar under the legend's entries (e.g. a synergy
+/// coordinate z_i within [z_lower_i, z_upper_i]): the range is the bar's track, filled from
+/// zero (or the nearer end, when zero lies outside the range) to the value.
+struct LegendBar {
+  std::string label;  ///< Printable ASCII, as LegendEntry::label.
+  double value = 0.0;
+  double lower = 0.0, upper = 1.0;
+  Color color;
+};
+
 struct Scene {
   std::vector<Mesh> meshes;
   std::vector<MeshInstance> instances;
   std::vector<LineSet> lines;
   std::vector<Arrow> arrows;
   std::vector<PointMarker> points;
-  std::vector<LegendEntry> legend;  ///< Drawn in the top-left corner, in order.
+  std::vector<LegendEntry> legend;     ///< Drawn in the top-left corner, in order.
+  std::vector<LegendBar> legend_bars;  ///< In the legend's panel, under its entries.
   Color background{1.0f, 1.0f, 1.0f, 1.0f};
   CameraSpec camera;
 

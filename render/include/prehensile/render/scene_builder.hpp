@@ -98,7 +98,10 @@ std::vector<int> graspOccluders(const Scene& scene);
 Color regionColor(int contact);
 
 /// Same, taking the hand, object and friction coefficients from the problem, and drawing the
-/// contact regions.
+/// contact regions. When the problem puts the reference hand on synergies and the solution
+/// carries their coordinates (synergy_z), the legend gets a bar per synergy: its name, value
+/// and range (Scene::legend_bars), from the problem's basis or, when the problem has none (as
+/// read from a solution file), the first synergies of the hand's sidecar.
 /// @throws std::invalid_argument when the problem has no hand.
 Scene buildGraspScene(const GraspProblem& problem, const GraspSolution& solution,
                       const GraspSceneOptions& options = {});
