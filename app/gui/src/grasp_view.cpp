@@ -26,17 +26,24 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 namespace {
 
-// Paints the legend box at the top-left of `painter`'s device; returns its size.
-QSize paintLegend(QPainter* painter, const std::vector<render::LegendEntry>& legend) {
-  if (legend.empty()) return {};
+constexpr int kBarTrack = 60;  // pixels: the range of a legend bar
+
+// Paints the legend box (entries, then bars) at the top-left of `painter`'s device; returns
+// its size.
+QSize paintLegend(QPainter* painter, const std::vector<render::LegendEntry>& legend,
+                  const std::vector<render::LegendBar>& bars) {
+  if (legend.empty() && bars.empty()) return {};
   const QFontMetrics metrics(QFont{});
   const int line = metrics.height() + 4;
-  int text_width = 0;
+  int inner = 0;  // widest row right of the left margin
   for (const auto& entry : legend) {
-    text_width =
-        std::max(text_width, metrics.horizontalAdvance(QString::fromStdString(entry.label)));
+    inner = std::max(inner, 22 + metrics.horizontalAdvance(QString::fromStdString(entry.label)));
   }
-  const QSize size(text_width + 40, line * int(legend.size()) + 10);
+  for (const auto& bar : bars) {
+    inner = std::max(inner,
+                     kBarTrack + 8 + metrics.horizontalAdvance(QString::fromStdString(bar.label)));
+  }
+  const QSize size(inner + 18, line * int(legend.size() + bars.size()) + 10);
   if (!painter) return size;
   painter->setRenderHint(QPainter::Antialiasing);
   painter->setFont(QFont{});
@@ -50,8 +57,29 @@ QSize paintLegend(QPainter* painter, const std::vector<render::LegendEntry>& leg
     painter->setBrush(QColor::fromRgbF(c.r, c.g, c.b));
     painter->drawRect(8, y + (line - 12) / 2, 14, 12);
     painter->setPen(QColor(30, 30, 30));
-    painter->drawText(QRect(30, y, text_width + 6, line), Qt::AlignVCenter,
+    painter->drawText(QRect(30, y, inner, line), Qt::AlignVCenter,
                       QString::fromStdString(entry.label));
+    y += line;
+  }
+  for (const auto& bar : bars) {
+    // As render's legend: the track is the range, filled from zero to the value.
+    const QRectF track(8, y + (line - 12) / 2, kBarTrack, 12);
+    const double span = bar.upper - bar.lower;
+    const auto at = [&](double v) {
+      const double f = span > 0.0 ? std::clamp((v - bar.lower) / span, 0.0, 1.0) : 0.5;
+      return track.left() + f * track.width();
+    };
+    const double zero = at(0.0), value = std::isfinite(bar.value) ? at(bar.value) : zero;
+    painter->setPen(QColor(120, 120, 120));
+    painter->setBrush(Qt::white);
+    painter->drawRect(track);
+    painter->setPen(Qt::NoPen);
+    painter->setBrush(QColor::fromRgbF(bar.color.r, bar.color.g, bar.color.b));
+    painter->drawRect(QRectF(std::min(zero, value), track.top() + 1,
+                             std::max(1.0, std::abs(value - zero)), track.height() - 2));
+    painter->setPen(QColor(30, 30, 30));
+    painter->drawText(QRect(16 + kBarTrack, y, inner, line), Qt::AlignVCenter,
+                      QString::fromStdString(bar.label));
     y += line;
   }
   return size;
@@ -62,21 +90,23 @@ class LegendOverlay : public QWidget {
   explicit LegendOverlay(QWidget* parent) : QWidget(parent) {
     setAttribute(Qt::WA_TransparentForMouseEvents);
   }
-  void setLegend(std::vector<render::LegendEntry> legend) {
+  void setLegend(std::vector<render::LegendEntry> legend, std::vector<render::LegendBar> bars) {
     legend_ = std::move(legend);
-    resize(paintLegend(nullptr, legend_));
-    setVisible(!legend_.empty());
+    bars_ = std::move(bars);
+    resize(paintLegend(nullptr, legend_, bars_));
+    setVisible(!legend_.empty() || !bars_.empty());
     update();
   }
 
  protected:
   void paintEvent(QPaintEvent*) override {
     QPainter painter(this);
-    paintLegend(&painter, legend_);
+    paintLegend(&painter, legend_, bars_);
   }
 
  private:
   std::vector<render::LegendEntry> legend_;
+  std::vector<render::LegendBar> bars_;
 };
 
 }  // namespace
@@ -154,10 +184,10 @@ void GraspView::fitToScene() {
   if (!points.empty()) {
     const double aspect = height() > 0 ? double(width()) / height() : 4.0 / 3.0;
     render::Camera c = render::framePoints(points, forward(), up(), fov_y_deg_, aspect, 1.08);
-    if (!scene_.legend.empty() && width() > 0 && height() > 0) {
+    if ((!scene_.legend.empty() || !scene_.legend_bars.empty()) && width() > 0 && height() > 0) {
       // The legend covers the top-left corner: frame the scene beside it or below it,
       // whichever shows it larger (as prehensile-cli render does).
-      const QSize legend = paintLegend(nullptr, scene_.legend) + QSize(16, 16);
+      const QSize legend = paintLegend(nullptr, scene_.legend, scene_.legend_bars) + QSize(16, 16);
       render::PictureRegion beside, below;
       beside.x0 = std::min(0.5, -1.0 + 2.0 * legend.width() / width());
       below.y1 = std::max(-0.5, 1.0 - 2.0 * legend.height() / height());
@@ -256,7 +286,9 @@ void GraspView::paintGL() {
   }
 }
 
-void GraspView::updateLegend() { static_cast<LegendOverlay*>(legend_)->setLegend(scene_.legend); }
+void GraspView::updateLegend() {
+  static_cast<LegendOverlay*>(legend_)->setLegend(scene_.legend, scene_.legend_bars);
+}
 
 QImage GraspView::grabImage(QSize size) {
   QImage image;
@@ -274,7 +306,7 @@ QImage GraspView::grabImage(QSize size) {
   QPainter painter(&image);
   painter.translate(8 * legend_scale, 8 * legend_scale);
   painter.scale(legend_scale, legend_scale);
-  paintLegend(&painter, scene_.legend);
+  paintLegend(&painter, scene_.legend, scene_.legend_bars);
   return image;
 }
 
