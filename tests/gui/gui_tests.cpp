@@ -152,6 +152,49 @@ int handInstances(const GraspView& view) {
   return n;
 }
 
+/// A shown window with the default problem of the first hand whose label starts with `hand`.
+std::unique_ptr<MainWindow> windowWithHand(const QString& hand) {
+  auto window = std::make_unique<MainWindow>();
+  window->setDialogsEnabled(false);
+  window->show();
+  if (!QTest::qWaitForWindowExposed(window.get())) return nullptr;
+  QComboBox* hands = window->problemPanel()->handCombo();
+  const int index = hands->findText(hand, Qt::MatchStartsWith);
+  if (index < 0) return nullptr;
+  hands->setCurrentIndex(index);
+  return window;
+}
+
+const QString kPowerGrasp =
+    QStringLiteral(PREHENSILE_DATA_DIR "/resources/problems/sah_cylinder_power.json");
+
+/// A pixel of the view where a click's ray first meets hand link `link` (as the window's own
+/// link picking sees it), searched over the projections of that link's vertices.
+std::optional<QPoint> linkPixel(const GraspView& view, int link) {
+  const render::Scene& scene = view.scene();
+  for (const render::MeshInstance& instance : scene.instances) {
+    if (instance.link != link || instance.mesh < 0) continue;
+    const render::Mesh& mesh = scene.meshes[static_cast<std::size_t>(instance.mesh)];
+    for (std::size_t v = 0; v < mesh.positions.size(); v += 7) {
+      const Eigen::Vector3d p = instance.X_WM * mesh.positions[v].cast<double>();
+      const auto pixel = viewPixel(view, p);
+      if (!pixel || !view.rect().contains(*pixel)) continue;
+      const auto hit = pickLink(scene, render::pixelRay(view.camera(), view.width(), view.height(),
+                                                        {double(pixel->x()), double(pixel->y())}));
+      if (hit && hit->link == link) return pixel;
+    }
+  }
+  return std::nullopt;
+}
+
+/// The contact of `problem` at the named site, or null.
+const ContactSpec* siteContact(const GraspProblem& problem, const std::string& site) {
+  for (const ContactSpec& c : problem.contacts)
+    if (c.site >= 0 && problem.hand->sites[static_cast<std::size_t>(c.site)].name == site)
+      return &c;
+  return nullptr;
+}
+
 QAction* menuAction(QWidget& window, const QString& text) {
   for (QAction* action : window.findChildren<QAction*>()) {
     if (action->text().remove('&') == text) return action;
@@ -207,8 +250,11 @@ class GuiTests : public QObject {
     QCOMPARE(joints->item(3, ProblemPanel::kTorqueMax)->text(), QString("1000"));
     QVERIFY(joints->horizontalHeaderItem(1)->text().contains("mm"));
     QTableWidget* contacts = panel->contactTable();
-    QCOMPARE(contacts->rowCount(), 3);
+    // Three fingers, then the SAH's seven contact sites (none used by example 2).
+    QCOMPARE(contacts->rowCount(), 3 + 7);
     QCOMPARE(contacts->item(1, ProblemPanel::kUse)->text(), QString("index"));
+    QCOMPARE(contacts->item(3, ProblemPanel::kUse)->text(), QString("palm"));
+    QCOMPARE(contacts->item(3, ProblemPanel::kUse)->checkState(), Qt::Unchecked);
     QCOMPARE(contacts->item(1, ProblemPanel::kFriction)->text(), QString("0.25"));
     QCOMPARE(contacts->item(1, ProblemPanel::kStiffness)->text(), QString("5 5 5"));
     QCOMPARE(contacts->item(1, ProblemPanel::kAlign)->checkState(), Qt::Checked);
@@ -674,7 +720,7 @@ class GuiTests : public QObject {
     const Eigen::Vector3d target = visibleObjectPoint(*window);
     const std::optional<QPoint> pixel = viewPixel(*view, target);
     QVERIFY(pixel);
-    panel->setPickFinger(1);  // index
+    panel->setPickRow(1);  // index
     panel->setPickRadius(8.0);
     const int edits = window->undoStack()->count();
     QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, *pixel);
@@ -1005,29 +1051,29 @@ class GuiTests : public QObject {
     const std::optional<QPoint> pixel = viewPixel(*view, visibleObjectPoint(*window));
     QVERIFY(pixel);
     const QPoint at = *pixel;
-    panel->setPickFinger(1);
-    QCOMPARE(window->pickingFinger(), 1);
+    panel->setPickRow(1);
+    QCOMPARE(window->pickingRow(), 1);
     QCOMPARE(view->cursor().shape(), Qt::CrossCursor);
     const int edits = window->undoStack()->count();
     QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, at);
     QCOMPARE(window->undoStack()->count(), edits + 1);
-    QCOMPARE(window->pickingFinger(), -1);  // one click, one region
+    QCOMPARE(window->pickingRow(), -1);  // one click, one region
     QVERIFY(view->cursor().shape() != Qt::CrossCursor);
     QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, at);
     QCOMPARE(window->undoStack()->count(), edits + 1);  // a click is the view's again
     // Esc ends picking.
-    panel->setPickFinger(2);
+    panel->setPickRow(2);
     QAction* stop = menuAction(*window, "Stop picking");
     QVERIFY(stop);
     QCOMPARE(stop->shortcut(), QKeySequence(Qt::Key_Escape));
     QVERIFY(stop->isEnabled());
     stop->trigger();
-    QCOMPARE(window->pickingFinger(), -1);
+    QCOMPARE(window->pickingRow(), -1);
     QVERIFY(!stop->isEnabled());
     // So does opening a file.
-    panel->setPickFinger(2);
+    panel->setPickRow(2);
     QVERIFY(window->openProblem(kExample2));
-    QCOMPARE(window->pickingFinger(), -1);
+    QCOMPARE(window->pickingRow(), -1);
     QVERIFY(view->cursor().shape() != Qt::CrossCursor);
   }
 
@@ -1263,14 +1309,9 @@ class GuiTests : public QObject {
   }
 
   void choosingAHandStartsFromItsDefaultProblem() {
-    MainWindow window;
-    window.setDialogsEnabled(false);
-    window.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&window));
-    QComboBox* hands = window.problemPanel()->handCombo();
-    const int planar = hands->findText("planar_two_finger", Qt::MatchStartsWith);
-    QVERIFY(planar >= 0);
-    hands->setCurrentIndex(planar);
+    auto shown = windowWithHand("planar_two_finger");
+    QVERIFY(shown);
+    MainWindow& window = *shown;
     // The sidecar's default_problem: Example 1 with the minimum torque that solves (0.5).
     const GraspProblem& p = window.session().problem;
     QCOMPARE(QString::fromStdString(p.hand->name), QString("planar_two_finger"));
@@ -1363,6 +1404,211 @@ class GuiTests : public QObject {
       QVERIFY(pixel);
       QVERIFY(QRect(-1, -1, view->width() + 2, view->height() + 2).contains(*pixel));
     }
+  }
+
+  void siteContactsOfALoadedProblemShowAndSolvingKeepsThem() {
+    MainWindow window;
+    window.setDialogsEnabled(false);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openProblem(kPowerGrasp));
+    ProblemPanel* panel = window.problemPanel();
+    const HandModel& hand = *window.session().problem.hand;
+    QTableWidget* table = panel->contactTable();
+    QCOMPARE(table->rowCount(), hand.fingerCount() + int(hand.sites.size()));
+    const GraspProblem loaded = window.session().problem;
+    for (const std::string name : {"palm", "index_proximal", "middle_proximal"}) {
+      const int row = panel->siteRow(hand.findSite(name));
+      QCOMPARE(table->item(row, ProblemPanel::kUse)->text(), QString::fromStdString(name));
+      QCOMPARE(table->item(row, ProblemPanel::kUse)->checkState(), Qt::Checked);
+      const auto* model = qobject_cast<QComboBox*>(table->cellWidget(row, ProblemPanel::kModel));
+      QCOMPARE(model->currentText(), QString("PCWF"));
+      QCOMPARE(table->item(row, ProblemPanel::kAlign)->checkState(), Qt::Checked);
+    }
+    QCOMPARE(table->item(panel->siteRow(hand.findSite("palm")), ProblemPanel::kLower)->text(),
+             QString("2.6 -40"));
+    QCOMPARE(table->item(panel->siteRow(hand.findSite("thumb_middle")), ProblemPanel::kUse)
+                 ->checkState(),
+             Qt::Unchecked);
+    // An edit of a fingertip row keeps the sites, in their places.
+    table->item(hand.findFinger("thumb"), ProblemPanel::kFriction)->setText("0.6");
+    const GraspProblem& edited = window.session().problem;
+    QCOMPARE(edited.contacts.size(), loaded.contacts.size());
+    for (std::size_t c = 0; c < loaded.contacts.size(); ++c) {
+      QCOMPARE(edited.contacts[c].site, loaded.contacts[c].site);
+      QCOMPARE(edited.contacts[c].finger, loaded.contacts[c].finger);
+      QVERIFY(edited.contacts[c].region.lower == loaded.contacts[c].region.lower);
+    }
+    window.undoStack()->undo();
+    QCOMPARE(problemText({window.session().problem, {}, false, -1}),
+             problemText({loaded, {}, false, -1}));
+    panel->startsSpin()->setValue(2);
+    panel->threadsSpin()->setValue(2);
+    QVERIFY(solveAndWait(window, 300000));
+    QVERIFY(!window.resultsStale());
+    QVERIFY(siteContact(window.session().problem, "palm"));
+    QVERIFY(siteContact(window.session().problem, "index_proximal"));
+    const auto listed = listedSolutions(window.session().result);
+    QVERIFY(!listed.empty());
+    int at_sites = 0;
+    for (const SolvedContact& c : listed.front()->contacts) at_sites += c.site >= 0;
+    QCOMPARE(at_sites, 3);
+  }
+
+  void clickingALinkThenTheObjectPlacesItsSitesRegion() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    const HandModel& hand = *window->session().problem.hand;
+    ProblemPanel* panel = window->problemPanel();
+    GraspView* view = window->view();
+    QTest::qWait(50);  // the view's first frame sets its camera
+    const int site = hand.findSite("index_proximal");
+    QVERIFY(site >= 0);
+    QVERIFY(!siteContact(window->session().problem, "index_proximal"));
+    // A link without a site says so and chooses nothing.
+    const auto tip = linkPixel(*view, hand.fingers[hand.findFinger("index")].tip_link);
+    QVERIFY(tip);
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, *tip);
+    QCOMPARE(window->pickingRow(), -1);
+    QVERIFY2(window->statusBar()->currentMessage().contains("has no contact site"),
+             qPrintable(window->statusBar()->currentMessage()));
+    // The site's link: its row is chosen for the next click.
+    const auto link = linkPixel(*view, hand.sites[site].link);
+    QVERIFY(link);
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, *link);
+    QCOMPARE(window->pickingRow(), panel->siteRow(site));
+    QVERIFY(window->logPanel()->toPlainText().contains("index_proximal"));
+    const int edits = window->undoStack()->count();
+    const Eigen::Vector3d target = visibleObjectPoint(*window);
+    const auto pixel = viewPixel(*view, target);
+    QVERIFY(pixel);
+    panel->setPickRadius(8.0);
+    QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, *pixel);
+    QCOMPARE(window->pickingRow(), -1);
+    QCOMPARE(window->undoStack()->count(), edits + 1);
+    const ContactSpec* c = siteContact(window->session().problem, "index_proximal");
+    QVERIFY2(c, qPrintable(window->statusBar()->currentMessage()));
+    QCOMPARE(c->finger, hand.findFinger("index"));
+    QVERIFY(!isWholePatch(*window->session().problem.object, c->patch, c->region));
+    const SurfacePoint mid = window->session().problem.object->evaluate(
+        c->patch, 0.5 * (c->region.lower + c->region.upper));
+    QVERIFY((mid.p - target).norm() < 3.0);
+    QCOMPARE(panel->contactTable()->item(panel->siteRow(site), ProblemPanel::kUse)->checkState(),
+             Qt::Checked);
+    // The problem file names the site; reopened, the contact is there again.
+    QTemporaryDir dir;
+    const QString path = dir.filePath("sites.json");
+    QVERIFY(window->saveProblem(path));
+    const auto json = nlohmann::json::parse(readTextFile(path.toStdString()));
+    bool named = false;
+    for (const auto& contact : json["contacts"])
+      named = named || contact.value("site", "") == "index_proximal";
+    QVERIFY2(named, json["contacts"].dump().c_str());
+    const QString session_path = dir.filePath("sites.prehensile.json");
+    QVERIFY(window->saveSession(session_path));
+    const GraspProblem before = window->session().problem;
+    window->undoStack()->undo();
+    QVERIFY(!siteContact(window->session().problem, "index_proximal"));
+    QVERIFY(window->openSession(session_path));
+    QCOMPARE(problemText({window->session().problem, {}, false, -1}),
+             problemText({before, {}, false, -1}));
+    // Ticking another site's row uses it with its whole patch.
+    const int middle = hand.findSite("middle_middle");
+    panel->contactTable()
+        ->item(panel->siteRow(middle), ProblemPanel::kUse)
+        ->setCheckState(Qt::Checked);
+    const ContactSpec* ticked = siteContact(window->session().problem, "middle_middle");
+    QVERIFY2(ticked, qPrintable(panel->errorText()));
+    QVERIFY(ticked->align_normal);
+    QCOMPARE(window->session().problem.contacts.back().site, middle);
+  }
+
+  void aPalmSiteRefusesSF() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    ProblemPanel* panel = window->problemPanel();
+    const HandModel& hand = *window->session().problem.hand;
+    const int row = panel->siteRow(hand.findSite("palm"));
+    auto* model =
+        qobject_cast<QComboBox*>(panel->contactTable()->cellWidget(row, ProblemPanel::kModel));
+    QVERIFY(model);
+    const int sf = model->findText("SF");
+    QVERIFY(sf >= 0);
+    // Not offered in the list...
+    QVERIFY(!(model->model()->flags(model->model()->index(sf, 0)) & Qt::ItemIsEnabled));
+    const auto* fingertip =
+        qobject_cast<QComboBox*>(panel->contactTable()->cellWidget(0, ProblemPanel::kModel));
+    QVERIFY(fingertip->model()->flags(fingertip->model()->index(fingertip->findText("SF"), 0)) &
+            Qt::ItemIsEnabled);
+    // ... and refused, readably, when it is chosen anyway.
+    panel->contactTable()->item(row, ProblemPanel::kUse)->setCheckState(Qt::Checked);
+    QVERIFY(siteContact(window->session().problem, "palm"));
+    const int edits = window->undoStack()->count();
+    model->setCurrentIndex(sf);
+    QVERIFY(panel->hasErrors());
+    QVERIFY2(panel->errorText().contains("palm: a palm site takes PC or PCWF only"),
+             qPrintable(panel->errorText()));
+    QCOMPARE(window->undoStack()->count(), edits);
+    QVERIFY(siteContact(window->session().problem, "palm")->model != ContactModel::kSF);
+    QVERIFY(!window->solveButton()->isEnabled());
+    model->setCurrentText("PC");
+    QVERIFY(!panel->hasErrors());
+    QVERIFY(siteContact(window->session().problem, "palm")->model == ContactModel::kPC);
+  }
+
+  void aHandWithoutSitesOrSynergiesSaysSo() {
+    auto shown = windowWithHand("allegro_class");
+    QVERIFY(shown);
+    MainWindow& window = *shown;
+    const HandModel& hand = *window.session().problem.hand;
+    QVERIFY(hand.sites.empty() && hand.synergies.empty());
+    ProblemPanel* panel = window.problemPanel();
+    QCOMPARE(panel->contactTable()->rowCount(), hand.fingerCount());
+    auto* note = panel->findChild<QLabel*>("siteNote");
+    QVERIFY(note && note->text().contains("names no contact sites"));
+    QVERIFY(!panel->synergyCombo()->isEnabled());
+    QVERIFY(panel->synergyCombo()->toolTip().contains("ships no synergy basis"));
+    QCOMPARE(panel->synergyCombo()->currentText(), QString("free"));
+  }
+
+  void twoSynergiesGiveGraspsWithTwoCoordinates() {
+    auto window = example2Window(4);
+    QVERIFY(window);
+    ProblemPanel* panel = window->problemPanel();
+    QComboBox* synergies = panel->synergyCombo();
+    const HandModel& hand = *window->session().problem.hand;
+    QVERIFY(synergies->isEnabled());
+    QCOMPARE(synergies->count(), 1 + hand.synergies.count());
+    QVERIFY(window->session().problem.synergies.empty());
+    QVERIFY(solveAndWait(*window));
+    const int edits = window->undoStack()->count();
+    synergies->setCurrentIndex(synergies->findData(2));
+    QCOMPARE(synergies->currentText(), QString("on 2 synergies"));
+    QCOMPARE(window->session().problem.synergies.count(), 2);
+    QVERIFY(window->session().problem.synergies.names == hand.synergies.first(2).names);
+    QCOMPARE(window->undoStack()->count(), edits + 1);
+    QVERIFY(window->resultsStale());
+    QVERIFY(solveAndWait(*window));
+    QVERIFY(!window->resultsStale());
+    const SynthesisResult& result = window->session().result;
+    QVERIFY(!result.solutions.empty() || result.has_best_infeasible);
+    for (const GraspSolution& s : result.solutions) QCOMPARE(int(s.synergy_z.size()), 2);
+    if (result.has_best_infeasible) QCOMPARE(int(result.best_infeasible.synergy_z.size()), 2);
+    // The view's legend shows the shown grasp's coordinates as bars, too.
+    QCOMPARE(window->view()->scene().legend_bars.size(), std::size_t(2));
+    window->grab().toImage().save(QString(GUI_OUTPUT_DIR) + "/synergies.png");  // to look at
+    // Saved and reopened, the session keeps the choice; undo frees the hand again.
+    QTemporaryDir dir;
+    const QString path = dir.filePath("synergies.prehensile.json");
+    QVERIFY(window->saveSession(path));
+    QVERIFY(window->openSession(path));
+    QCOMPARE(window->session().problem.synergies.count(), 2);
+    QCOMPARE(synergies->currentText(), QString("on 2 synergies"));
+    QVERIFY(window->openProblem(kExample2));
+    synergies->setCurrentIndex(synergies->findData(2));
+    window->undoStack()->undo();
+    QVERIFY(window->session().problem.synergies.empty());
+    QCOMPARE(synergies->currentText(), QString("free"));
   }
 
   void screenshotAfterASolveMatchesTheGolden() {

@@ -275,9 +275,8 @@ MainWindow::MainWindow(const std::vector<fs::path>& plugin_dirs, QWidget* parent
   connect(problem_panel_, &ProblemPanel::validityChanged, this, [this] { updateActions(); });
   connect(problem_panel_, &ProblemPanel::meshRequested, this, &MainWindow::askObject);
   connect(problem_panel_, &ProblemPanel::meshRescaleRequested, this, &MainWindow::rescaleMesh);
-  connect(problem_panel_, &ProblemPanel::pickingChanged, this, [this](int finger) {
-    const bool on =
-        finger >= 0 && session_.problem.hand && finger < session_.problem.hand->fingerCount();
+  connect(problem_panel_, &ProblemPanel::pickingChanged, this, [this](int row) {
+    const bool on = row >= 0 && session_.problem.hand && row < problem_panel_->rowCount();
     if (on) {
       view_->setCursor(Qt::CrossCursor);
     } else {
@@ -287,15 +286,21 @@ MainWindow::MainWindow(const std::vector<fs::path>& plugin_dirs, QWidget* parent
     if (on) {
       statusBar()->showMessage(
           tr("Click on the object to place the region of %1 (Esc: stop picking)")
-              .arg(QString::fromStdString(session_.problem.hand->fingers[finger].name)));
+              .arg(problem_panel_->rowName(row)));
     } else {
       statusBar()->showMessage(tr("Picking off"));
     }
   });
   connect(view_, &GraspView::clicked, this, [this](const QPointF& pixel) {
-    const int finger = problem_panel_->pickFinger();
+    const int row = problem_panel_->pickRow();
+    if (solver_->running()) return;
+    // With picking off, a click on a hand link chooses its contact site for the next click.
+    if (row < 0) {
+      pickSiteAt(pixel);
+      return;
+    }
     // One click places one region; the next click is the view's again.
-    if (finger >= 0 && !solver_->running() && pickAt(finger, pixel)) {
+    if (pickAt(row, pixel)) {
       const QString placed = statusBar()->currentMessage();
       stopPicking();
       statusBar()->showMessage(placed);
@@ -850,10 +855,10 @@ void MainWindow::updateCounters() {
   progress_label_->setToolTip(line);
 }
 
-int MainWindow::pickingFinger() const { return problem_panel_->pickFinger(); }
+int MainWindow::pickingRow() const { return problem_panel_->pickRow(); }
 
 void MainWindow::stopPicking() {
-  if (problem_panel_->pickFinger() >= 0) problem_panel_->setPickFinger(-1);
+  if (problem_panel_->pickRow() >= 0) problem_panel_->setPickRow(-1);
   view_->unsetCursor();
   if (stop_picking_action_) stop_picking_action_->setEnabled(false);
 }
@@ -1434,7 +1439,7 @@ void MainWindow::rebuildRecentObjectsMenu() {
 
 // Picking.
 
-bool MainWindow::pickAt(int finger, const QPointF& pixel) {
+bool MainWindow::pickAt(int row, const QPointF& pixel) {
   if (!session_.problem.object || solver_->running()) return false;
   const Ray ray =
       pixelRay(view_->camera(), view_->width(), view_->height(), {pixel.x(), pixel.y()});
@@ -1443,17 +1448,63 @@ bool MainWindow::pickAt(int finger, const QPointF& pixel) {
     statusBar()->showMessage(tr("No object under the cursor"));
     return false;
   }
-  if (!problem_panel_->applyPick(finger, *hit)) {
+  if (!problem_panel_->applyPick(row, *hit)) {
     statusBar()->showMessage(problem_panel_->pickError());
     return false;
   }
-  statusBar()->showMessage(
-      tr("Region of %1 at (%2, %3, %4)")
-          .arg(QString::fromStdString(session_.problem.hand->fingers[finger].name))
-          .arg(hit->point.x(), 0, 'g', 4)
-          .arg(hit->point.y(), 0, 'g', 4)
-          .arg(hit->point.z(), 0, 'g', 4));
+  statusBar()->showMessage(tr("Region of %1 at (%2, %3, %4)")
+                               .arg(problem_panel_->rowName(row))
+                               .arg(hit->point.x(), 0, 'g', 4)
+                               .arg(hit->point.y(), 0, 'g', 4)
+                               .arg(hit->point.z(), 0, 'g', 4));
   return true;
+}
+
+int MainWindow::pickSiteAt(const QPointF& pixel) {
+  if (!session_.problem.hand || solver_->running()) return -1;
+  const Ray ray =
+      pixelRay(view_->camera(), view_->width(), view_->height(), {pixel.x(), pixel.y()});
+  const auto link = pickLink(view_->scene(), ray);
+  if (!link) return -1;
+  if (session_.problem.object) {
+    // The object in front of the hand takes the click (a click that picks nothing).
+    const auto object = pickSurface(*session_.problem.object, ray);
+    if (object && object->t < link->t) return -1;
+  }
+  const HandModel& hand = *session_.problem.hand;
+  const QString name = QString::fromStdString(hand.links[link->link].name);
+  QStringList on_link, linked;
+  int site = -1;
+  for (int s = 0; s < int(hand.sites.size()); ++s) {
+    if (hand.sites[s].link == link->link) {
+      on_link << QString::fromStdString(hand.sites[s].name);
+      if (site < 0) site = s;
+    }
+    linked << QString::fromStdString(hand.links[hand.sites[s].link].name);
+  }
+  linked.removeDuplicates();
+  QString message;
+  if (site < 0) {
+    message =
+        hand.sites.empty()
+            ? tr("Link %1 has no contact site: this hand names none").arg(name)
+            : tr("Link %1 has no contact site; the sites are on %2").arg(name, linked.join(", "));
+    log(message);
+    statusBar()->showMessage(message);
+    return -1;
+  }
+  problem_panel_->setPickRow(problem_panel_->siteRow(site));
+  message = on_link.size() == 1
+                ? tr("Link %1: site %2. Click on the object to place its region (Esc: stop)")
+                      .arg(name, on_link.front())
+                : tr("Link %1 has %2 sites (%3): the first, %4, is chosen (another one under "
+                     "Pick region for). Click on the object to place its region (Esc: stop)")
+                      .arg(name)
+                      .arg(on_link.size())
+                      .arg(on_link.join(", "), on_link.front());
+  log(message);
+  statusBar()->showMessage(message);
+  return site;
 }
 
 // Autosave.

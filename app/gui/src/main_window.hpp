@@ -76,10 +76,16 @@ class MainWindow : public QMainWindow {
   bool loadingObject() const;
   QStringList recentObjects() const;
 
-  /// Sets the region of finger `finger` from a click at `pixel` of the view (what a click
-  /// does when the finger is chosen under "Pick region for"). False when the ray misses the
-  /// object or the region is refused.
-  bool pickAt(int finger, const QPointF& pixel);
+  /// Sets the region of contact table row `row` (a finger or a contact site, see
+  /// ProblemPanel::siteRow) from a click at `pixel` of the view (what a click does when the
+  /// row is chosen under "Pick region for"). False when the ray misses the object or the
+  /// region is refused.
+  bool pickAt(int row, const QPointF& pixel);
+  /// What a click at `pixel` does with picking off: when it hits a hand link (at rest or in
+  /// the grasp) that holds a contact site, that site (the first, if the link holds several)
+  /// is chosen for picking, so that the next click places its region. Returns the site, or
+  /// -1 (the message, e.g. that the link holds no site, goes to the log and status bar).
+  int pickSiteAt(const QPointF& pixel);
 
   /// What to do with the session of a workbench that did not exit cleanly.
   enum class AutosaveChoice { kAsk, kRestore, kDiscard };
@@ -106,8 +112,8 @@ class MainWindow : public QMainWindow {
   void setUnsavedChangesAnswer(std::function<QMessageBox::StandardButton()> answer) {
     unsaved_answer_ = std::move(answer);
   }
-  /// The finger being picked (one click places its region), or -1.
-  int pickingFinger() const;
+  /// The contact table row being picked (one click places its region), or -1.
+  int pickingRow() const;
   /// Ends picking (Esc).
   void stopPicking();
   /// Undo: first takes back refused text in the problem panel, else the last edit.

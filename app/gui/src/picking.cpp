@@ -136,6 +136,28 @@ std::optional<SurfaceHit> pickSurface(const ParametricSurface& object, const Ray
   return best;
 }
 
+std::optional<LinkHit> pickLink(const render::Scene& scene, const Ray& ray) {
+  std::optional<LinkHit> best;
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+  for (const render::MeshInstance& instance : scene.instances) {
+    if (instance.link < 0 || instance.mesh < 0 ||
+        instance.mesh >= static_cast<int>(scene.meshes.size()))
+      continue;
+    const render::Mesh& mesh = scene.meshes[static_cast<std::size_t>(instance.mesh)];
+    vertices.clear();
+    triangles.clear();
+    for (const Eigen::Vector3f& p : mesh.positions)
+      vertices.push_back(instance.X_WM * p.cast<double>());
+    for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3)
+      triangles.emplace_back(int(mesh.indices[i]), int(mesh.indices[i + 1]),
+                             int(mesh.indices[i + 2]));
+    const auto hit = intersectTriangles(ray, vertices, triangles);
+    if (hit && (!best || hit->t < best->t)) best = LinkHit{instance.link, hit->t};
+  }
+  return best;
+}
+
 ParameterBox regionAround(const ParametricSurface& object, int patch, const Eigen::Vector2d& gamma,
                           double radius) {
   const ParameterBox domain = object.domain(patch);

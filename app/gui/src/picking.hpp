@@ -38,6 +38,16 @@ struct SurfaceHit {
 /// where the ray crosses z = 0, if within 15 % of the object's size.
 std::optional<SurfaceHit> pickSurface(const ParametricSurface& object, const Ray& ray);
 
+/// Where a ray meets a hand link of a scene.
+struct LinkHit {
+  int link = -1;  ///< MeshInstance::link of the instance hit.
+  double t = 0.0;
+};
+
+/// The first hit of the ray on the scene's instances that draw a hand link (any
+/// configuration, or the hand at rest), or nullopt.
+std::optional<LinkHit> pickLink(const render::Scene& scene, const Ray& ray);
+
 /// The parameter box of `patch` around `gamma` whose half-width along each parameter is
 /// `radius` (length unit) divided by |ds/dgamma_i| there, clipped to the patch's domain.
 ParameterBox regionAround(const ParametricSurface& object, int patch, const Eigen::Vector2d& gamma,

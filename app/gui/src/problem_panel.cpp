@@ -16,8 +16,10 @@
 #include <QRegularExpression>
 #include <QSlider>
 #include <QSpinBox>
+#include <QStandardItemModel>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -144,6 +146,37 @@ void markCell(QTableWidget* table, int row, int column, const QString& message) 
                                                                 : QString());
 }
 
+// Where a newly used contact joins the problem's list: a fingertip before the first
+// fingertip of a later finger (else after the last fingertip), a site at the end. Contacts
+// already in the list keep their places, and with them their region colours.
+void insertContact(std::vector<ContactSpec>& contacts, const ContactSpec& c) {
+  auto at = contacts.end();
+  if (c.site < 0) {
+    auto after_last = contacts.end();
+    for (auto it = contacts.begin(); it != contacts.end(); ++it) {
+      if (it->site >= 0) continue;
+      after_last = it + 1;
+      if (it->finger > c.finger) {
+        after_last = it;
+        break;
+      }
+    }
+    at = after_last;
+  }
+  contacts.insert(at, c);
+}
+
+// Whether `basis` is the first count() synergies of the hand's own basis.
+bool isHandsFirst(const SynergyBasis& own, const SynergyBasis& basis) {
+  const int k = basis.count();
+  if (k == 0 || own.count() < k) return false;
+  const SynergyBasis first = own.first(k);
+  return first.names == basis.names && first.mean == basis.mean && first.columns == basis.columns &&
+         first.z_lower == basis.z_lower && first.z_upper == basis.z_upper;
+}
+
+const QColor kSiteRowColor(232, 240, 252);
+
 QLabel* errorLabel() {
   auto* label = new QLabel;
   label->setStyleSheet("color: #b00020;");
@@ -168,8 +201,14 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   hand_combo_->setMinimumContentsLength(24);
   hand_info_ = new QLabel;
   hand_info_->setStyleSheet("color: #555;");
+  synergies_ = new QComboBox;
+  synergies_->setObjectName("synergyCombo");
+  auto* synergy_row = new QHBoxLayout;
+  synergy_row->addWidget(new QLabel(tr("Reference hand")));
+  synergy_row->addWidget(synergies_, 1);
   hand_layout->addWidget(hand_combo_);
   hand_layout->addWidget(hand_info_);
+  hand_layout->addLayout(synergy_row);
   layout->addWidget(hand_box);
 
   auto* object_box = new QGroupBox(tr("Object"));
@@ -184,7 +223,7 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   object_layout->addWidget(object_error_);
   layout->addWidget(object_box);
 
-  auto* contact_box = new QGroupBox(tr("Contacts (one row per finger)"));
+  auto* contact_box = new QGroupBox(tr("Contacts (a row per fingertip, then per contact site)"));
   auto* contact_layout = new QVBoxLayout(contact_box);
   contacts_ = new QTableWidget(0, 9);
   contacts_->setObjectName("contactTable");
@@ -194,12 +233,18 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
       tr("Region: surface parameter ranges (lower, upper), or tick 'whole' for the whole patch"));
   contacts_->setMinimumHeight(150);
   contact_error_ = errorLabel();
+  site_note_ = new QLabel;
+  site_note_->setObjectName("siteNote");
+  site_note_->setWordWrap(true);
+  site_note_->setStyleSheet("color: #555;");
   contact_layout->addWidget(contacts_);
+  contact_layout->addWidget(site_note_);
   auto* pick_row = new QHBoxLayout;
-  pick_finger_ = new QComboBox;
-  pick_finger_->setObjectName("pickFinger");
-  pick_finger_->setToolTip(
-      tr("Click on the object in the 3D view to centre this finger's region there"));
+  pick_row_ = new QComboBox;
+  pick_row_->setObjectName("pickRow");
+  pick_row_->setToolTip(
+      tr("Click on the object in the 3D view to centre this contact's region there (or click "
+         "a hand link first: its contact site is chosen)"));
   pick_radius_ = new QDoubleSpinBox;
   pick_radius_->setObjectName("pickRadius");
   pick_radius_->setDecimals(3);
@@ -215,7 +260,7 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   pick_unit_ = new QLabel;
   // Two short rows rather than one long one: the panel must fit a narrow dock.
   pick_row->addWidget(new QLabel(tr("Pick region for")));
-  pick_row->addWidget(pick_finger_, 1);
+  pick_row->addWidget(pick_row_, 1);
   auto* size_row = new QHBoxLayout;
   size_row->addWidget(new QLabel(tr("size")));
   size_row->addWidget(pick_radius_);
@@ -261,13 +306,15 @@ ProblemPanel::ProblemPanel(const HandCatalog& catalog, QWidget* parent)
   layout->addWidget(problem_error_);
 
   for (QWidget* w :
-       std::initializer_list<QWidget*>{hand_combo_, object_type_, pick_finger_, pick_radius_,
-                                       pick_slider_, starts_, threads_, seed_})
+       std::initializer_list<QWidget*>{hand_combo_, synergies_, object_type_, pick_row_,
+                                       pick_radius_, pick_slider_, starts_, threads_, seed_})
     guardWheel(w);
   fillHandCombo();
-  connect(pick_finger_, &QComboBox::currentIndexChanged, this, [this] {
-    if (!filling_) emit pickingChanged(pickFinger());
+  connect(pick_row_, &QComboBox::currentIndexChanged, this, [this] {
+    if (!filling_) emit pickingChanged(pickRow());
   });
+  connect(synergies_, &QComboBox::currentIndexChanged, this,
+          [this] { rebuild(tr("Change the reference hand's synergies")); });
   connect(pick_radius_, &QDoubleSpinBox::valueChanged, this, [this] { radiusChanged(); });
   connect(pick_slider_, &QSlider::valueChanged, this, [this](int v) {
     if (filling_ || !problem_.object) return;
@@ -339,9 +386,10 @@ void ProblemPanel::setProblem(const GraspProblem& problem) {
                           .arg(hand.planar ? tr("planar") : tr("spatial"))
                           .arg(QString::fromStdString(hand.length_unit)));
   fillObject();
+  fillSynergies();
   fillContacts();
   fillJoints();
-  fillPickFingers();
+  fillPickRows();
   starts_->setValue(problem.solver.starts);
   threads_->setValue(problem.solver.threads);
   seed_->setValue(static_cast<int>(
@@ -436,35 +484,70 @@ void ProblemPanel::fillObject() {
   }
 }
 
+int ProblemPanel::rowCount() const {
+  return problem_.hand
+             ? problem_.hand->fingerCount() + static_cast<int>(problem_.hand->sites.size())
+             : 0;
+}
+
+QString ProblemPanel::rowName(int row) const {
+  const HandModel& hand = *problem_.hand;
+  if (row < 0 || row >= rowCount()) return {};
+  return QString::fromStdString(row < hand.fingerCount()
+                                    ? hand.fingers[row].name
+                                    : hand.sites[row - hand.fingerCount()].name);
+}
+
 void ProblemPanel::fillContacts() {
   const HandModel& hand = *problem_.hand;
   const int dims = problem_.object->parameterCount();
   const QString unit = QString::fromStdString(hand.length_unit);
+  const int fingers = hand.fingerCount(), rows = rowCount();
   contacts_->clear();
-  contacts_->setRowCount(hand.fingerCount());
-  contacts_->setHorizontalHeaderLabels({tr("Finger"), tr("Model"), tr("μ"), tr("Align n"),
+  contacts_->setRowCount(rows);
+  contacts_->setHorizontalHeaderLabels({tr("Finger / site"), tr("Model"), tr("μ"), tr("Align n"),
                                         tr("Whole"), tr("Patch"), tr("Region lower"),
                                         tr("Region upper"), tr("Stiffness [N/%1]").arg(unit)});
-  row_base_.assign(hand.fingerCount(), ContactSpec{});
-  for (int f = 0; f < hand.fingerCount(); ++f) {
+  site_note_->setText(
+      hand.sites.empty()
+          ? tr("This hand names no contact sites (contact_sites in its sidecar): fingertip "
+               "contacts only.")
+          : tr("Shaded rows: the hand's contact sites, on inner phalanges or the palm (power "
+               "grasps). Clicking a hand link in the view chooses its site for picking."));
+  row_base_.assign(rows, ContactSpec{});
+  // An unused row starts from the first fingertip contact's settings (else the first's).
+  const ContactSpec* like = nullptr;
+  for (const ContactSpec& c : problem_.contacts)
+    if (!like || (like->site >= 0 && c.site < 0)) like = &c;
+  for (int row = 0; row < rows; ++row) {
+    const int site = row >= fingers ? row - fingers : -1;
+    const bool palm = site >= 0 && hand.sites[site].finger < 0;
     const ContactSpec* used = nullptr;
-    for (const ContactSpec& c : problem_.contacts) used = c.finger == f && c.site < 0 ? &c : used;
+    for (const ContactSpec& c : problem_.contacts)
+      if (!used && (site >= 0 ? c.site == site : c.site < 0 && c.finger == row)) used = &c;
     ContactSpec spec;
     if (used) {
       spec = *used;
     } else {
-      // An unused finger starts from the first contact's settings.
-      spec = problem_.contacts.empty() ? ContactSpec{} : problem_.contacts.front();
-      spec.finger = f;
+      spec = like ? *like : ContactSpec{};
+      spec.site = site;
+      spec.finger = site >= 0 ? hand.sites[site].finger : row;
       spec.patch = 0;
       spec.region = problem_.object->domain(0);
       spec.use_pad = false;
+      if (site >= 0) spec.align_normal = true;  // what a site contact does regardless
+      if (palm && spec.model == ContactModel::kSF) spec.model = ContactModel::kPCWF;
+      const int springs = springCount(spec.model, hand.planar);
+      if (spec.stiffness.size() != springs) {
+        const double k = spec.stiffness.size() > 0 ? spec.stiffness[0] : 1.0;
+        spec.stiffness = Eigen::VectorXd::Constant(springs, k);
+      }
     }
-    row_base_[f] = spec;
+    row_base_[row] = spec;
     const ParameterBox domain = problem_.object->domain(spec.patch);
     const bool whole = (spec.region.lower - domain.lower).head(dims).isZero(0.0) &&
                        (spec.region.upper - domain.upper).head(dims).isZero(0.0);
-    auto* use = checkItem(used != nullptr, QString::fromStdString(hand.fingers[f].name));
+    auto* use = checkItem(used != nullptr, rowName(row));
     if (used) {
       // The colour its region is drawn in (the scene builder colours by contact order).
       const auto c = render::regionColor(static_cast<int>(used - problem_.contacts.data()));
@@ -472,23 +555,72 @@ void ProblemPanel::fillContacts() {
       swatch.fill(QColor::fromRgbF(c.r, c.g, c.b));
       use->setData(Qt::DecorationRole, swatch);
     }
-    contacts_->setItem(f, kUse, use);
+    if (site >= 0) {
+      const ContactSite& s = hand.sites[site];
+      const QString link = QString::fromStdString(hand.links[s.link].name);
+      use->setBackground(kSiteRowColor);
+      use->setToolTip(palm ? tr("Contact site on the palm (link %1): PC or PCWF").arg(link)
+                           : tr("Contact site on link %1 of finger %2")
+                                 .arg(link, QString::fromStdString(hand.fingers[s.finger].name)));
+    }
+    contacts_->setItem(row, kUse, use);
     auto* model = new QComboBox;
     for (const char* m : kModels) model->addItem(m);
+    if (palm) {
+      // The palm is held by the wrist, not by a joint spring: no torsion spring to carry SF.
+      if (auto* items = qobject_cast<QStandardItemModel*>(model->model()))
+        items->item(model->findText("SF"))->setEnabled(false);
+      model->setItemData(model->findText("SF"), tr("A palm site carries no torsion spring"),
+                         Qt::ToolTipRole);
+    }
     model->setCurrentText(QString::fromStdString(std::string(toString(spec.model))));
     connect(model, &QComboBox::currentIndexChanged, this,
             [this] { rebuild(tr("Change contact model")); });
     guardWheel(model);
-    contacts_->setCellWidget(f, kModel, model);
-    contacts_->setItem(f, kFriction, numberItem(&spec.friction, 1));
-    contacts_->setItem(f, kAlign, checkItem(spec.align_normal));
-    contacts_->setItem(f, kWhole, checkItem(whole));
-    contacts_->setItem(f, kPatch, textItem(QString::number(spec.patch)));
-    contacts_->setItem(f, kLower, numberItem(spec.region.lower.data(), dims, !whole));
-    contacts_->setItem(f, kUpper, numberItem(spec.region.upper.data(), dims, !whole));
-    contacts_->setItem(f, kStiffness,
+    contacts_->setCellWidget(row, kModel, model);
+    contacts_->setItem(row, kFriction, numberItem(&spec.friction, 1));
+    auto* align = checkItem(site >= 0 || spec.align_normal);
+    if (site >= 0) {
+      align->setFlags(align->flags() & ~(Qt::ItemIsUserCheckable | Qt::ItemIsEnabled));
+      align->setToolTip(tr("A contact at a site always aligns its normal"));
+    }
+    contacts_->setItem(row, kAlign, align);
+    contacts_->setItem(row, kWhole, checkItem(whole));
+    contacts_->setItem(row, kPatch, textItem(QString::number(spec.patch)));
+    contacts_->setItem(row, kLower, numberItem(spec.region.lower.data(), dims, !whole));
+    contacts_->setItem(row, kUpper, numberItem(spec.region.upper.data(), dims, !whole));
+    contacts_->setItem(row, kStiffness,
                        numberItem(spec.stiffness.data(), int(spec.stiffness.size())));
   }
+}
+
+void ProblemPanel::fillSynergies() {
+  const SynergyBasis& own = problem_.hand->synergies;
+  synergies_->clear();
+  synergies_->addItem(tr("free"), 0);
+  const auto label = [this](int k) {
+    return k == 1 ? tr("on 1 synergy") : tr("on %1 synergies").arg(k);
+  };
+  for (int k = 1; k <= own.count(); ++k) synergies_->addItem(label(k), k);
+  int current = 0;
+  if (!problem_.synergies.empty()) {
+    if (isHandsFirst(own, problem_.synergies)) {
+      current = problem_.synergies.count();
+    } else {
+      // A basis of the problem file's own: kept as it is while this item is chosen.
+      synergies_->addItem(label(problem_.synergies.count()) + tr(" (the problem's own)"), -1);
+      current = synergies_->count() - 1;
+    }
+  }
+  synergies_->setCurrentIndex(current);
+  synergies_->setEnabled(synergies_->count() > 1);
+  synergies_->setToolTip(
+      own.empty()
+          ? tr("This hand's sidecar ships no synergy basis (synergies in docs/hand-format.md): "
+               "its reference hand is free")
+          : tr("Free: every joint of the reference hand is an unknown. On k synergies: "
+               "q_r = mean + S z, with the first k columns of the hand's basis (%1)")
+                .arg(QString::fromStdString(own.method)));
 }
 
 void ProblemPanel::fillJoints() {
@@ -582,13 +714,14 @@ void ProblemPanel::objectTypeChosen() {
   emit edited(tr("Change object to %1").arg(QString::fromStdString(type)), before, problem_);
 }
 
-void ProblemPanel::fillPickFingers() {
-  const int was = pick_finger_->currentIndex();
-  pick_finger_->clear();
-  pick_finger_->addItem(tr("(off)"));
-  for (const Finger& f : problem_.hand->fingers)
-    pick_finger_->addItem(QString::fromStdString(f.name));
-  pick_finger_->setCurrentIndex(was >= 0 && was < pick_finger_->count() ? was : 0);
+void ProblemPanel::fillPickRows() {
+  const int was = pick_row_->currentIndex();
+  pick_row_->clear();
+  pick_row_->addItem(tr("(off)"));
+  for (int row = 0; row < rowCount(); ++row)
+    pick_row_->addItem(row < problem_.hand->fingerCount() ? rowName(row)
+                                                          : tr("site %1").arg(rowName(row)));
+  pick_row_->setCurrentIndex(was >= 0 && was < pick_row_->count() ? was : 0);
   const double r = problem_.object->boundingRadius();
   pick_unit_->setText(QString::fromStdString(problem_.hand->length_unit));
   const double old = pick_radius_->value();
@@ -602,9 +735,9 @@ void ProblemPanel::fillPickFingers() {
   last_picked_ = -1;
 }
 
-int ProblemPanel::pickFinger() const { return pick_finger_->currentIndex() - 1; }
+int ProblemPanel::pickRow() const { return pick_row_->currentIndex() - 1; }
 
-void ProblemPanel::setPickFinger(int finger) { pick_finger_->setCurrentIndex(finger + 1); }
+void ProblemPanel::setPickRow(int row) { pick_row_->setCurrentIndex(row + 1); }
 
 double ProblemPanel::pickRadius() const { return pick_radius_->value(); }
 
@@ -618,40 +751,39 @@ void ProblemPanel::radiusChanged() {
       std::lround(std::log(pick_radius_->value() / (0.002 * r)) / std::log(500.0) * kSliderSteps)));
   filling_ = false;
   // After a one-shot pick, picking is off and the size resizes the region just picked.
-  const int finger = pickFinger() >= 0 ? pickFinger() : last_picked_;
-  const auto it = last_pick_.find(finger);
+  const int row = pickRow() >= 0 ? pickRow() : last_picked_;
+  const auto it = last_pick_.find(row);
   if (it == last_pick_.end()) return;
   resizing_ = true;
-  applyPick(finger, SurfaceHit(it->second));
+  applyPick(row, SurfaceHit(it->second));
   resizing_ = false;
 }
 
-bool ProblemPanel::applyPick(int finger, const SurfaceHit& hit) {
+bool ProblemPanel::applyPick(int row, const SurfaceHit& hit) {
   pick_error_.clear();
   const HandModel& hand = *problem_.hand;
-  if (finger < 0 || finger >= hand.fingerCount() || !problem_.object) return false;
-  const QString name = QString::fromStdString(hand.fingers[finger].name);
+  if (row < 0 || row >= rowCount() || !problem_.object) return false;
+  const QString name = rowName(row);
+  const int site = row >= hand.fingerCount() ? row - hand.fingerCount() : -1;
+  const auto is_row = [&](const ContactSpec& c) {
+    return site >= 0 ? c.site == site : c.site < 0 && c.finger == row;
+  };
   GraspProblem after = problem_;
-  std::size_t index = after.contacts.size();
-  for (std::size_t i = 0; i < after.contacts.size(); ++i) {
-    if (after.contacts[i].finger == finger && after.contacts[i].site < 0) index = i;
-  }
-  if (index == after.contacts.size()) {
-    // The finger was not used: it starts from its row's settings, in finger order.
-    ContactSpec c = row_base_.at(finger);
-    c.finger = finger;
+  auto found = std::find_if(after.contacts.begin(), after.contacts.end(), is_row);
+  if (found == after.contacts.end()) {
+    // The row was not used: it starts from its settings, placed as a ticked row would be.
+    ContactSpec c = row_base_.at(row);
     const int springs = springCount(c.model, hand.planar);
     if (c.stiffness.size() != springs) c.stiffness = Eigen::VectorXd::Ones(springs);
-    auto at = after.contacts.begin();
-    while (at != after.contacts.end() && at->finger < finger) ++at;
-    index = static_cast<std::size_t>(at - after.contacts.begin());
-    after.contacts.insert(at, c);
+    insertContact(after.contacts, c);
+    found = std::find_if(after.contacts.begin(), after.contacts.end(), is_row);
   }
+  const auto index = static_cast<std::size_t>(found - after.contacts.begin());
   const double radius = pickRadius();
   try {
     if (const auto* mesh = dynamic_cast<const MeshSurface*>(problem_.object.get())) {
       int patch = 0;
-      after.object = withRegion(*mesh, hand.fingers[finger].name, hit.point, radius, &patch);
+      after.object = withRegion(*mesh, name.toStdString(), hit.point, radius, &patch);
       // Another contact on the moved patch keeps it, but its narrowed range may not fit.
       for (ContactSpec& c : after.contacts) {
         const ParameterBox domain = after.object->domain(c.patch);
@@ -675,8 +807,8 @@ bool ProblemPanel::applyPick(int finger, const SurfaceHit& hit) {
   const auto picks = last_pick_;
   setProblem(after);
   last_pick_ = picks;
-  last_pick_[finger] = hit;
-  last_picked_ = finger;
+  last_pick_[row] = hit;
+  last_picked_ = row;
   emit edited((resizing_ ? tr("Resize region for %1") : tr("Pick region for %1")).arg(name), before,
               problem_);
   return true;
@@ -713,27 +845,37 @@ void ProblemPanel::rebuild(const QString& what) {
   }
   const int pdims = p.object->parameterCount();
 
-  // Contacts.
-  // The table edits fingertip contacts; contacts at the hand's sites (inner phalanges, the
-  // palm) come from the problem file and are kept as they are, after the fingertips.
-  std::vector<ContactSpec> site_contacts;
-  for (const ContactSpec& c : problem_.contacts)
-    if (c.site >= 0) site_contacts.push_back(c);
-  p.contacts.clear();
+  // Synergies of the reference hand (-1: the problem's own basis, kept).
+  if (const int k = synergies_->currentData().toInt(); k == 0) {
+    p.synergies = SynergyBasis{};
+  } else if (k > 0 && k <= hand.synergies.count()) {
+    p.synergies = hand.synergies.first(k);
+  }
+
+  // Contacts: a row per fingertip, then per contact site.
+  std::vector<std::optional<ContactSpec>> used(contacts_->rowCount());
   for (int f = 0; f < contacts_->rowCount(); ++f) {
-    const QString finger = QString::fromStdString(hand.fingers[f].name);
+    const QString finger = rowName(f);
+    const int site = f >= hand.fingerCount() ? f - hand.fingerCount() : -1;
     ContactSpec c = row_base_[f];
     for (int col = kFriction; col <= kStiffness; ++col) markCell(contacts_, f, col, {});
     auto refuse = [&](int col, const QString& message) {
       markCell(contacts_, f, col, message);
       contact_errors << finger + ": " + message;
     };
-    const auto* model_box = qobject_cast<QComboBox*>(contacts_->cellWidget(f, kModel));
+    auto* model_box = qobject_cast<QComboBox*>(contacts_->cellWidget(f, kModel));
     c.model = parseContactModel(model_box->currentText().toStdString()).value_or(c.model);
+    const bool palm_sf = site >= 0 && hand.sites[site].finger < 0 && c.model == ContactModel::kSF;
+    model_box->setStyleSheet(palm_sf ? "background: rgb(255, 205, 205);" : "");
+    if (palm_sf) {
+      refuse(kModel, tr("a palm site takes PC or PCWF only: the palm is held by the wrist, "
+                        "so it carries no torsion spring for SF"));
+    }
     bool ok = false;
     c.friction = text(contacts_, f, kFriction).toDouble(&ok);
     if (!ok || !(c.friction > 0.0)) refuse(kFriction, tr("friction must be a number > 0"));
-    c.align_normal = checked(contacts_, f, kAlign);
+    // A site contact always aligns its normal; its cell only says so.
+    if (site < 0) c.align_normal = checked(contacts_, f, kAlign);
     c.patch = text(contacts_, f, kPatch).toInt(&ok);
     if (!ok || c.patch < 0 || c.patch >= p.object->patchCount()) {
       refuse(kPatch, tr("patch must be 0 to %1").arg(p.object->patchCount() - 1));
@@ -786,10 +928,19 @@ void ProblemPanel::rebuild(const QString& what) {
         refuse(kStiffness, tr("the two tangential springs must be equal"));
       }
     }
-    if (checked(contacts_, f, kUse)) p.contacts.push_back(c);
+    if (checked(contacts_, f, kUse)) used[f] = c;
   }
-  p.contacts.insert(p.contacts.end(), site_contacts.begin(), site_contacts.end());
-  if (p.contacts.empty()) contact_errors << tr("at least one finger must make a contact");
+  // Contacts keep their order; newly ticked rows join as insertContact() places them.
+  p.contacts.clear();
+  for (const ContactSpec& old : problem_.contacts) {
+    const int row = old.site >= 0 ? siteRow(old.site) : old.finger;
+    if (row < 0 || row >= int(used.size()) || !used[row]) continue;
+    p.contacts.push_back(*used[row]);
+    used[row].reset();
+  }
+  for (const auto& c : used)
+    if (c) insertContact(p.contacts, *c);
+  if (p.contacts.empty()) contact_errors << tr("at least one finger or site must make a contact");
 
   // Joints.
   for (int d = 0; d < joints_->rowCount(); ++d) {
