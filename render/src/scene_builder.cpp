@@ -538,9 +538,9 @@ Mesh regionMesh(const ParametricSurface& object, int patch, const ParameterBox& 
   return mesh;
 }
 
-// The legend bars of a grasp's synergy coordinates: named and ranged by the problem's basis,
-// else (a solution file, whose problem records no basis) by the first synergies of the
-// hand's sidecar, which a problem's {"count": k} takes; else "z1", "z2"... over +-max |z|.
+// The legend bars of a grasp's synergy coordinates: named and ranged by the problem's basis
+// (solution files record it), else (an older file) by the first synergies of the hand's
+// sidecar, which a problem's {"count": k} takes; else "z1", "z2"... over +-max |z|.
 void addSynergyBars(Scene& scene, const GraspProblem& problem, const GraspSolution& solution) {
   const auto k = static_cast<int>(solution.synergy_z.size());
   const auto fits = [k](const SynergyBasis& b) {

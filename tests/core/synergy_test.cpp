@@ -120,6 +120,12 @@ TEST(Synergies, Example2OnTwoSynergiesFindsVerifiedGrasps) {
   ASSERT_FALSE(back.result.solutions.empty());
   EXPECT_TRUE(
       back.result.solutions.front().synergy_z.isApprox(r.solutions.front().synergy_z, 1e-12));
+  // The problem section carries the basis, so that the file re-evaluates and names each z.
+  ASSERT_EQ(back.problem.synergies.count(), 2);
+  EXPECT_EQ(back.problem.synergies.names, p.synergies.names);
+  EXPECT_TRUE(back.problem.synergies.columns.isApprox(p.synergies.columns, 1e-12));
+  EXPECT_TRUE(back.problem.synergies.mean.isApprox(p.synergies.mean, 1e-12));
+  EXPECT_TRUE(back.problem.synergies.z_lower.isApprox(p.synergies.z_lower, 1e-12));
   fs::remove(path);
 }
 

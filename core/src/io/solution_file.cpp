@@ -19,6 +19,7 @@
 #include "analysis/quality_json.hpp"
 #include "internal/json_helpers.hpp"
 #include "internal/object_json.hpp"
+#include "internal/synergy_json.hpp"
 #include "prehensile/core/analysis/quality_file.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
 
@@ -231,6 +232,8 @@ Json problemJson(const GraspProblem& p) {
   // Where the fingers without a contact were held (or "free"), so that the file re-evaluates.
   j["passive_fingers"] = std::string(toString(p.passive_fingers));
   j["rest_posture"] = internal::vectorJson(restPosture(p));
+  // The reference's synergy basis, so that the file re-evaluates and names each z.
+  if (!p.synergies.empty()) j["synergies"] = internal::synergyBasisJson(p.synergies, hand);
   return j;
 }
 
@@ -646,6 +649,9 @@ class SolutionReader {
     }
     if (j.contains("rest_posture"))
       p.rest_posture = r_.vector(j["rest_posture"], at / "rest_posture", m);
+    if (j.contains("synergies"))
+      p.synergies =
+          internal::readSynergyBasis(j["synergies"], at / "synergies", r_, hand, hand.rest_posture);
   }
 
   Eigen::Vector3d vec3(const Json& parent, const Pointer& at, const char* key) {
