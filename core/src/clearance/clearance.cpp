@@ -71,8 +71,6 @@ using GeometryPtr = std::shared_ptr<fcl::CollisionGeometryd>;
 /// 0.015 mm on a finer mesh, for a tip link 0.25 mm inside.
 constexpr int kObjectResolution = 96;
 constexpr int kSuperquadricResolution = 256;
-/// |cos| above which a shape axis counts as parallel to the phalanx direction.
-constexpr double kAlignedCos = 1.0 - 1e-9;
 /// Half height of the prism a planar mesh object is stretched to, in bounding radii.
 constexpr double kPlanarHalfHeight = 100.0;
 
