@@ -1276,23 +1276,18 @@ ClearanceResult ClearanceChecker::compute(const HandState& state, const Eigen::I
       const bool pad = static_cast<std::size_t>(f) < request.pad_normals.size() &&
                        request.pad_normals[static_cast<std::size_t>(f)].squaredNorm() > 0.0 &&
                        request.tip_exclusion_radius < 0.0;
-      if (pad) {
+      if (pad || radius > 0.0) {
+        // A pad: the plane normal to its normal there, pad_cut below the contact point. Else
+        // the phalanx direction, from the joint (link origin) to the contact point; a contact
+        // at the origin has none, then the plane through it normal to the link's x.
+        const Eigen::Vector3d axis =
+            pad ? Eigen::Vector3d(request.pad_normals[static_cast<std::size_t>(f)].normalized())
+            : length > 0.0 ? Eigen::Vector3d(p_T / length)
+                           : Eigen::Vector3d(Eigen::Vector3d::UnitX());
+        const double keep_below = axis.dot(p_T) - (pad ? request.pad_cut : radius);
         cut.clear();
-        const Eigen::Vector3d n = request.pad_normals[static_cast<std::size_t>(f)].normalized();
         for (const LinkShape& shape :
-             internal::cutShapesAtPlane(impl.link_collisions[l], n, n.dot(p_T) - request.pad_cut)) {
-          if (PlacedShape placed = placeShape(shape); placed.geometry)
-            cut.push_back(std::move(placed));
-        }
-        shapes = &cut;
-      } else if (radius > 0.0) {
-        cut.clear();
-        // Phalanx direction: from the joint (link origin) to the contact point. A contact at
-        // the origin has none; then cut by the plane through it normal to the link's x.
-        const Eigen::Vector3d d = length > 0.0 ? Eigen::Vector3d(p_T / length)
-                                               : Eigen::Vector3d(Eigen::Vector3d::UnitX());
-        for (const LinkShape& shape :
-             internal::cutShapesAtPlane(impl.link_collisions[l], d, d.dot(p_T) - radius)) {
+             internal::cutShapesAtPlane(impl.link_collisions[l], axis, keep_below)) {
           if (PlacedShape placed = placeShape(shape); placed.geometry)
             cut.push_back(std::move(placed));
         }

@@ -860,7 +860,8 @@ bool fillClearance(const GraspProblem& problem, const ClearanceChecker& checker,
     }
     request.in_contact[static_cast<std::size_t>(c.finger)] = true;
   }
-  request.pad_cut = clearanceTolerance(*problem.hand);
+  const double tol = clearanceTolerance(*problem.hand);
+  request.pad_cut = tol;
   forwardKinematics(*problem.hand, s.q_touching, state);
   const ClearanceResult touching = checker.compute(state, s.X_WP, request);
   forwardKinematics(*problem.hand, s.q_grasping, state);
@@ -874,7 +875,6 @@ bool fillClearance(const GraspProblem& problem, const ClearanceChecker& checker,
   s.clearance_finger_finger = std::min(touching.min_finger_finger, grasping.min_finger_finger);
   s.clearance_finger_palm = std::min(touching.min_finger_palm, grasping.min_finger_palm);
   if (!s.feasible) return false;
-  const double tol = clearanceTolerance(*problem.hand);
   auto reject = [&](const ClearanceResult* r, double value, const char* group, const char* what) {
     if (!(value < -tol)) return;
     ConstraintViolation v;

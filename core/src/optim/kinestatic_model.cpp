@@ -90,8 +90,10 @@ KinestaticModel::KinestaticModel(std::shared_ptr<const GraspProblem> p) : proble
     // A site on a phalanx or the palm touches with the side of its link, whose collision
     // geometry the rows leave out (buildPenetration): sharing the object's tangent plane there
     // is what keeps that link outside a convex object.
-    if (c.site >= 0) c.align = true;
-    if (c.site >= 0) c.slide = geometry.slide;
+    if (c.site >= 0) {
+      c.align = true;
+      c.slide = geometry.slide;
+    }
     c.path = link_path[c.tip_link];
     for (const PathJoint& pj : c.path) dof_active[pj.dof] = true;
     contacts.push_back(c);
