@@ -12,6 +12,7 @@
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/optim/kinestatic_problem.hpp"
 #include "support/geometry_checker.hpp"
+#include "support/independent_checks.hpp"
 #include "support/solution_checker.hpp"
 #include "support/untimed_problem.hpp"
 
@@ -264,10 +265,7 @@ TEST(GraspSynthesis, PassiveFingersAreHeldAtTheirRestPosture) {
     const auto path = std::filesystem::temp_directory_path() /
                       (std::string("prehensile_passive_") + c.name + ".json");
     writeFileAtomically(path, serializeSolution(p, r, kRoot));
-    const auto failures = checker::checkSolutionFile(path, kRoot);
-    EXPECT_TRUE(failures.empty()) << checker::formatFailures(failures);
-    const checker::GeometryReport g = checker::checkSolutionGeometry(path, kRoot);
-    EXPECT_TRUE(g.failures.empty()) << checker::formatGeometryReport(g);
+    test_support::expectIndependentChecksPass(path, kRoot);
     // The file says where the passive fingers were held, and reads back the same.
     const SolutionDocument doc = readSolutionFile(path);
     EXPECT_EQ(doc.problem.passive_fingers, c.mode);

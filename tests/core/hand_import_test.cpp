@@ -14,8 +14,7 @@
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/kinematics/hand_import.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
-#include "support/geometry_checker.hpp"
-#include "support/solution_checker.hpp"
+#include "support/independent_checks.hpp"
 #include "support/untimed_problem.hpp"
 
 namespace prehensile {
@@ -85,10 +84,7 @@ TEST(HandImport, PackageMeshHandInMetresSolvesUnedited) {
   EXPECT_GE(feasible, 1);
   const fs::path out = dir / "solution.json";
   writeFileAtomically(out, serializeSolution(problem, r, kRoot));
-  const auto statics = checker::checkSolutionFile(out, kRoot);
-  EXPECT_TRUE(statics.empty()) << checker::formatFailures(statics);
-  const checker::GeometryReport geometry = checker::checkSolutionGeometry(out, kRoot);
-  EXPECT_TRUE(geometry.failures.empty()) << checker::formatGeometryReport(geometry);
+  test_support::expectIndependentChecksPass(out, kRoot);
 }
 
 TEST(HandImport, AUrdfWithoutFingersIsRefused) {

@@ -126,6 +126,29 @@ void checkGradients(const std::shared_ptr<const GraspProblem>& problem, int poin
   }
 }
 
+/// Near the grasps (and the closest attempt) `starts` starts of `problem` find, not at them:
+/// there a contact's tangential force can be nil, where the cone's smoothed norm bends within
+/// 1e-6 of the force scale, finer than the differences. Each point is the grasp's y moved by
+/// 1e-3 of every variable's range (seeded), within the bounds.
+void checkGradientsNearGrasps(GraspProblem problem, int starts, std::uint64_t seed) {
+  problem.solver.starts = starts;
+  problem.solver.threads = 1;
+  problem = test_support::untimed(problem);
+  const SynthesisResult result = synthesizeGrasps(problem, SynthesisOptions{});
+  std::vector<GraspSolution> grasps = result.solutions;
+  if (result.has_best_infeasible) grasps.push_back(result.best_infeasible);
+  ASSERT_FALSE(grasps.empty());
+  KinestaticProblem p(std::make_shared<const GraspProblem>(problem));
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1e-3);
+  for (const GraspSolution& s : grasps) {
+    p.setPalmBaseRotation(s.y_palm_base);
+    Eigen::VectorXd y = s.y;
+    for (int k = 0; k < y.size(); ++k) y(k) += n(rng) * (p.upperBounds()(k) - p.lowerBounds()(k));
+    checkGradientsAt(p, y.cwiseMax(p.lowerBounds()).cwiseMin(p.upperBounds()));
+  }
+}
+
 TEST(KinestaticProblem, Example1GradientsMatchFiniteDifferences) {
   checkGradients(loadExample("example1.json"), 5);
 }
@@ -140,24 +163,7 @@ TEST(KinestaticProblem, Example2GradientsMatchFiniteDifferences) {
 // inside distance of a cylinder has creases that central differences straddle.)
 TEST(KinestaticProblem, FourFingerPadGradientsMatchFiniteDifferences) {
   GraspProblem problem = *loadExample("allegro_sphere40_pads.json");
-  problem.solver.starts = 2;
-  problem.solver.threads = 1;
-  problem = test_support::untimed(problem);
-  const SynthesisResult result = synthesizeGrasps(problem, SynthesisOptions{});
-  std::vector<GraspSolution> grasps = result.solutions;
-  if (result.has_best_infeasible) grasps.push_back(result.best_infeasible);
-  ASSERT_FALSE(grasps.empty());
-  KinestaticProblem p(std::make_shared<const GraspProblem>(problem));
-  // Near each grasp, not at it: there a contact's tangential force can be nil, where the
-  // cone's smoothed norm bends within 1e-6 of the force scale, finer than the differences.
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> n(0.0, 1e-3);
-  for (const GraspSolution& s : grasps) {
-    p.setPalmBaseRotation(s.y_palm_base);
-    Eigen::VectorXd y = s.y;
-    for (int k = 0; k < y.size(); ++k) y(k) += n(rng) * (p.upperBounds()(k) - p.lowerBounds()(k));
-    checkGradientsAt(p, y.cwiseMax(p.lowerBounds()).cwiseMin(p.upperBounds()));
-  }
+  checkGradientsNearGrasps(problem, 2, 7);
 }
 
 // A power grasp: a palm site (its force an unknown of y, its point sliding over the face) and
@@ -174,22 +180,7 @@ TEST(KinestaticProblem, PowerGraspGradientsMatchFiniteDifferences) {
     EXPECT_EQ(p.layout().force_size[1], 0);
   }
   checkGradients(shared, 3);
-  problem.solver.starts = 4;
-  problem.solver.threads = 1;
-  problem = test_support::untimed(problem);
-  const SynthesisResult result = synthesizeGrasps(problem, SynthesisOptions{});
-  std::vector<GraspSolution> grasps = result.solutions;
-  if (result.has_best_infeasible) grasps.push_back(result.best_infeasible);
-  ASSERT_FALSE(grasps.empty());
-  KinestaticProblem p(std::make_shared<const GraspProblem>(problem));
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> n(0.0, 1e-3);
-  for (const GraspSolution& s : grasps) {
-    p.setPalmBaseRotation(s.y_palm_base);
-    Eigen::VectorXd y = s.y;
-    for (int k = 0; k < y.size(); ++k) y(k) += n(rng) * (p.upperBounds()(k) - p.lowerBounds()(k));
-    checkGradientsAt(p, y.cwiseMax(p.lowerBounds()).cwiseMin(p.upperBounds()));
-  }
+  checkGradientsNearGrasps(problem, 4, 11);
 }
 
 TEST(KinestaticProblem, SoftFingerAndFrictionlessGradientsMatchFiniteDifferences) {

@@ -12,8 +12,7 @@
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
-#include "support/geometry_checker.hpp"
-#include "support/solution_checker.hpp"
+#include "support/independent_checks.hpp"
 #include "support/untimed_problem.hpp"
 
 namespace prehensile {
@@ -143,11 +142,8 @@ TEST(PowerGrasp, TheSahWrapsTheCylinderWithPalmAndPhalanges) {
   }
   const fs::path path = fs::temp_directory_path() / "prehensile_power_grasp.json";
   writeFileAtomically(path, serializeSolution(p, r, kRoot));
-  const auto failures = checker::checkSolutionFile(path, kRoot);
-  EXPECT_TRUE(failures.empty()) << checker::formatFailures(failures);
   // At touching every link counts whole, the palm and phalanges at their sites included.
-  const checker::GeometryReport geometry = checker::checkSolutionGeometry(path, kRoot);
-  EXPECT_TRUE(geometry.failures.empty()) << checker::formatGeometryReport(geometry);
+  test_support::expectIndependentChecksPass(path, kRoot);
   const SolutionDocument back = readSolutionFile(path);
   ASSERT_EQ(back.result.solutions.size(), r.solutions.size());
   EXPECT_EQ(back.result.solutions.front().contacts[1].site, p.hand->findSite("index_proximal"));

@@ -17,6 +17,7 @@
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "support/geometry_checker.hpp"
+#include "support/independent_checks.hpp"
 #include "support/solution_checker.hpp"
 #include "support/untimed_problem.hpp"
 
@@ -40,10 +41,7 @@ SynthesisResult solveAndCheck(const GraspProblem& p, const std::string& name) {
   const fs::path out = fs::temp_directory_path() /
                        ("prehensile_finding_" + name + "_" + std::to_string(::getpid()) + ".json");
   writeFileAtomically(out, serializeSolution(p, r, kRoot));
-  const auto statics = checker::checkSolutionFile(out, kRoot);
-  EXPECT_TRUE(statics.empty()) << checker::formatFailures(statics);
-  const checker::GeometryReport geometry = checker::checkSolutionGeometry(out, kRoot);
-  EXPECT_TRUE(geometry.failures.empty()) << checker::formatGeometryReport(geometry);
+  test_support::expectIndependentChecksPass(out, kRoot);
   fs::remove(out);
   return r;
 }

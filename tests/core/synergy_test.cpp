@@ -11,8 +11,7 @@
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
 #include "prehensile/core/plugin/hand_registry.hpp"
-#include "support/geometry_checker.hpp"
-#include "support/solution_checker.hpp"
+#include "support/independent_checks.hpp"
 #include "support/untimed_problem.hpp"
 
 namespace prehensile {
@@ -110,11 +109,7 @@ TEST(Synergies, Example2OnTwoSynergiesFindsVerifiedGrasps) {
   }
   const fs::path path = fs::temp_directory_path() / "prehensile_synergies_example2.json";
   writeFileAtomically(path, serializeSolution(p, r, kRoot));
-  const auto failures = checker::checkSolutionFile(path, kRoot);
-  EXPECT_TRUE(failures.empty()) << checker::formatFailures(failures);
-  // Nothing of the hand inside the object or inside itself (FCL on the URDF's shapes).
-  const checker::GeometryReport geometry = checker::checkSolutionGeometry(path, kRoot);
-  EXPECT_TRUE(geometry.failures.empty()) << checker::formatGeometryReport(geometry);
+  test_support::expectIndependentChecksPass(path, kRoot);
   // The file says z next to q_r, and reads back to the same numbers.
   const SolutionDocument back = readSolutionFile(path);
   ASSERT_FALSE(back.result.solutions.empty());
