@@ -289,8 +289,7 @@ TEST(SolverRobustness, AThrowingPluginHookIsReportedAndStopsTheSearch) {
   }
   // The hook runs once per attempt of a start. After the third call threw, the other worker
   // finishes the start it holds (at most staged_attempts calls) and takes no new one.
-  EXPECT_LE(calls->load(), 3 + std::max(1, p.solver.staged_attempts))
-      << "starts went on after the hook failed";
+  EXPECT_LE(calls->load(), 3 + attemptBudget(p)) << "starts went on after the hook failed";
 }
 
 TEST(SolverRobustness, AbsurdBudgetsAreRefusedNamingTheField) {

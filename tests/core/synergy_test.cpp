@@ -94,9 +94,10 @@ TEST(Synergies, Example2OnTwoSynergiesFindsVerifiedGrasps) {
   GraspProblem p = test_support::untimed(parseExample2With(R"({"count": 2})"));
   p.solver.starts = 16;
   const SynthesisResult r = synthesizeGrasps(p);
-  // Two synergies leave the reference 2 of its 10 dimensions: a start lands one in 6 to 8
-  // (README, "Synergies"); these 16 find two.
-  EXPECT_GE(r.stats.feasible, 1);
+  // Two synergies leave the reference 2 of its 10 dimensions: about one guess in 35 lands
+  // (README, "Synergies"), and a start tries up to 48. Half of the starts at least find a grasp
+  // (these 16 find 11; the result does not depend on the machine or the thread count).
+  EXPECT_GE(r.stats.feasible, 8);
   ASSERT_FALSE(r.solutions.empty());
   for (const GraspSolution& s : r.solutions) {
     ASSERT_EQ(s.synergy_z.size(), 2);

@@ -477,7 +477,7 @@ class ProblemParser {
     }
     if (value.contains("staged_attempts")) {
       s.staged_attempts =
-          static_cast<int>(r_.integer(value["staged_attempts"], at / "staged_attempts", 1, 1000));
+          static_cast<int>(r_.integer(value["staged_attempts"], at / "staged_attempts", 0, 1000));
     }
     if (value.contains("max_iterations")) {
       s.max_iterations =

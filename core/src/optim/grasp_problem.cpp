@@ -157,6 +157,11 @@ int iterationBudget(const SolverSettings& settings, int unknowns) {
   return std::max(400, 8 * unknowns);
 }
 
+int attemptBudget(const GraspProblem& problem) {
+  if (problem.solver.staged_attempts > 0) return problem.solver.staged_attempts;
+  return problem.synergies.empty() ? 6 : 48;
+}
+
 void validate(const GraspProblem& p) {
   if (!p.hand) fail("/hand", "no hand loaded");
   if (!p.object) fail("/object", "no object");
@@ -247,8 +252,9 @@ void validate(const GraspProblem& p) {
   const SolverSettings& s = p.solver;
   if (s.starts < 1) fail("/solver/starts", "must be >= 1, got " + std::to_string(s.starts));
   if (s.threads < 0) fail("/solver/threads", "must be >= 0, got " + std::to_string(s.threads));
-  if (s.staged_attempts < 1) {
-    fail("/solver/staged_attempts", "must be >= 1, got " + std::to_string(s.staged_attempts));
+  if (s.staged_attempts < 0) {
+    fail("/solver/staged_attempts",
+         "must be >= 0 (0: automatic), got " + std::to_string(s.staged_attempts));
   }
   if (s.max_iterations < 0) {
     fail("/solver/max_iterations",

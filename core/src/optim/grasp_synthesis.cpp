@@ -721,7 +721,7 @@ StartOutcome runStart(KinestaticProblem& formulation, int index, const std::atom
                                  std::chrono::duration<double>(S.max_seconds_per_start));
   // A start is a sequence of attempts from fresh guesses (staged initialisation only): cheap
   // stages that fail, or a full solve that does not land, move on to the next guess.
-  const int attempts = S.staged_initialisation ? std::max(1, S.staged_attempts) : 1;
+  const int attempts = S.staged_initialisation ? attemptBudget(P) : 1;
   bool out_of_time = false;  // attempts were left when the start's time ran out
   for (int attempt = 0; attempt < attempts && !out.cancelled; ++attempt) {
     if (attempt > 0 && elapsed() > S.max_seconds_per_start) {

@@ -68,8 +68,9 @@ struct SolverSettings {
   OptimizerMethod method = OptimizerMethod::kSlsqp;
   bool staged_initialisation = true;
   /// Staged initialisation: fresh guesses a start may try until one ends feasible (each
-  /// guess goes through the kinematic and statics stages, then the full problem).
-  int staged_attempts = 6;
+  /// guess goes through the kinematic and statics stages, then the full problem); 0 (the
+  /// default): attemptBudget chooses from the problem.
+  int staged_attempts = 0;
   /// Per start, per stage; 0 (the default): iterationBudget chooses from the unknowns.
   int max_iterations = 0;
   double max_seconds_per_start = 5.0;
@@ -85,6 +86,12 @@ struct GraspProblem;
 /// unknown, whichever is more. SLSQP builds its curvature one step at a time, so a hand of 16
 /// to 24 joints (70 to 100 unknowns) needs more steps than the paper's hands (25 to 50).
 int iterationBudget(const SolverSettings& settings, int unknowns);
+
+/// Fresh guesses a start may try (staged initialisation): solver.staged_attempts when set, else
+/// 6, or 48 when the reference hand is on synergies. The stages' guesses know nothing of the
+/// synergies, and few of them land: on the paper's Example 2 with two synergies about one in
+/// 35, against one in two with the reference free.
+int attemptBudget(const GraspProblem& problem);
 
 /// A hand-specific starting point for one attempt of a start: the touching configuration,
 /// the palm pose and, optionally, each contact's surface parameters (empty: the solver picks
