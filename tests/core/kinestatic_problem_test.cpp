@@ -181,6 +181,13 @@ TEST(KinestaticProblem, PowerGraspGradientsMatchFiniteDifferences) {
   }
   checkGradients(shared, 3);
   checkGradientsNearGrasps(problem, 4, 11);
+  // A frictionless palm: one unknown, the force's magnitude along the object's normal at the
+  // contact, whose direction turns with the contact's surface parameters.
+  GraspProblem frictionless = problem;
+  frictionless.contacts[0].model = ContactModel::kPC;
+  const auto shared_pc = std::make_shared<const GraspProblem>(frictionless);
+  EXPECT_EQ(KinestaticProblem(shared_pc).layout().force_size[0], 1);
+  checkGradients(shared_pc, 5);
 }
 
 TEST(KinestaticProblem, SoftFingerAndFrictionlessGradientsMatchFiniteDifferences) {

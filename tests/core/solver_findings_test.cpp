@@ -16,6 +16,7 @@
 #include "prehensile/core/io/solution_file.hpp"
 #include "prehensile/core/kinematics/forward_kinematics.hpp"
 #include "prehensile/core/optim/grasp_synthesis.hpp"
+#include "prehensile/core/optim/kinestatic_problem.hpp"
 #include "support/geometry_checker.hpp"
 #include "support/independent_checks.hpp"
 #include "support/solution_checker.hpp"
@@ -157,6 +158,29 @@ TEST(SolverFindings, DiagnosisWeakestJointIsInContact) {
   EXPECT_GT(d.smallest_torque_min, 0.0) << d.summary;
   EXPECT_GE(d.smallest_torque, d.torque_min_fraction * d.smallest_torque_min * (1 - 1e-6))
       << d.summary;
+}
+
+TEST(SolverFindings, FrictionlessPalmSitePushesAlongTheNormal) {
+  // F17: a frictionless (PC) contact at the SAH's palm site pressed on the ellipsoid with
+  // 0.13 N of tangential force, as its force, an unknown of its own, had no row keeping it
+  // normal. Its one unknown is now the normal force's magnitude.
+  const fs::path dir =
+      kRoot / "tests/data/property-corpus/F17-frictionless-palm-site-pulls-sideways";
+  const GraspProblem p = test_support::untimed(readProblemFile(
+      dir / "problem.json", plugin::defaultHandRegistry(), ProblemSearchPaths{{kRoot}, {}}));
+  ASSERT_EQ(p.contacts.back().model, ContactModel::kPC);
+  EXPECT_EQ(KinestaticProblem(std::make_shared<const GraspProblem>(p)).layout().force_size.back(),
+            1);
+  const SynthesisResult r = solveAndCheck(p, "frictionless_palm");
+  ASSERT_GE(feasibleCount(r), 1);
+  for (const GraspSolution& s : r.solutions) {
+    const SolvedContact& palm = s.contacts.back();
+    ASSERT_EQ(palm.finger, -1);
+    // Along the inward normal, to rounding, and pushing.
+    const Eigen::Vector3d tangential = palm.force - palm.force.dot(palm.normal) * palm.normal;
+    EXPECT_LT(tangential.norm(), 1e-9 * (1.0 + palm.force.norm()));
+    EXPECT_LT(palm.force.dot(palm.normal), 0.0);
+  }
 }
 
 TEST(SolverFindings, SuperquadricPoleDepthIsMeasuredInFull) {

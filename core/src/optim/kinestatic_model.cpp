@@ -171,9 +171,10 @@ void KinestaticModel::buildLayout() {
     L.beta_size.push_back(b);
     off += b;
   }
-  // Last, so that a problem without palm sites keeps its layout.
+  // Last, so that a problem without palm sites keeps its layout. A frictionless (PC) palm
+  // site pushes along the object's normal only: its one unknown is that force's magnitude.
   for (const ContactData& c : contacts) {
-    const int f = c.rigid ? D : 0;
+    const int f = !c.rigid ? 0 : c.model == ContactModel::kPC ? 1 : D;
     L.force_offset.push_back(off);
     L.force_size.push_back(f);
     off += f;

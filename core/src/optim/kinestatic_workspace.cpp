@@ -149,14 +149,24 @@ void KinestaticWorkspace::contactForces(const KinestaticModel& model, std::size_
 
   if (cd.rigid) {
     // A palm site: the wrist holds the palm, so its force is an unknown (no spring, no torque).
+    // A frictionless one pushes along the object's inward normal: f = lambda n_in(gamma).
     const int fo = L.force_offset[ci], fs = L.force_size[ci];
+    const bool normal_only = cd.model == ContactModel::kPC;
     c.force.setZero();
-    for (int k = 0; k < fs; ++k) c.force(k) = model.S.force * y(fo + k);
+    if (normal_only)
+      c.force = model.S.force * y(fo) * -sp.n;
+    else
+      for (int k = 0; k < fs; ++k) c.force(k) = model.S.force * y(fo + k);
     c.moment.setZero();
     if (grad) {
       c.dforce.setZero();
       c.dmoment.setZero();
-      for (int k = 0; k < fs; ++k) c.dforce(k, fo + k) = model.S.force;
+      if (normal_only) {
+        c.dforce.col(fo) = model.S.force * -sp.n;
+        for (int a = 0; a < ga; ++a) c.dforce.col(go + a) = model.S.force * y(fo) * -sp.dn.col(a);
+      } else {
+        for (int k = 0; k < fs; ++k) c.dforce(k, fo + k) = model.S.force;
+      }
     }
     return;
   }

@@ -36,7 +36,8 @@ struct VariableLayout {
   std::vector<int> beta_offset;   ///< per contact, into y
   std::vector<int> beta_size;     ///< per contact: 0 (fixed point), 1 planar or 2 spatial pad
   /// Per contact: the force of a palm site (rigid: no spring stands for it), in force-scale
-  /// units, world frame (2 planar, 3 spatial); size 0 for every other contact.
+  /// units, world frame (2 planar, 3 spatial), or for a frictionless (PC) site its magnitude
+  /// along the object's inward normal (1); size 0 for every other contact.
   std::vector<int> force_offset;
   std::vector<int> force_size;
   int size = 0;
