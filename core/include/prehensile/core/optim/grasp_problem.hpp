@@ -90,7 +90,7 @@ int iterationBudget(const SolverSettings& settings, int unknowns);
 /// Fresh guesses a start may try (staged initialisation): solver.staged_attempts when set, else
 /// 6, or 48 when the reference hand is on synergies. The stages' guesses know nothing of the
 /// synergies, and few of them land: on the paper's Example 2 with two synergies about one in
-/// 35, against one in two with the reference free.
+/// 35, against about one in three with the reference free.
 int attemptBudget(const GraspProblem& problem);
 
 /// A hand-specific starting point for one attempt of a start: the touching configuration,
