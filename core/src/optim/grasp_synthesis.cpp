@@ -622,25 +622,21 @@ void configurationsFromForces(KinestaticProblem& p, const std::vector<Vector3d>&
   MatrixXd J(3, m);
   for (std::size_t c = 0; c < P.contacts.size(); ++c) {
     const ContactSpec& cs = P.contacts[c];
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (int a = 0; a < L.gamma_size[c]; ++a) g(a) = y(L.gamma_offset[c] + a);
+    const Vector3d n = -P.object->evaluate(cs.patch, g).n;  // inward
     if (L.force_size[c] > 0) {
       // A palm site: its force is an unknown of its own, in force-scale units (a frictionless
       // one's, the magnitude along the inward normal).
-      if (cs.model == ContactModel::kPC) {
-        Eigen::Vector2d g = Eigen::Vector2d::Zero();
-        for (int a = 0; a < L.gamma_size[c]; ++a) g(a) = y(L.gamma_offset[c] + a);
-        const Vector3d n_in = -P.object->evaluate(cs.patch, g).n;
-        y(L.force_offset[c]) = n_in.dot(forces[c]) / p.scales().force;
-        continue;
-      }
-      for (int k = 0; k < L.force_size[c]; ++k)
-        y(L.force_offset[c] + k) = forces[c](k) / p.scales().force;
+      if (cs.model == ContactModel::kPC)
+        y(L.force_offset[c]) = n.dot(forces[c]) / p.scales().force;
+      else
+        for (int k = 0; k < L.force_size[c]; ++k)
+          y(L.force_offset[c] + k) = forces[c](k) / p.scales().force;
       continue;
     }
     pointJacobian(hand, st, contactLink(hand, cs), p.contactPointInTip(y, static_cast<int>(c)), J);
     J = X.linear() * J;
-    Eigen::Vector2d g = Eigen::Vector2d::Zero();
-    for (int a = 0; a < L.gamma_size[c]; ++a) g(a) = y(L.gamma_offset[c] + a);
-    const Vector3d n = -P.object->evaluate(cs.patch, g).n;
     const double kn = cs.stiffness(0);
     const double kt = cs.model == ContactModel::kPC ? 0.0 : cs.stiffness(1);
     // K_c^-1 f: normal part over k_n, tangential part over k_t.

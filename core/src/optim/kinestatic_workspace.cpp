@@ -152,11 +152,12 @@ void KinestaticWorkspace::contactForces(const KinestaticModel& model, std::size_
     // A frictionless one pushes along the object's inward normal: f = lambda n_in(gamma).
     const int fo = L.force_offset[ci], fs = L.force_size[ci];
     const bool normal_only = cd.model == ContactModel::kPC;
-    c.force.setZero();
-    if (normal_only)
+    if (normal_only) {
       c.force = model.S.force * y(fo) * -sp.n;
-    else
+    } else {
+      c.force.setZero();  // a planar hand's force has no z
       for (int k = 0; k < fs; ++k) c.force(k) = model.S.force * y(fo + k);
+    }
     c.moment.setZero();
     if (grad) {
       c.dforce.setZero();
